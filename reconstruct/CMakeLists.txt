@@ -1,0 +1,9 @@
+# reconstruct/: images and HDR I/O, probe mappings, calibration, modelling, radiometry, projects.
+# No GL, no windows, no ImGui (DESIGN.md section 3).
+file(GLOB relume_reconstruct_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(relume_reconstruct STATIC ${relume_reconstruct_sources})
+target_include_directories(relume_reconstruct PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(relume_reconstruct
+  PUBLIC glm::glm relume_policy
+  PRIVATE ${OpenCV_LIBS} OpenEXR::OpenEXR TBB::tbb nlohmann_json::nlohmann_json Threads::Threads)
+target_include_directories(relume_reconstruct SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -1,0 +1,42 @@
+#pragma once
+// The panorama viewer's pass: a perspective view from the probe centre drawn by a fragment
+// shader from a float lat-long texture, with exposure and sRGB/gamma tone mapping in the shader,
+// seam- and pole-correct filtering (analytic texture gradients) and mip-mapped minification.
+// The view math is reconstruct/view_camera.h's; the tone curve reconstruct/tonemap.h's.
+#include <cstdint>
+
+#include "reconstruct/image.h"
+#include "reconstruct/result.h"
+#include "reconstruct/tonemap.h"
+#include "reconstruct/view_camera.h"
+
+namespace relume {
+
+struct PanoramaView {
+  ViewCamera camera;
+  ToneMap tone;
+  /// false: write linear radiance (for float read-back and tests); true: tone-mapped display.
+  bool tone_map = true;
+  bool operator==(const PanoramaView&) const = default;
+};
+
+class PanoramaRenderer {
+ public:
+  /// Needs a current GL 4.5 context; compiles the shaders (errors throw with the log).
+  PanoramaRenderer();
+  ~PanoramaRenderer();
+  PanoramaRenderer(const PanoramaRenderer&) = delete;
+  PanoramaRenderer& operator=(const PanoramaRenderer&) = delete;
+
+  /// Uploads a lat-long map (RGB32F, full mip chain). Replaces the previous one.
+  Status setEnvironment(const Image& latlong);
+  bool hasEnvironment() const { return texture_ != 0; }
+  /// Draws the view into the currently bound framebuffer's viewport (width x height).
+  void draw(const PanoramaView& view, int width, int height) const;
+
+ private:
+  uint32_t program_ = 0, vao_ = 0, texture_ = 0;
+  int env_width_ = 0, env_height_ = 0;
+};
+
+}  // namespace relume

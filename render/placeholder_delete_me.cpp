@@ -1,0 +1,1 @@
+// placeholder: delete once render/ has real sources

@@ -1,0 +1,28 @@
+# One GoogleTest executable per file. Tests of reconstruct/ link no GL; render/ tests run on a
+# headless EGL context (Mesa llvmpipe); ui/ tests run the window under Xvfb.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(RELUME_FIXTURES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
+set(RELUME_SAMPLES ${PROJECT_SOURCE_DIR}/samples)
+
+function(relume_add_tests folder)
+  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  foreach(source ${test_sources})
+    get_filename_component(name ${source} NAME_WE)
+    add_executable(${name} ${source} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+    target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main relume_policy)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${name} PRIVATE
+      RELUME_FIXTURES="${RELUME_FIXTURES}" RELUME_SAMPLES="${RELUME_SAMPLES}"
+      RELUME_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output"
+      RELUME_BINARY="$<TARGET_FILE:relume>")
+    add_dependencies(${name} relume)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+  endforeach()
+endfunction()
+
+relume_add_tests(reconstruct relume_reconstruct)
+relume_add_tests(render relume_render)
+relume_add_tests(app relume_cli)
+relume_add_tests(ui relume_ui)

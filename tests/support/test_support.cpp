@@ -1,0 +1,85 @@
+#include "support/test_support.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "reconstruct/hdr_io.h"
+
+namespace relume::test {
+
+std::filesystem::path fixturePath(const std::string& relative) {
+  return std::filesystem::path(RELUME_FIXTURES) / relative;
+}
+
+std::filesystem::path samplePath(const std::string& relative) {
+  return std::filesystem::path(RELUME_SAMPLES) / relative;
+}
+
+std::filesystem::path outputDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "global";
+  std::replace(name.begin(), name.end(), '/', '_');
+  const std::filesystem::path dir = std::filesystem::path(RELUME_TEST_OUTPUT) / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+ImageDifference compareImages(const Image& actual, const Image& expected, float relative_floor) {
+  ImageDifference d;
+  if (actual.width != expected.width || actual.height != expected.height) {
+    d.rmse = d.max_abs = d.mean_relative = INFINITY;
+    return d;
+  }
+  double sq = 0.0, rel = 0.0;
+  const size_t n = actual.pixels.size();
+  for (size_t i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const double a = actual.pixels[i][c], b = expected.pixels[i][c];
+      const double diff = std::abs(a - b);
+      sq += diff * diff;
+      d.max_abs = std::max(d.max_abs, diff);
+      rel += diff / std::max(std::abs(b), static_cast<double>(relative_floor));
+    }
+  }
+  const double count = std::max<double>(1.0, 3.0 * static_cast<double>(n));
+  d.rmse = std::sqrt(sq / count);
+  d.mean_relative = rel / count;
+  return d;
+}
+
+::testing::AssertionResult imagesNear(const Image& actual, const Image& expected,
+                                      double mean_relative_tolerance, double max_abs_tolerance,
+                                      const std::string& name) {
+  const ImageDifference d = compareImages(actual, expected);
+  if (d.mean_relative <= mean_relative_tolerance && d.max_abs <= max_abs_tolerance) {
+    return ::testing::AssertionSuccess() << name << ": mean relative " << d.mean_relative
+                                         << ", max abs " << d.max_abs;
+  }
+  std::ostringstream out;
+  out << name << ": mean relative difference " << d.mean_relative << " (tolerance "
+      << mean_relative_tolerance << "), max abs " << d.max_abs << " (tolerance "
+      << max_abs_tolerance << "), rmse " << d.rmse;
+  if (actual.width == expected.width && actual.height == expected.height) {
+    const std::filesystem::path dir = outputDir() / name;
+    std::filesystem::create_directories(dir);
+    Image diff(actual.width, actual.height);
+    for (size_t i = 0; i < diff.pixels.size(); ++i) {
+      diff.pixels[i] = glm::abs(actual.pixels[i] - expected.pixels[i]);
+    }
+    (void)writeExr(dir / "actual.exr", actual);
+    (void)writeExr(dir / "expected.exr", expected);
+    (void)writeExr(dir / "difference.exr", diff);
+    (void)writePng(dir / "actual.png", actual);
+    (void)writePng(dir / "expected.png", expected);
+    (void)writePng(dir / "difference.png", diff);
+    out << "; wrote actual, expected and difference images to " << dir.string();
+  } else {
+    out << "; sizes differ: " << actual.width << "x" << actual.height << " vs " << expected.width
+        << "x" << expected.height;
+  }
+  return ::testing::AssertionFailure() << out.str();
+}
+
+}  // namespace relume::test
