@@ -14,6 +14,8 @@
 //  - kCubeCross: a horizontal cross 4 faces wide and 3 tall (faces of size s, image 4s x 3s):
 //    row 1 holds -X, +Y(forward), +X, -Y left to right; +Z (up) above +Y, -Z below it.
 //    Unused cells are not part of the mapping.
+#include <atomic>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -84,6 +86,10 @@ struct ConvertOptions {
   int height = 0;
   /// Supersampling cap per axis for minification; the count adapts to each pixel's footprint.
   int max_samples_per_axis = 8;
+  /// Called from worker threads with the fraction done in [0,1] (may be empty).
+  std::function<void(float)> on_progress;
+  /// When set and becoming true, conversion stops early and returns an Error "cancelled".
+  const std::atomic<bool>* cancel = nullptr;
 
   bool check() const { return width > 0 && height >= 0 && max_samples_per_axis >= 1; }
   int outputHeight() const { return height > 0 ? height : std::max(1, width / 2); }

@@ -1,0 +1,19 @@
+#pragma once
+// The command-line subcommands of `relume` (no ImGui): convert, view, info, views. The window
+// program and the tests call the same functions.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace relume::cli {
+
+/// True when `name` is a subcommand (convert, view, info, views, help).
+bool isCommand(const std::string& name);
+/// Runs a subcommand; args[0] is its name. Prints results to stdout and errors (naming the file
+/// and what is wrong) to stderr. Returns the process exit code (0 on success).
+int runCommand(const std::vector<std::string>& args);
+/// The main job without a display: renders the bundled sample probe's standard views headless
+/// into `folder` (PNG and EXR) and prints where. Returns the exit code.
+int renderSampleViews(const std::filesystem::path& probe, const std::filesystem::path& folder);
+
+}  // namespace relume::cli
