@@ -1,0 +1,17 @@
+#pragma once
+#include <filesystem>
+
+namespace relume::bench {
+
+struct BenchContext {
+  std::filesystem::path source_dir;  // the repository (samples/, docs/)
+  std::filesystem::path work_dir;    // scratch files
+  bool quick = false;                // fewer repeats, for a smoke run
+};
+
+/// Mirror ball 1024^2 -> lat-long 2048x1024, Relume against pfspanoramic; returns markdown.
+std::string benchConvert(const BenchContext& context);
+/// Panorama viewer frames per second at 1280x720 (headless GL) against the CPU reference.
+std::string benchViewer(const BenchContext& context);
+
+}  // namespace relume::bench

@@ -1,1 +1,0 @@
-// placeholder: delete once render/ has real sources

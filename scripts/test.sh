@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds Relume twice (optimised, and with AddressSanitizer +
+# UndefinedBehaviorSanitizer) and runs every test in both. Used verbatim by .ci/run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+jobs=$(nproc)
+
+run_suite() {
+  local dir=$1; shift
+  cmake -S . -B "$dir" -G Ninja "$@" > "$dir.configure.log" 2>&1 || { cat "$dir.configure.log"; exit 1; }
+  ninja -C "$dir" -j "$jobs"
+  # No display: GL tests run headless through EGL; window tests start their own Xvfb.
+  (cd "$dir" && env -u DISPLAY -u WAYLAND_DISPLAY \
+      ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+      LSAN_OPTIONS=suppressions="$PWD/../tests/lsan.supp":print_suppressions=0 \
+      UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+      ctest --output-on-failure -j "$jobs" --timeout 600)
+}
+
+mkdir -p build
+echo "== optimised build and tests =="
+run_suite build -DCMAKE_BUILD_TYPE=RelWithDebInfo
+echo "== sanitizer build and tests (ASan + UBSan) =="
+run_suite build-asan -DCMAKE_BUILD_TYPE=Debug -DRELUME_SANITIZE=ON -DRELUME_BUILD_BENCH=OFF
+echo "all tests passed in both builds"
