@@ -30,8 +30,8 @@ Error fileError(const std::string& file, const std::string& what) {
 std::optional<Error> checkDimensions(const std::string& file, int64_t width, int64_t height,
                                      const ReadOptions& options) {
   if (width <= 0 || height <= 0) {
-    return fileError(file, "invalid image size " + std::to_string(width) + "x" +
-                               std::to_string(height));
+    return fileError(file,
+                     "invalid image size " + std::to_string(width) + "x" + std::to_string(height));
   }
   if (width > options.max_dimension || height > options.max_dimension) {
     return fileError(file, "image size " + std::to_string(width) + "x" + std::to_string(height) +
@@ -93,12 +93,14 @@ bool isPfmSeparator(unsigned char c) {
 
 // The format from the magic bytes; `partial` is set when the file is shorter than a magic it
 // starts like (a truncated file rather than an unknown one).
-std::optional<ImageFormat> detectFormat(const std::string& bytes, std::optional<ImageFormat>* partial) {
+std::optional<ImageFormat> detectFormat(const std::string& bytes,
+                                        std::optional<ImageFormat>* partial) {
   if (bytes.size() >= 3 && bytes[0] == 'P' && (bytes[1] == 'F' || bytes[1] == 'f') &&
       isPfmSeparator(static_cast<unsigned char>(bytes[2]))) {
     return ImageFormat::kPfm;
   }
-  if (bytes.size() < 3 && bytes[0] == 'P' && (bytes.size() < 2 || bytes[1] == 'F' || bytes[1] == 'f')) {
+  if (bytes.size() < 3 && bytes[0] == 'P' &&
+      (bytes.size() < 2 || bytes[1] == 'F' || bytes[1] == 'f')) {
     *partial = ImageFormat::kPfm;
   }
   for (size_t i = 0; i < kMagicCount; ++i) {
@@ -123,7 +125,8 @@ Expected<std::string> readFileBytes(const std::filesystem::path& path) {
     }
     return fileError(file, "cannot access file: " + ec.message());
   }
-  if (std::filesystem::is_directory(status)) return fileError(file, "is a directory, not an image file");
+  if (std::filesystem::is_directory(status))
+    return fileError(file, "is a directory, not an image file");
   if (!std::filesystem::is_regular_file(status)) return fileError(file, "is not a regular file");
 
   std::ifstream in(path, std::ios::binary);
@@ -137,15 +140,36 @@ Expected<std::string> readFileBytes(const std::filesystem::path& path) {
   return bytes;
 }
 
+Expected<LoadedImage> decode(ImageFormat format, const std::string& bytes, const std::string& file,
+                             const ReadOptions& options) {
+  switch (format) {
+    case ImageFormat::kExr:
+      return hdr_io_detail::decodeExr(bytes, file, options);
+    case ImageFormat::kRadianceHdr:
+      return hdr_io_detail::decodeRadianceHdr(bytes, file, options);
+    case ImageFormat::kPfm:
+      return hdr_io_detail::decodePfm(bytes, file, options);
+    case ImageFormat::kPng:
+    case ImageFormat::kJpeg:
+      return hdr_io_detail::decodeLdr(bytes, file, format, options);
+  }
+  return fileError(file, "unsupported format");
+}
+
 }  // namespace
 
 const char* formatName(ImageFormat format) {
   switch (format) {
-    case ImageFormat::kExr: return "OpenEXR";
-    case ImageFormat::kRadianceHdr: return "Radiance HDR";
-    case ImageFormat::kPfm: return "PFM";
-    case ImageFormat::kPng: return "PNG";
-    case ImageFormat::kJpeg: return "JPEG";
+    case ImageFormat::kExr:
+      return "OpenEXR";
+    case ImageFormat::kRadianceHdr:
+      return "Radiance HDR";
+    case ImageFormat::kPfm:
+      return "PFM";
+    case ImageFormat::kPng:
+      return "PNG";
+    case ImageFormat::kJpeg:
+      return "JPEG";
   }
   return "unknown";
 }
@@ -203,14 +227,11 @@ Expected<LoadedImage> readImage(const std::filesystem::path& path, const ReadOpt
   }
 
   Expected<LoadedImage> loaded = [&]() -> Expected<LoadedImage> {
-    switch (*format) {
-      case ImageFormat::kExr: return hdr_io_detail::decodeExr(*bytes, file, options);
-      case ImageFormat::kRadianceHdr: return hdr_io_detail::decodeRadianceHdr(*bytes, file, options);
-      case ImageFormat::kPfm: return hdr_io_detail::decodePfm(*bytes, file, options);
-      case ImageFormat::kPng:
-      case ImageFormat::kJpeg: return hdr_io_detail::decodeLdr(*bytes, file, *format, options);
+    try {
+      return decode(*format, *bytes, file, options);
+    } catch (const std::bad_alloc&) {  // a size within ReadOptions can still exceed memory
+      return fileError(file, "out of memory for the decoded image");
     }
-    return fileError(file, "unsupported format");
   }();
   if (!loaded) return loaded;
   loaded->format = *format;
@@ -220,7 +241,8 @@ Expected<LoadedImage> readImage(const std::filesystem::path& path, const ReadOpt
 
 Status writeFileAtomically(const std::filesystem::path& path, const std::string& bytes) {
   const std::string file = path.string();
-  if (path.empty() || !path.has_filename()) return Error{"cannot write '" + file + "': no file name"};
+  if (path.empty() || !path.has_filename())
+    return Error{"cannot write '" + file + "': no file name"};
   const std::filesystem::path folder = path.parent_path();
   std::error_code ec;
   if (!folder.empty() && !std::filesystem::is_directory(folder, ec)) {

@@ -1,11 +1,13 @@
 // OpenEXR reading and writing through OpenEXR 3.1, from and to memory (readImage reads the
 // file once; writeExr adds the atomic write). Every OpenEXR exception becomes an Error.
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <vector>
 
 #include <Iex.h>
+#include <Imath/half.h>
 #include <ImfChannelList.h>
 #include <ImfCompressionAttribute.h>
 #include <ImfFrameBuffer.h>
@@ -97,26 +99,41 @@ bool peekDataWindow(const std::string& bytes, int64_t* width, int64_t* height) {
 
 const char* compressionName(Imf::Compression c) {
   switch (c) {
-    case Imf::NO_COMPRESSION: return "no";
-    case Imf::RLE_COMPRESSION: return "RLE";
-    case Imf::ZIPS_COMPRESSION: return "ZIPS";
-    case Imf::ZIP_COMPRESSION: return "ZIP";
-    case Imf::PIZ_COMPRESSION: return "PIZ";
-    case Imf::PXR24_COMPRESSION: return "PXR24";
-    case Imf::B44_COMPRESSION: return "B44";
-    case Imf::B44A_COMPRESSION: return "B44A";
-    case Imf::DWAA_COMPRESSION: return "DWAA";
-    case Imf::DWAB_COMPRESSION: return "DWAB";
-    default: return "unknown";
+    case Imf::NO_COMPRESSION:
+      return "no";
+    case Imf::RLE_COMPRESSION:
+      return "RLE";
+    case Imf::ZIPS_COMPRESSION:
+      return "ZIPS";
+    case Imf::ZIP_COMPRESSION:
+      return "ZIP";
+    case Imf::PIZ_COMPRESSION:
+      return "PIZ";
+    case Imf::PXR24_COMPRESSION:
+      return "PXR24";
+    case Imf::B44_COMPRESSION:
+      return "B44";
+    case Imf::B44A_COMPRESSION:
+      return "B44A";
+    case Imf::DWAA_COMPRESSION:
+      return "DWAA";
+    case Imf::DWAB_COMPRESSION:
+      return "DWAB";
+    default:
+      return "unknown";
   }
 }
 
 const char* pixelTypeName(Imf::PixelType t) {
   switch (t) {
-    case Imf::HALF: return "half";
-    case Imf::FLOAT: return "float";
-    case Imf::UINT: return "uint";
-    default: return "unknown";
+    case Imf::HALF:
+      return "half";
+    case Imf::FLOAT:
+      return "float";
+    case Imf::UINT:
+      return "uint";
+    default:
+      return "unknown";
   }
 }
 
@@ -164,12 +181,12 @@ Expected<LoadedImage> decodeExrOrThrow(const std::string& bytes, const std::stri
   for (const Imf::Channel* c : used) {
     if (c->type != used[0]->type) type = "mixed";
   }
-  std::string details = type + " " + layout + ", " + compressionName(header.compression()) +
-                        " compression";
+  std::string details =
+      type + " " + layout + ", " + compressionName(header.compression()) + " compression";
   if (header.hasTileDescription()) details += ", tiled";
   if (dw.min.x != 0 || dw.min.y != 0) {
-    details += ", data window offset (" + std::to_string(dw.min.x) + ", " +
-               std::to_string(dw.min.y) + ")";
+    details +=
+        ", data window offset (" + std::to_string(dw.min.x) + ", " + std::to_string(dw.min.y) + ")";
   }
 
   LoadedImage loaded;
@@ -231,30 +248,41 @@ Expected<LoadedImage> decodeExr(const std::string& bytes, const std::string& fil
 
 Expected<std::string> encodeExr(const Image& image, const ScalarImage* alpha, ExrPixelType type,
                                 const std::string& file) {
-  RELUME_REQUIRE(!image.empty() &&
-                     image.pixels.size() == size_t(image.width) * size_t(image.height),
-                 "image is empty or its pixel count does not match its size");
+  RELUME_REQUIRE(
+      !image.empty() && image.pixels.size() == size_t(image.width) * size_t(image.height),
+      "image is empty or its pixel count does not match its size");
   RELUME_REQUIRE(!alpha || (alpha->width == image.width && alpha->height == image.height &&
                             alpha->values.size() == image.pixels.size()),
                  "alpha image size does not match the colour image");
-  const Imf::PixelType pixel_type = type == ExrPixelType::kHalf ? Imf::HALF : Imf::FLOAT;
+  const bool half = type == ExrPixelType::kHalf;
+  const Imf::PixelType pixel_type = half ? Imf::HALF : Imf::FLOAT;
+  const size_t pixel_count = image.pixels.size();
 
-  // Half overflows to Inf above 65504: clamp so a bright light stays finite on disk.
-  const float* rgb = image.data();
-  const float* a = alpha ? alpha->values.data() : nullptr;
-  std::vector<float> clamped_rgb, clamped_a;
-  if (type == ExrPixelType::kHalf) {
+  // OpenEXR converts pixel types when reading but not when writing, so half data is converted
+  // here; finite values beyond half's range (65504) are clamped so a bright light stays finite on
+  // disk.
+  std::vector<Imath::half> half_rgb, half_a;
+  if (half) {
     constexpr float kHalfMax = 65504.0f;
-    const size_t n = image.pixels.size() * 3;
-    clamped_rgb.assign(rgb, rgb + n);
-    for (float& v : clamped_rgb) v = std::clamp(v, -kHalfMax, kHalfMax);
-    rgb = clamped_rgb.data();
-    if (a) {
-      clamped_a = alpha->values;
-      for (float& v : clamped_a) v = std::clamp(v, -kHalfMax, kHalfMax);
-      a = clamped_a.data();
+    auto toHalf = [&](float v) {
+      // Non-finite values stay as they are, for the reader's repair to count.
+      return Imath::half(std::isfinite(v) ? std::clamp(v, -kHalfMax, kHalfMax) : v);
+    };
+    half_rgb.resize(pixel_count * 3);
+    const float* rgb = image.data();
+    for (size_t i = 0; i < pixel_count * 3; ++i) half_rgb[i] = toHalf(rgb[i]);
+    if (alpha) {
+      half_a.resize(pixel_count);
+      for (size_t i = 0; i < pixel_count; ++i) half_a[i] = toHalf(alpha->values[i]);
     }
   }
+  // OpenEXR's Slice takes a non-const pointer for reading and writing alike; it only reads here.
+  char* rgb_base = half ? reinterpret_cast<char*>(half_rgb.data())
+                        : const_cast<char*>(reinterpret_cast<const char*>(image.data()));
+  char* a_base = !alpha ? nullptr
+                 : half ? reinterpret_cast<char*>(half_a.data())
+                        : const_cast<char*>(reinterpret_cast<const char*>(alpha->values.data()));
+  const size_t channel_bytes = half ? sizeof(Imath::half) : sizeof(float);
 
   try {
     Imf::Header header(image.width, image.height);
@@ -262,19 +290,16 @@ Expected<std::string> encodeExr(const Image& image, const ScalarImage* alpha, Ex
     header.channels().insert("R", Imf::Channel(pixel_type));
     header.channels().insert("G", Imf::Channel(pixel_type));
     header.channels().insert("B", Imf::Channel(pixel_type));
-    if (a) header.channels().insert("A", Imf::Channel(pixel_type));
+    if (alpha) header.channels().insert("A", Imf::Channel(pixel_type));
 
-    const size_t x_stride = sizeof(float) * 3, y_stride = x_stride * size_t(image.width);
+    const size_t x_stride = channel_bytes * 3, y_stride = x_stride * size_t(image.width);
     Imf::FrameBuffer frame;
-    // OpenEXR's Slice takes a non-const pointer for reading and writing alike; it only reads here.
-    char* base = const_cast<char*>(reinterpret_cast<const char*>(rgb));
-    frame.insert("R", Imf::Slice(Imf::FLOAT, base, x_stride, y_stride));
-    frame.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), x_stride, y_stride));
-    frame.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), x_stride, y_stride));
-    if (a) {
-      char* a_base = const_cast<char*>(reinterpret_cast<const char*>(a));
-      frame.insert("A", Imf::Slice(Imf::FLOAT, a_base, sizeof(float),
-                                   sizeof(float) * size_t(image.width)));
+    frame.insert("R", Imf::Slice(pixel_type, rgb_base, x_stride, y_stride));
+    frame.insert("G", Imf::Slice(pixel_type, rgb_base + channel_bytes, x_stride, y_stride));
+    frame.insert("B", Imf::Slice(pixel_type, rgb_base + 2 * channel_bytes, x_stride, y_stride));
+    if (alpha) {
+      frame.insert(
+          "A", Imf::Slice(pixel_type, a_base, channel_bytes, channel_bytes * size_t(image.width)));
     }
     MemoryOStream stream(file.c_str());
     {

@@ -3,6 +3,7 @@
 // OpenCV decodes, and a JPEG without its end-of-image marker is reported as truncated because
 // libjpeg would otherwise fill the missing part with grey and succeed.
 #include <array>
+#include <limits>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -14,7 +15,9 @@ namespace relume::hdr_io_detail {
 
 namespace {
 
-unsigned byteAt(const std::string& bytes, size_t at) { return static_cast<unsigned char>(bytes[at]); }
+unsigned byteAt(const std::string& bytes, size_t at) {
+  return static_cast<unsigned char>(bytes[at]);
+}
 
 uint32_t readUint32Be(const std::string& bytes, size_t at) {
   return (uint32_t(byteAt(bytes, at)) << 24) | (uint32_t(byteAt(bytes, at + 1)) << 16) |
@@ -25,7 +28,8 @@ uint32_t readUint32Be(const std::string& bytes, size_t at) {
 std::optional<Error> checkPngHeader(const std::string& bytes, const std::string& file,
                                     const ReadOptions& options) {
   if (bytes.size() < 33) return fileError(file, "truncated PNG file (no complete IHDR chunk)");
-  if (bytes.compare(12, 4, "IHDR") != 0) return fileError(file, "corrupt PNG file: first chunk is not IHDR");
+  if (bytes.compare(12, 4, "IHDR") != 0)
+    return fileError(file, "corrupt PNG file: first chunk is not IHDR");
   return checkDimensions(file, readUint32Be(bytes, 16), readUint32Be(bytes, 20), options);
 }
 
@@ -42,13 +46,14 @@ std::optional<Error> checkJpegStructure(const std::string& bytes, const std::str
     const unsigned marker = byteAt(bytes, at++);
     if (marker == 0xd8 || (marker >= 0xd0 && marker <= 0xd7) || marker == 0x01) continue;
     if (marker == 0xd9) return fileError(file, "corrupt JPEG file: end of image before any scan");
-    if (at + 2 > bytes.size()) return fileError(file, "truncated JPEG file (ends inside the header)");
+    if (at + 2 > bytes.size())
+      return fileError(file, "truncated JPEG file (ends inside the header)");
     const size_t length = (size_t(byteAt(bytes, at)) << 8) | byteAt(bytes, at + 1);
     if (length < 2 || at + length > bytes.size()) {
       return fileError(file, "truncated JPEG file (a header segment is cut off)");
     }
-    const bool sof = marker >= 0xc0 && marker <= 0xcf && marker != 0xc4 && marker != 0xc8 &&
-                     marker != 0xcc;
+    const bool sof =
+        marker >= 0xc0 && marker <= 0xcf && marker != 0xc4 && marker != 0xc8 && marker != 0xcc;
     if (sof && length >= 8) {
       const int64_t height = (int64_t(byteAt(bytes, at + 3)) << 8) | byteAt(bytes, at + 4);
       const int64_t width = (int64_t(byteAt(bytes, at + 5)) << 8) | byteAt(bytes, at + 6);
@@ -78,16 +83,19 @@ Expected<LoadedImage> decodeLdr(const std::string& bytes, const std::string& fil
                                                 : checkJpegStructure(bytes, file, options);
   if (header_error) return *header_error;
 
+  if (bytes.size() > size_t(std::numeric_limits<int>::max())) {
+    return fileError(file, std::string(name) + " file too large to decode (over 2 GiB)");
+  }
   cv::Mat decoded;
   try {
-    const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8U,
-                         const_cast<char*>(bytes.data()));
+    const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
     decoded = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
   } catch (const std::exception& e) {
     return fileError(file, std::string("corrupt ") + name + " file: " + e.what());
   }
   if (decoded.empty()) {
-    return fileError(file, std::string("truncated or corrupt ") + name + " file (OpenCV could not decode it)");
+    return fileError(
+        file, std::string("truncated or corrupt ") + name + " file (OpenCV could not decode it)");
   }
   if (auto error = checkDimensions(file, decoded.cols, decoded.rows, options)) return *error;
   const int depth = decoded.depth();
@@ -122,15 +130,15 @@ Expected<LoadedImage> decodeLdr(const std::string& bytes, const std::string& fil
     }
   }
   static const char* const kLayouts[] = {"", "grey", "grey+alpha", "RGB", "RGBA"};
-  loaded.details = std::string(sixteen ? "16-bit " : "8-bit ") + kLayouts[channels] +
-                   ", sRGB decoded to linear";
+  loaded.details =
+      std::string(sixteen ? "16-bit " : "8-bit ") + kLayouts[channels] + ", sRGB decoded to linear";
   return loaded;
 }
 
 Expected<std::string> encodePng(const Image& image, const ToneMap& tone, const std::string& file) {
-  RELUME_REQUIRE(!image.empty() &&
-                     image.pixels.size() == size_t(image.width) * size_t(image.height),
-                 "image is empty or its pixel count does not match its size");
+  RELUME_REQUIRE(
+      !image.empty() && image.pixels.size() == size_t(image.width) * size_t(image.height),
+      "image is empty or its pixel count does not match its size");
   cv::Mat bgr(image.height, image.width, CV_8UC3);
   for (int y = 0; y < image.height; ++y) {
     uint8_t* row = bgr.ptr<uint8_t>(y);
@@ -143,7 +151,8 @@ Expected<std::string> encodePng(const Image& image, const ToneMap& tone, const s
   }
   std::vector<uint8_t> encoded;
   try {
-    if (!cv::imencode(".png", bgr, encoded)) return Error{"cannot write '" + file + "': PNG encoding failed"};
+    if (!cv::imencode(".png", bgr, encoded))
+      return Error{"cannot write '" + file + "': PNG encoding failed"};
   } catch (const std::exception& e) {
     return Error{"cannot write '" + file + "': PNG encoding failed: " + e.what()};
   }

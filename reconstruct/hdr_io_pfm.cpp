@@ -89,16 +89,16 @@ Expected<LoadedImage> decodePfm(const std::string& bytes, const std::string& fil
       loaded.image.at(x, y) = colour ? glm::vec3(v[0], v[1], v[2]) : glm::vec3(v[0]);
     }
   }
-  loaded.details = std::string(colour ? "RGB" : "grey") + ", " +
-                   (file_little ? "little-endian" : "big-endian");
+  loaded.details =
+      std::string(colour ? "RGB" : "grey") + ", " + (file_little ? "little-endian" : "big-endian");
   if (std::abs(scale) != 1.0) loaded.details += ", scale " + scale_token + " (not applied)";
   return loaded;
 }
 
 std::string encodePfm(const Image& image) {
-  RELUME_REQUIRE(!image.empty() &&
-                     image.pixels.size() == size_t(image.width) * size_t(image.height),
-                 "image is empty or its pixel count does not match its size");
+  RELUME_REQUIRE(
+      !image.empty() && image.pixels.size() == size_t(image.width) * size_t(image.height),
+      "image is empty or its pixel count does not match its size");
   const bool little = std::endian::native == std::endian::little;
   std::string bytes = "PF\n" + std::to_string(image.width) + " " + std::to_string(image.height) +
                       "\n" + (little ? "-1.0" : "1.0") + "\n";
@@ -106,8 +106,8 @@ std::string encodePfm(const Image& image) {
   const size_t row_bytes = size_t(image.width) * 3 * sizeof(float);
   bytes.resize(header + row_bytes * size_t(image.height));
   for (int y = 0; y < image.height; ++y) {
-    std::memcpy(bytes.data() + header + size_t(image.height - 1 - y) * row_bytes,
-                &image.at(0, y).x, row_bytes);
+    std::memcpy(bytes.data() + header + size_t(image.height - 1 - y) * row_bytes, &image.at(0, y).x,
+                row_bytes);
   }
   return bytes;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace relume {
 
@@ -17,6 +18,8 @@ ImageStats computeStats(const Image& image, float floor) {
   double sum = 0.0;
   float lo = INFINITY;
   float hi = 0.0f;
+  std::vector<float> lit;
+  lit.reserve(image.pixels.size());
   for (const glm::vec3& p : image.pixels) {
     const float y = luminance(p);
     sum += y;
@@ -24,6 +27,7 @@ ImageStats computeStats(const Image& image, float floor) {
       ++stats.black_pixels;
       continue;
     }
+    lit.push_back(y);
     lo = std::min(lo, y);
     hi = std::max(hi, y);
   }
@@ -33,6 +37,13 @@ ImageStats computeStats(const Image& image, float floor) {
     stats.max_luminance = hi;
     stats.dynamic_range = static_cast<double>(hi) / lo;
     stats.dynamic_range_stops = std::log2(stats.dynamic_range);
+    const size_t last = lit.size() - 1;
+    const size_t low_rank = static_cast<size_t>(0.001 * static_cast<double>(last));
+    const size_t high_rank = last - low_rank;
+    std::nth_element(lit.begin(), lit.begin() + low_rank, lit.end());
+    const float p_low = lit[low_rank];
+    std::nth_element(lit.begin(), lit.begin() + high_rank, lit.end());
+    stats.robust_range_stops = std::log2(static_cast<double>(lit[high_rank]) / p_low);
   }
   return stats;
 }

@@ -49,6 +49,10 @@ struct ImageStats {
   double dynamic_range = 1.0;     // max / min (1 for a constant image)
   double dynamic_range_stops = 0; // log2 of dynamic_range
   size_t black_pixels = 0;        // luminance <= floor
+  /// Robust range: log2 of the 99.9th over the 0.1st percentile of the luminance above floor,
+  /// insensitive to a few noisy or ringing pixels (lossy EXR compression) that make the
+  /// absolute max/min meaningless.
+  double robust_range_stops = 0;
 };
 ImageStats computeStats(const Image& image, float floor = 1e-6f);
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include <glm/common.hpp>
+
 #include "reconstruct/hdr_io.h"
 
 namespace relume::test {
