@@ -1,1 +1,736 @@
-// placeholder: replaced by the app helper
+#include "app/cli.h"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cstdlib>
+#include <exception>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+
+#include "app/cli_args.h"
+#include "app/cli_probe.h"
+#include "reconstruct/hdr_io.h"
+#include "reconstruct/image.h"
+#include "reconstruct/probe_mapping.h"
+#include "reconstruct/tonemap.h"
+#include "reconstruct/view_camera.h"
+
+namespace relume::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kExitFailure = 1;  // the command was fine, the work failed (bad file, geometry)
+constexpr int kExitUsage = 2;    // the command line was wrong
+
+constexpr const char* kLdrWarning =
+    "8-bit source: clipped lamps and windows make light estimates unreliable";
+
+// ---------------------------------------------------------------------------------------------
+// Usage texts
+
+constexpr const char* kMainUsage = R"(usage: relume [COMMAND [ARGS...]]
+
+With no command, relume opens the window. Commands (all headless, no display needed):
+  convert IN OUT    convert a light probe to a lat-long environment map (or a cube cross)
+  view IN OUT       render a perspective view of a probe to EXR (linear) or PNG
+  info IN           describe an image: format, size, dynamic range, repairs, likely mapping
+  views OUTDIR [IN] render the standard views of a probe (default: the bundled sample)
+  help [COMMAND]    this text, or a command's usage ('relume COMMAND --help' too)
+)";
+
+constexpr const char* kMappingUsage = R"(
+Probe mapping options:
+  --mapping M        equirect | mirrorball | mirrorball-perspective | angular | cubecross
+                     (default: equirect when the image is 2:1, else mirrorball with
+                     --detect-circle, falling back to the inscribed circle)
+  --circle CX,CY,R   the ball's (or angular map's) circle in pixels, y down
+  --detect-circle    find the ball's circle in the image
+  --blind-spot DEG   half-angle of the invalid cone behind a mirror ball (default 20)
+  --rotate Y,P,R     the probe's orientation in degrees: probe_from_mapping =
+                     Rz(-yaw) * Rx(pitch) * Ry(roll); applied to a direction, first roll
+                     about forward (+Y, positive tilts up towards right), then pitch about
+                     +X (positive tilts forward up), then yaw about +Z (positive turns right)
+)";
+
+constexpr const char* kConvertUsage = R"(usage: relume convert IN OUT [options]
+
+Converts a light probe IN (EXR, HDR, PFM, PNG, JPEG) to a lat-long map written to OUT
+(.exr, .png, .hdr or .pfm by extension). An EXR gets the confidence as its alpha channel
+unless --confidence writes it separately.
+
+Options:
+  --width W          lat-long width (default: the input's width for an equirect, twice the
+                     ball's diameter for a mirror ball or angular map)
+  --height H         lat-long height (default W / 2)
+  --fov DEG          mirrorball-perspective: the camera's vertical field of view (default 20)
+  --confidence F     write the confidence (0 = unseen, 1 = well seen) to F
+  --sharpened F      also write a Laplacian-sharpened copy for display to F (paper, sec. 3)
+  --sharpen AMOUNT   sharpening amount for --sharpened (default 0.5)
+  --to M             write OUT in mapping M instead: equirect (default), cubecross,
+                     mirrorball or angular (for inspection; made from the lat-long map)
+  --face N           with --to: cube face size N (the cross is 4N x 3N), or the side of the
+                     ball/disc image (default: lat-long width / 4, or its height)
+)";
+
+constexpr const char* kViewUsage = R"(usage: relume view IN OUT [options]
+
+Renders a perspective view from the probe centre to OUT: .exr stays linear, .png (and .hdr,
+.pfm) by extension; PNG is tone mapped. Uses the GL renderer on a headless context and falls
+back to the CPU reference renderer when no GL context can be made.
+
+Options:
+  --yaw DEG          turn right from the panorama centre (default 0)
+  --pitch DEG        tilt up (default 0)
+  --fov DEG          vertical field of view of the view (default 70)
+  --size WxH         image size (default 960x540)
+  --exposure STOPS   PNG: multiply radiance by 2^STOPS (default 0)
+  --srgb             PNG: sRGB transfer curve (the default)
+  --gamma G          PNG: a plain 1/G power curve instead of sRGB
+  --cpu              render with the CPU reference renderer
+  --camera-fov DEG   mirrorball-perspective: the camera's vertical field of view (default 20)
+)";
+
+constexpr const char* kInfoUsage = R"(usage: relume info IN [--json]
+
+Describes an image: format and encoding, size, luminance range and dynamic range in stops,
+the pixels that were repaired (NaN, Inf, negative), whether it is 8-bit, and the mapping
+`convert` would guess (2:1 -> equirect, else a mirror ball, with or without a detected disc).
+
+Options:
+  --json             print one JSON object instead of text
+)";
+
+constexpr const char* kViewsUsage = R"(usage: relume views OUTDIR [IN] [options]
+
+Renders the standard views of the probe IN (default: the bundled samples/probes/interior.exr,
+searched beside the executable and its parent folders, then in the current folder) into
+OUTDIR (created): front, right, back, left, up and down as PNG and EXR, plus the whole
+lat-long map as latlong.png and latlong.exr; prints the folder and the files.
+
+Options:
+  --size WxH         view size (default 960x540)
+  --fov DEG          vertical field of view of the views (default 90)
+  --exposure STOPS   PNG exposure (default 0)
+  --cpu              render with the CPU reference renderer
+  --camera-fov DEG   mirrorball-perspective: the camera's vertical field of view
+)";
+
+const char* usageOf(const std::string& command) {
+  if (command == "convert") return kConvertUsage;
+  if (command == "view") return kViewUsage;
+  if (command == "info") return kInfoUsage;
+  if (command == "views") return kViewsUsage;
+  return nullptr;
+}
+
+void printUsage(std::ostream& out, const std::string& command) {
+  out << usageOf(command);
+  if (command == "convert" || command == "view" || command == "views") out << kMappingUsage;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Shared helpers
+
+bool isHelpFlag(const std::string& arg) { return arg == "--help" || arg == "-h"; }
+
+std::string lowerExtension(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+// Empty when writeImage can write `path`, else the usage error.
+std::string checkOutputPath(const std::string& what, const fs::path& path) {
+  const std::string ext = lowerExtension(path);
+  if (ext == ".exr" || ext == ".png" || ext == ".hdr" || ext == ".pfm") return {};
+  return what + " '" + path.string() + "': unsupported extension '" + ext +
+         "' (use .exr, .png, .hdr or .pfm)";
+}
+
+// Positional arguments in order; an unknown option is a usage error.
+void takePositional(const std::string& arg, std::vector<std::string>* positionals) {
+  if (looksLikeOption(arg)) throw UsageError("unknown option '" + arg + "'");
+  positionals->push_back(arg);
+}
+
+void requirePositionals(const std::vector<std::string>& got, size_t min, size_t max,
+                        const char* names) {
+  if (got.size() < min) throw UsageError(std::string("missing arguments: expected ") + names);
+  if (got.size() > max) throw UsageError("unexpected argument '" + got[max] + "'");
+}
+
+int failure(const std::string& command, const std::string& message) {
+  std::cerr << "relume " << command << ": " << message << "\n";
+  return kExitFailure;
+}
+
+// "123 ms" since `start`; formatted apart so that std::cout's flags never change.
+std::string elapsedSince(std::chrono::steady_clock::time_point start) {
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(0) << ms << " ms";
+  return out.str();
+}
+
+// Prints what loading the probe found: the read, how the mapping was chosen, repairs, and the
+// 8-bit warning (on stderr, so that it is seen even when stdout is piped away).
+void reportProbe(const std::string& command, const Probe& probe) {
+  std::cout << describeRead(probe) << "\n";
+  for (const std::string& note : probe.notes) std::cout << note << "\n";
+  if (probe.loaded.repairs.total() > 0) std::cout << probe.loaded.repairs.summary() << "\n";
+  if (probe.loaded.low_dynamic_range) {
+    std::cerr << "relume " << command << ": warning: " << kLdrWarning << "\n";
+  }
+}
+
+Image confidenceAsImage(const ScalarImage& confidence) {
+  Image image(confidence.width, confidence.height);
+  for (size_t i = 0; i < confidence.values.size(); ++i)
+    image.pixels[i] = glm::vec3(confidence.values[i]);
+  return image;
+}
+
+// ---------------------------------------------------------------------------------------------
+// relume convert
+
+struct ConvertArgs {
+  bool help = false;
+  fs::path input, output;
+  MappingOptions mapping;
+  std::optional<int> width, height;
+  std::optional<fs::path> confidence, sharpened;
+  std::optional<float> sharpen;  // amount; default 0.5 when --sharpened is given
+  std::optional<ProbeMapping> to;
+  std::optional<int> face;
+
+  static ConvertArgs parse(ArgCursor& args) {
+    ConvertArgs a;
+    std::vector<std::string> positionals;
+    while (!args.done()) {
+      const std::string arg = args.next();
+      if (isHelpFlag(arg)) {
+        a.help = true;
+      } else if (a.mapping.parse(arg, args, "--fov")) {
+      } else if (arg == "--width") {
+        a.width = parsePositiveInt(arg, args.value(arg));
+      } else if (arg == "--height") {
+        a.height = parsePositiveInt(arg, args.value(arg));
+      } else if (arg == "--confidence") {
+        a.confidence = args.value(arg);
+      } else if (arg == "--sharpened") {
+        a.sharpened = args.value(arg);
+      } else if (arg == "--sharpen") {
+        a.sharpen = parseFloat(arg, args.value(arg));
+      } else if (arg == "--to") {
+        const std::string name = args.value(arg);
+        a.to = parseMapping(name);
+        if (!a.to) {
+          throw UsageError("--to: expected equirect, cubecross, mirrorball or angular, got '" +
+                           name + "'");
+        }
+      } else if (arg == "--face") {
+        a.face = parsePositiveInt(arg, args.value(arg));
+      } else {
+        takePositional(arg, &positionals);
+      }
+    }
+    if (a.help) return a;
+    requirePositionals(positionals, 2, 2, "IN OUT");
+    a.input = positionals[0];
+    a.output = positionals[1];
+    return a;
+  }
+
+  std::string check() const {
+    if (std::string problem = mapping.check(); !problem.empty()) return problem;
+    if (std::string problem = checkOutputPath("OUT", output); !problem.empty()) return problem;
+    if (confidence) {
+      if (std::string p = checkOutputPath("--confidence", *confidence); !p.empty()) return p;
+    }
+    if (sharpened) {
+      if (std::string p = checkOutputPath("--sharpened", *sharpened); !p.empty()) return p;
+    }
+    if (sharpen && !sharpened) return "--sharpen needs --sharpened FILE";
+    if (sharpen && *sharpen < 0.0f) return "--sharpen: the amount must be >= 0";
+    if (face && (!to || *to == ProbeMapping::kEquirect)) {
+      return "--face needs --to cubecross, mirrorball or angular";
+    }
+    if (to && *to == ProbeMapping::kMirrorBallPerspective) {
+      return "--to mirrorball-perspective is not supported (use mirrorball)";
+    }
+    return {};
+  }
+};
+
+// The image OUT holds for --to: the lat-long map re-projected by latLongToProbe.
+Image reprojected(const Image& latlong, ProbeMapping to, std::optional<int> face,
+                  std::string* description) {
+  ProbeGeometry target;
+  target.mapping = to;
+  if (to == ProbeMapping::kCubeCross) {
+    const int n = face.value_or(std::max(1, latlong.width / 4));
+    target.width = 4 * n;
+    target.height = 3 * n;
+    *description = "cube cross, faces " + std::to_string(n) + " x " + std::to_string(n);
+  } else {
+    const int n = face.value_or(latlong.height);
+    target.width = target.height = n;
+    *description = std::string(mappingName(to)) + " image";
+  }
+  return latLongToProbe(latlong, target);
+}
+
+int runConvert(const ConvertArgs& a) {
+  Expected<Probe> probe = loadProbe(a.input, a.mapping);
+  if (!probe) return failure("convert", probe.error().message);
+  reportProbe("convert", *probe);
+
+  int width = a.width.value_or(defaultLatLongWidth(probe->geometry));
+  if (!a.width && a.height) width = 2 * *a.height;
+  const int height = a.height.value_or(std::max(1, width / 2));
+
+  const auto start = std::chrono::steady_clock::now();
+  Expected<EnvironmentMap> map = toLatLong(*probe, width, height);
+  if (!map) return failure("convert", map.error().message);
+  std::cout << "converted to a " << width << " x " << height << " lat-long map in "
+            << elapsedSince(start) << "\n";
+
+  Status written;
+  std::string what;
+  Image out_image;
+  if (a.to && *a.to != ProbeMapping::kEquirect) {
+    out_image = reprojected(map->radiance, *a.to, a.face, &what);
+    written = writeImage(a.output, out_image);
+  } else if (lowerExtension(a.output) == ".exr" && !a.confidence) {
+    what = "lat-long map, confidence as alpha";
+    written = writeExr(a.output, map->radiance, &map->confidence);
+  } else {
+    what = "lat-long map";
+    written = writeImage(a.output, map->radiance);
+  }
+  if (!written) return failure("convert", written.message());
+  const Image& shown = out_image.empty() ? map->radiance : out_image;
+  std::cout << "wrote " << a.output.string() << ": " << shown.width << " x " << shown.height << " ("
+            << what << ")\n";
+
+  if (a.confidence) {
+    if (Status s = writeImage(*a.confidence, confidenceAsImage(map->confidence)); !s) {
+      return failure("convert", s.message());
+    }
+    std::cout << "wrote " << a.confidence->string() << ": confidence\n";
+  }
+  if (a.sharpened) {
+    const float amount = a.sharpen.value_or(0.5f);
+    if (Status s = writeImage(*a.sharpened, laplacianSharpen(map->radiance, amount)); !s) {
+      return failure("convert", s.message());
+    }
+    std::cout << "wrote " << a.sharpened->string() << ": sharpened (amount " << amount << ")\n";
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// relume view
+
+struct ViewArgs {
+  bool help = false;
+  fs::path input, output;
+  MappingOptions mapping;
+  ViewCamera camera;
+  glm::ivec2 size{960, 540};
+  ToneMap tone;
+  bool gamma_given = false, srgb_given = false;
+  bool cpu = false;
+
+  static ViewArgs parse(ArgCursor& args) {
+    ViewArgs a;
+    std::vector<std::string> positionals;
+    while (!args.done()) {
+      const std::string arg = args.next();
+      if (isHelpFlag(arg)) {
+        a.help = true;
+      } else if (a.mapping.parse(arg, args, "--camera-fov")) {
+      } else if (arg == "--yaw") {
+        a.camera.yaw_deg = parseFloat(arg, args.value(arg));
+      } else if (arg == "--pitch") {
+        a.camera.pitch_deg = parseFloat(arg, args.value(arg));
+      } else if (arg == "--fov") {
+        a.camera.fov_y_deg = parsePositiveFloat(arg, args.value(arg));
+      } else if (arg == "--size") {
+        a.size = parseSize(arg, args.value(arg));
+      } else if (arg == "--exposure") {
+        a.tone.exposure_stops = parseFloat(arg, args.value(arg));
+      } else if (arg == "--gamma") {
+        a.tone.gamma = parsePositiveFloat(arg, args.value(arg));
+        a.tone.srgb = false;
+        a.gamma_given = true;
+      } else if (arg == "--srgb") {
+        args.noValue(arg);
+        a.srgb_given = true;
+      } else if (arg == "--cpu") {
+        args.noValue(arg);
+        a.cpu = true;
+      } else {
+        takePositional(arg, &positionals);
+      }
+    }
+    if (a.help) return a;
+    requirePositionals(positionals, 2, 2, "IN OUT");
+    a.input = positionals[0];
+    a.output = positionals[1];
+    return a;
+  }
+
+  std::string check() const {
+    if (std::string problem = mapping.check(); !problem.empty()) return problem;
+    if (std::string problem = checkOutputPath("OUT", output); !problem.empty()) return problem;
+    if (gamma_given && srgb_given) return "--gamma and --srgb exclude each other";
+    if (!(camera.fov_y_deg >= 1.0f && camera.fov_y_deg <= 170.0f)) {
+      return "--fov: the field of view must be in [1, 170] degrees";
+    }
+    if (camera.pitch_deg < -90.0f || camera.pitch_deg > 90.0f) {
+      return "--pitch: must be in [-90, 90] degrees";
+    }
+    if (size.x > 16384 || size.y > 16384) return "--size: at most 16384 x 16384";
+    return {};
+  }
+};
+
+int runView(const ViewArgs& a) {
+  Expected<Probe> probe = loadProbe(a.input, a.mapping);
+  if (!probe) return failure("view", probe.error().message);
+  reportProbe("view", *probe);
+  Expected<EnvironmentMap> map = toLatLong(*probe, defaultLatLongWidth(probe->geometry), 0);
+  if (!map) return failure("view", map.error().message);
+
+  const auto start = std::chrono::steady_clock::now();
+  ViewRenderer renderer(a.cpu);
+  renderer.setEnvironment(map->radiance);
+  const Image view = renderer.render(a.camera, a.size.x, a.size.y);
+  const std::string elapsed = elapsedSince(start);
+  if (!renderer.usingGl() && !a.cpu) std::cout << "note: ";
+  std::cout << "renderer: " << renderer.note() << "\n";
+
+  if (Status s = writeImage(a.output, view, a.tone); !s) return failure("view", s.message());
+  std::cout << "wrote " << a.output.string() << ": " << view.width << " x " << view.height
+            << " view (yaw " << a.camera.yaw_deg << ", pitch " << a.camera.pitch_deg << ", fov "
+            << a.camera.fov_y_deg << ") rendered in " << elapsed << "\n";
+  return 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// relume info
+
+struct InfoArgs {
+  bool help = false;
+  bool json = false;
+  fs::path input;
+
+  static InfoArgs parse(ArgCursor& args) {
+    InfoArgs a;
+    std::vector<std::string> positionals;
+    while (!args.done()) {
+      const std::string arg = args.next();
+      if (isHelpFlag(arg)) {
+        a.help = true;
+      } else if (arg == "--json") {
+        args.noValue(arg);
+        a.json = true;
+      } else {
+        takePositional(arg, &positionals);
+      }
+    }
+    if (a.help) return a;
+    requirePositionals(positionals, 1, 1, "IN");
+    a.input = positionals[0];
+    return a;
+  }
+
+  std::string check() const { return {}; }
+};
+
+int runInfo(const InfoArgs& a) {
+  Expected<Probe> probe = loadProbe(a.input, MappingOptions{});
+  if (!probe) return failure("info", probe.error().message);
+  const LoadedImage& loaded = probe->loaded;
+  const ImageStats stats = computeStats(loaded.image);
+  const ProbeGeometry& geometry = probe->geometry;
+  const bool equirect = geometry.mapping == ProbeMapping::kEquirect;
+  const bool detected = geometry.circle.has_value();
+  const BallCircle circle = geometry.effectiveCircle();
+
+  if (a.json) {
+    nlohmann::json j;
+    j["file"] = a.input.string();
+    j["format"] = formatName(loaded.format);
+    j["details"] = loaded.details;
+    j["width"] = loaded.image.width;
+    j["height"] = loaded.image.height;
+    j["low_dynamic_range"] = loaded.low_dynamic_range;
+    j["luminance"] = {
+        {"min", stats.min_luminance}, {"max", stats.max_luminance}, {"mean", stats.mean_luminance}};
+    j["dynamic_range"] = stats.dynamic_range;
+    j["dynamic_range_stops"] = stats.dynamic_range_stops;
+    j["black_pixels"] = stats.black_pixels;
+    j["repairs"] = {{"nan", loaded.repairs.nan_values},
+                    {"inf", loaded.repairs.inf_values},
+                    {"negative", loaded.repairs.negative_values},
+                    {"most_negative", loaded.repairs.most_negative},
+                    {"total", loaded.repairs.total()}};
+    nlohmann::json mapping = {{"guess", mappingName(geometry.mapping)}};
+    if (!equirect) {
+      mapping["circle_detected"] = detected;
+      mapping["circle"] = {
+          {"cx", circle.centre.x}, {"cy", circle.centre.y}, {"radius", circle.radius}};
+    }
+    j["mapping"] = mapping;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+
+  std::ostringstream out;
+  out << "file: " << a.input.string() << "\n";
+  out << "format: " << formatName(loaded.format);
+  if (!loaded.details.empty()) out << " (" << loaded.details << ")";
+  out << "\nsize: " << loaded.image.width << " x " << loaded.image.height << "\n";
+  out << std::setprecision(4) << "luminance: min " << stats.min_luminance << ", max "
+      << stats.max_luminance << ", mean " << stats.mean_luminance << "\n";
+  out << "dynamic range: " << stats.dynamic_range << " (" << std::fixed << std::setprecision(1)
+      << stats.dynamic_range_stops << " stops), " << stats.black_pixels << " black pixels\n";
+  out.unsetf(std::ios::fixed);
+  out << "repairs: " << (loaded.repairs.total() ? loaded.repairs.summary() : "none") << "\n";
+  out << "low dynamic range: "
+      << (loaded.low_dynamic_range ? std::string("yes (") + kLdrWarning + ")" : "no") << "\n";
+  out << std::setprecision(1) << std::fixed << "guessed mapping: ";
+  if (equirect) {
+    out << "equirect (the image is 2:1)\n";
+  } else {
+    out << mappingName(geometry.mapping)
+        << (detected ? " (ball detected: centre ("
+                     : " (no ball detected; inscribed circle: centre (")
+        << circle.centre.x << ", " << circle.centre.y << "), radius " << circle.radius << ")\n";
+  }
+  std::cout << out.str();
+  return 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// relume views
+
+struct ViewsArgs {
+  bool help = false;
+  fs::path folder, input;  // input empty: the bundled sample
+  MappingOptions mapping;
+  glm::ivec2 size{960, 540};
+  float fov_deg = 90.0f;
+  ToneMap tone;
+  bool cpu = false;
+
+  static ViewsArgs parse(ArgCursor& args) {
+    ViewsArgs a;
+    std::vector<std::string> positionals;
+    while (!args.done()) {
+      const std::string arg = args.next();
+      if (isHelpFlag(arg)) {
+        a.help = true;
+      } else if (a.mapping.parse(arg, args, "--camera-fov")) {
+      } else if (arg == "--size") {
+        a.size = parseSize(arg, args.value(arg));
+      } else if (arg == "--fov") {
+        a.fov_deg = parsePositiveFloat(arg, args.value(arg));
+      } else if (arg == "--exposure") {
+        a.tone.exposure_stops = parseFloat(arg, args.value(arg));
+      } else if (arg == "--cpu") {
+        args.noValue(arg);
+        a.cpu = true;
+      } else {
+        takePositional(arg, &positionals);
+      }
+    }
+    if (a.help) return a;
+    requirePositionals(positionals, 1, 2, "OUTDIR [IN]");
+    a.folder = positionals[0];
+    if (positionals.size() > 1) a.input = positionals[1];
+    return a;
+  }
+
+  std::string check() const {
+    if (std::string problem = mapping.check(); !problem.empty()) return problem;
+    if (!(fov_deg >= 1.0f && fov_deg <= 170.0f)) return "--fov: must be in [1, 170] degrees";
+    if (size.x > 16384 || size.y > 16384) return "--size: at most 16384 x 16384";
+    return {};
+  }
+};
+
+// The bundled sample: RELUME_SAMPLES if set, else samples/probes/interior.exr in the
+// executable's folder or one of its parents, else in the current folder. Empty when not found.
+fs::path findSampleProbe(std::vector<fs::path>* searched) {
+  const fs::path relative = fs::path("samples") / "probes" / "interior.exr";
+  std::vector<fs::path> candidates;
+  if (const char* samples = std::getenv("RELUME_SAMPLES"); samples && *samples) {
+    candidates.push_back(fs::path(samples) / "probes" / "interior.exr");
+  }
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    for (fs::path dir = exe.parent_path(); !dir.empty(); dir = dir.parent_path()) {
+      candidates.push_back(dir / relative);
+      if (dir == dir.root_path()) break;
+    }
+  }
+  candidates.push_back(fs::current_path(ec) / relative);
+  for (const fs::path& candidate : candidates) {
+    if (fs::is_regular_file(candidate, ec)) return candidate;
+    searched->push_back(candidate);
+  }
+  return {};
+}
+
+struct StandardView {
+  const char* name;
+  float yaw_deg, pitch_deg;
+};
+constexpr StandardView kStandardViews[] = {
+    {"front", 0.0f, 0.0f},  {"right", 90.0f, 0.0f}, {"back", 180.0f, 0.0f},
+    {"left", -90.0f, 0.0f}, {"up", 0.0f, 90.0f},    {"down", 0.0f, -90.0f},
+};
+
+int runViews(const ViewsArgs& a) {
+  fs::path input = a.input;
+  if (input.empty()) {
+    std::vector<fs::path> searched;
+    input = findSampleProbe(&searched);
+    if (input.empty()) {
+      std::string message = "the bundled sample probe was not found; looked for";
+      for (const fs::path& p : searched) message += "\n  " + p.string();
+      return failure("views", message + "\ngive one: relume views OUTDIR IN");
+    }
+  }
+  Expected<Probe> probe = loadProbe(input, a.mapping);
+  if (!probe) return failure("views", probe.error().message);
+  reportProbe("views", *probe);
+  Expected<EnvironmentMap> map = toLatLong(*probe, defaultLatLongWidth(probe->geometry), 0);
+  if (!map) return failure("views", map.error().message);
+
+  std::error_code ec;
+  fs::create_directories(a.folder, ec);
+  if (ec || !fs::is_directory(a.folder)) {
+    return failure("views", a.folder.string() + ": cannot create the folder" +
+                                (ec ? " (" + ec.message() + ")" : std::string()));
+  }
+
+  std::vector<fs::path> written;
+  auto write = [&](const fs::path& path, const Image& image) {
+    Status s = writeImage(path, image, a.tone);
+    if (s) written.push_back(path);
+    return s;
+  };
+  ViewRenderer renderer(a.cpu);
+  renderer.setEnvironment(map->radiance);
+  for (const StandardView& v : kStandardViews) {
+    ViewCamera camera;
+    camera.yaw_deg = v.yaw_deg;
+    camera.pitch_deg = v.pitch_deg;
+    camera.fov_y_deg = a.fov_deg;
+    const Image view = renderer.render(camera, a.size.x, a.size.y);
+    for (const char* ext : {".png", ".exr"}) {
+      if (Status s = write(a.folder / (std::string(v.name) + ext), view); !s) {
+        return failure("views", s.message());
+      }
+    }
+  }
+  for (const char* ext : {".png", ".exr"}) {
+    if (Status s = write(a.folder / (std::string("latlong") + ext), map->radiance); !s) {
+      return failure("views", s.message());
+    }
+  }
+  std::cout << "renderer: " << renderer.note() << "\n";
+  std::cout << "wrote " << written.size() << " files into " << a.folder.string() << ":\n";
+  for (const fs::path& p : written) std::cout << "  " << p.filename().string() << "\n";
+  return 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Dispatch
+
+int runHelp(const std::vector<std::string>& rest) {
+  if (rest.empty()) {
+    std::cout << kMainUsage;
+    return 0;
+  }
+  if (rest.size() > 1) throw UsageError("unexpected argument '" + rest[1] + "'");
+  if (!usageOf(rest[0])) {
+    throw UsageError("unknown command '" + rest[0] + "' (commands: convert, view, info, views)");
+  }
+  printUsage(std::cout, rest[0]);
+  return 0;
+}
+
+// Parses, checks and runs one command's arguments with its Args type.
+template <class Args>
+int parseAndRun(const std::string& command, const std::vector<std::string>& rest,
+                int (*run)(const Args&)) {
+  ArgCursor cursor(rest);
+  const Args args = Args::parse(cursor);
+  if (args.help) {
+    printUsage(std::cout, command);
+    return 0;
+  }
+  if (const std::string problem = args.check(); !problem.empty()) throw UsageError(problem);
+  return run(args);
+}
+
+int dispatch(const std::string& command, const std::vector<std::string>& rest) {
+  if (command == "help" || isHelpFlag(command)) return runHelp(rest);
+  if (command == "convert") return parseAndRun<ConvertArgs>(command, rest, runConvert);
+  if (command == "view") return parseAndRun<ViewArgs>(command, rest, runView);
+  if (command == "info") return parseAndRun<InfoArgs>(command, rest, runInfo);
+  if (command == "views") return parseAndRun<ViewsArgs>(command, rest, runViews);
+  throw UsageError("unknown command '" + command + "' (commands: convert, view, info, views)");
+}
+
+}  // namespace
+
+bool isCommand(const std::string& name) {
+  return name == "convert" || name == "view" || name == "info" || name == "views" ||
+         name == "help" || isHelpFlag(name);
+}
+
+int runCommand(const std::vector<std::string>& args) {
+  if (args.empty()) {
+    std::cerr << kMainUsage;
+    return kExitUsage;
+  }
+  const std::string& command = args[0];
+  const std::string label = isHelpFlag(command) ? "help" : command;
+  try {
+    return dispatch(command, std::vector<std::string>(args.begin() + 1, args.end()));
+  } catch (const UsageError& e) {
+    std::cerr << "relume " << label << ": " << e.what() << "\n";
+    std::cerr << "run 'relume help" << (usageOf(command) ? " " + command : std::string())
+              << "' for usage\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    // A broken precondition or an exhausted resource: report it rather than crash.
+    std::cerr << "relume " << label << ": failed: " << e.what() << "\n";
+    return kExitFailure;
+  }
+}
+
+int renderSampleViews(const std::filesystem::path& probe, const std::filesystem::path& folder) {
+  std::vector<std::string> args = {"views", folder.string()};
+  if (!probe.empty()) args.push_back(probe.string());
+  return runCommand(args);
+}
+
+}  // namespace relume::cli

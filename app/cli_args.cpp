@@ -36,7 +36,8 @@ std::string ArgCursor::value(const std::string& option) {
 }
 
 void ArgCursor::noValue(const std::string& option) {
-  if (has_pending_value_) throw UsageError(option + ": takes no value, got '" + pending_value_ + "'");
+  if (has_pending_value_)
+    throw UsageError(option + ": takes no value, got '" + pending_value_ + "'");
 }
 
 bool looksLikeOption(const std::string& arg) {

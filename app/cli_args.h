@@ -48,8 +48,7 @@ int parsePositiveInt(const std::string& option, const std::string& text);
 float parseFloat(const std::string& option, const std::string& text);  // any finite number
 float parsePositiveFloat(const std::string& option, const std::string& text);
 /// Exactly `count` comma-separated finite numbers, e.g. "512,384,300".
-std::vector<float> parseFloatList(const std::string& option, const std::string& text,
-                                  size_t count);
+std::vector<float> parseFloatList(const std::string& option, const std::string& text, size_t count);
 /// "WxH" with two positive integers, e.g. "960x540".
 glm::ivec2 parseSize(const std::string& option, const std::string& text);
 

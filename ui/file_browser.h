@@ -1,0 +1,38 @@
+#pragma once
+// The open panel's file browser, data side: list a folder's sub-folders and supported images.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "reconstruct/result.h"
+
+namespace relume {
+
+/// True for the extensions the viewer opens: .exr .hdr .pfm .png .jpg .jpeg (any case).
+bool isSupportedImage(const std::filesystem::path& path);
+
+struct FolderEntry {
+  std::string name;  // file name only
+  bool is_folder = false;
+  bool operator==(const FolderEntry&) const = default;
+};
+
+/// Sub-folders (hidden ones skipped) then supported images, each sorted by name. Errors name the
+/// folder (missing, not a folder, no permission).
+Expected<std::vector<FolderEntry>> listFolder(const std::filesystem::path& folder);
+
+/// State of a browser widget: the folder shown and its (cached) listing.
+struct FileBrowserState {
+  std::filesystem::path folder;
+  std::vector<FolderEntry> entries;
+  std::string error;  // listing error, shown instead of the entries
+  bool stale = true;  // re-list on the next draw
+
+  /// Changes folder (normalised, absolute) and marks the listing stale.
+  void enter(const std::filesystem::path& new_folder);
+  void up() { enter(folder.parent_path()); }
+  /// Re-lists when stale.
+  void refresh();
+};
+
+}  // namespace relume

@@ -1,0 +1,133 @@
+#include "ui/open_panel.h"
+
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <filesystem>
+
+namespace relume {
+
+namespace {
+
+const char* const kMappingLabels[] = {
+    "auto",        "equirect",  "mirror ball (ortho)", "mirror ball (perspective)",
+    "angular map", "cube cross"};
+constexpr ProbeMapping kMappings[] = {
+    ProbeMapping::kEquirect, ProbeMapping::kMirrorBallOrthographic,
+    ProbeMapping::kMirrorBallPerspective, ProbeMapping::kAngularMap, ProbeMapping::kCubeCross};
+
+void drawMappingOptions(MappingOptions& m) {
+  int kind = 0;
+  if (!m.auto_mapping) {
+    for (int i = 0; i < 5; ++i) {
+      if (kMappings[i] == m.mapping) kind = i + 1;
+    }
+  }
+  if (ImGui::Combo("mapping", &kind, kMappingLabels, IM_ARRAYSIZE(kMappingLabels))) {
+    m.auto_mapping = kind == 0;
+    if (kind > 0) m.mapping = kMappings[kind - 1];
+  }
+  const bool disc = !m.auto_mapping && (m.mapping == ProbeMapping::kMirrorBallOrthographic ||
+                                        m.mapping == ProbeMapping::kMirrorBallPerspective ||
+                                        m.mapping == ProbeMapping::kAngularMap);
+  if (m.auto_mapping || disc) {
+    ImGui::Checkbox("auto-detect circle", &m.auto_circle);
+    if (!m.auto_circle) {
+      ImGui::InputFloat("centre x", &m.circle.centre.x, 1.0f, 10.0f, "%.1f px");
+      ImGui::InputFloat("centre y", &m.circle.centre.y, 1.0f, 10.0f, "%.1f px");
+      ImGui::InputFloat("radius", &m.circle.radius, 1.0f, 10.0f, "%.1f px");
+    }
+  }
+  if (!m.auto_mapping && m.mapping == ProbeMapping::kMirrorBallPerspective) {
+    ImGui::SliderFloat("camera fov", &m.camera_fov_y_deg, 1.0f, 90.0f, "%.1f deg");
+  }
+  if (m.auto_mapping || disc) {
+    ImGui::SliderFloat("blind spot", &m.blind_spot_deg, 0.0f, 60.0f, "%.1f deg");
+  }
+  ImGui::SliderFloat("probe yaw", &m.yaw_deg, -180.0f, 180.0f, "%.1f deg");
+  ImGui::SliderFloat("probe pitch", &m.pitch_deg, -90.0f, 90.0f, "%.1f deg");
+  ImGui::SliderFloat("probe roll", &m.roll_deg, -180.0f, 180.0f, "%.1f deg");
+  ImGui::InputInt("lat-long width", &m.output_width, 256, 1024);
+  if (m.output_width < 0) m.output_width = 0;
+  if (m.output_width > 16384) m.output_width = 16384;
+  ImGui::TextDisabled("(width 0: automatic)");
+}
+
+// Returns true when a file was double-clicked (open it).
+bool drawBrowser(OpenPanelState& state) {
+  FileBrowserState& b = state.browser;
+  b.refresh();
+  ImGui::TextUnformatted(b.folder.string().c_str());
+  bool open = false;
+  if (ImGui::BeginChild("##files", ImVec2(0, 110), true)) {
+    if (ImGui::Selectable("[..] up", false, ImGuiSelectableFlags_AllowDoubleClick) &&
+        ImGui::IsMouseDoubleClicked(0)) {
+      b.up();
+    }
+    if (!b.error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", b.error.c_str());
+    std::filesystem::path enter;
+    for (const FolderEntry& e : b.entries) {
+      const std::string full = (b.folder / e.name).string();
+      const std::string label = e.is_folder ? "[dir] " + e.name : e.name;
+      const bool selected = !e.is_folder && state.path == full;
+      if (ImGui::Selectable(label.c_str(), selected, ImGuiSelectableFlags_AllowDoubleClick)) {
+        if (e.is_folder) {
+          if (ImGui::IsMouseDoubleClicked(0)) enter = b.folder / e.name;
+        } else {
+          state.path = full;
+          if (ImGui::IsMouseDoubleClicked(0)) open = true;
+        }
+      }
+    }
+    if (!enter.empty()) b.enter(enter);
+  }
+  ImGui::EndChild();
+  return open;
+}
+
+}  // namespace
+
+OpenPanelResult DrawOpenPanel(const char* title, bool* open, OpenPanelState& state,
+                              const LoadProgress& progress) {
+  OpenPanelResult result;
+  if (state.focus_path) ImGui::SetNextWindowFocus();
+  ImGui::SetNextWindowPos(ImVec2(10, 30), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(340, 560), ImGuiCond_FirstUseEver);
+  if (!ImGui::Begin(title, open, ImGuiWindowFlags_NoFocusOnAppearing)) {
+    ImGui::End();
+    return result;
+  }
+  ImGui::PushItemWidth(-110.0f);  // room for the labels
+  if (state.focus_path) {
+    ImGui::SetKeyboardFocusHere();
+    state.focus_path = false;
+  }
+  if (ImGui::InputText("file", &state.path, ImGuiInputTextFlags_EnterReturnsTrue)) {
+    result.open = true;
+  }
+  ImGui::TextDisabled("(or drop a file onto the window)");
+  if (drawBrowser(state)) result.open = true;
+  if (ImGui::CollapsingHeader("mapping options", ImGuiTreeNodeFlags_DefaultOpen)) {
+    drawMappingOptions(state.mapping);
+  }
+  ImGui::BeginDisabled(progress.running || state.path.empty());
+  if (ImGui::Button("Open")) result.open = true;
+  ImGui::EndDisabled();
+  if (progress.running) {
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) result.cancel = true;
+    ImGui::ProgressBar(progress.fraction, ImVec2(-1, 0), progress.phase.c_str());
+  }
+  if (!state.message.empty()) {
+    const ImVec4 colour =
+        state.message_is_error ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.7f, 0.8f, 0.7f, 1);
+    ImGui::PushTextWrapPos(0.0f);
+    ImGui::TextColored(colour, "%s", state.message.c_str());
+    ImGui::PopTextWrapPos();
+  }
+  ImGui::PopItemWidth();
+  ImGui::End();
+  return result;
+}
+
+}  // namespace relume

@@ -1,0 +1,80 @@
+#include "ui/status_bar.h"
+
+#include <imgui.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "ui/probe_loader.h"
+
+namespace relume {
+
+std::string probeSummary(const LoadedProbe& p) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%s | %s%s%s | %dx%d %s -> lat-long %dx%d | %.1f stops",
+                std::filesystem::path(p.selection.path).filename().string().c_str(),
+                formatName(p.format), p.details.empty() ? "" : ", ", p.details.c_str(),
+                p.probe_width, p.probe_height, mappingName(p.geometry.mapping),
+                p.env.radiance.width, p.env.radiance.height, p.stats.dynamic_range_stops);
+  std::string line = buf;
+  // The repairs, short: only the kinds that occurred (RepairReport::summary() has them all).
+  const RepairReport& r = p.repairs;
+  if (r.total() > 0) {
+    line += " | repaired";
+    if (r.nan_values > 0) line += " " + std::to_string(r.nan_values) + " NaN";
+    if (r.inf_values > 0) line += " " + std::to_string(r.inf_values) + " Inf";
+    if (r.negative_values > 0) {
+      std::snprintf(buf, sizeof buf, " %zu negative (min %.2g)", r.negative_values,
+                    r.most_negative);
+      line += buf;
+    }
+  }
+  return line;
+}
+
+void DrawStatusBar(const StatusBarInfo& info) {
+  const ImGuiViewport* viewport = ImGui::GetMainViewport();
+  const float height = ImGui::GetFrameHeight() + 4.0f;
+  ImGui::SetNextWindowPos(ImVec2(viewport->Pos.x, viewport->Pos.y + viewport->Size.y - height));
+  ImGui::SetNextWindowSize(ImVec2(viewport->Size.x, height));
+  constexpr ImGuiWindowFlags kFlags =
+      ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+      ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoBringToFrontOnFocus;
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 4));
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowRounding, 0.0f);
+  if (ImGui::Begin("##status", nullptr, kFlags)) {
+    char timing[64];
+    const double fps = info.frame_ms > 0.0 ? 1000.0 / info.frame_ms : 0.0;
+    std::snprintf(timing, sizeof timing, "%.1f ms (%.0f fps)", info.frame_ms, fps);
+    // Two columns: the probe line is clipped where the frame time starts.
+    if (ImGui::BeginTable("##status_columns", 2, ImGuiTableFlags_SizingStretchProp)) {
+      ImGui::TableSetupColumn("probe", ImGuiTableColumnFlags_WidthStretch);
+      ImGui::TableSetupColumn("time", ImGuiTableColumnFlags_WidthFixed,
+                              ImGui::CalcTextSize("0000.0 ms (0000 fps)").x);
+      ImGui::TableNextRow();
+      ImGui::TableSetColumnIndex(0);
+      if (info.probe) {
+        if (info.probe->low_dynamic_range) {
+          ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.2f, 1.0f), "LDR source: highlights clipped |");
+          ImGui::SameLine();
+        }
+        ImGui::TextUnformatted(probeSummary(*info.probe).c_str());
+      } else {
+        ImGui::TextDisabled("no probe loaded");
+      }
+      if (!info.message.empty()) {
+        ImGui::SameLine();
+        const ImVec4 colour =
+            info.message_is_error ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.7f, 0.8f, 0.7f, 1);
+        ImGui::TextColored(colour, "| %s", info.message.c_str());
+      }
+      ImGui::TableSetColumnIndex(1);
+      ImGui::TextUnformatted(timing);
+      ImGui::EndTable();
+    }
+  }
+  ImGui::End();
+  ImGui::PopStyleVar(2);
+}
+
+}  // namespace relume

@@ -1,0 +1,66 @@
+#include "ui/view_panel.h"
+
+#include <imgui.h>
+
+#include "ui/view_controls.h"
+
+namespace relume {
+
+namespace {
+
+// Records which continuous control is being held.
+void noteActive(const char* key, ViewPanelResult& result) {
+  if (ImGui::IsItemActive()) result.merge_key = key;
+}
+
+}  // namespace
+
+ViewPanelResult DrawViewPanel(const char* title, bool* open, ViewerSettings& settings,
+                              bool sharpen_busy) {
+  ViewPanelResult result;
+  const ImGuiViewport* viewport = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(ImVec2(viewport->Size.x - 310, 30), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(300, 0), ImGuiCond_FirstUseEver);
+  if (!ImGui::Begin(title, open,
+                    ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoFocusOnAppearing)) {
+    ImGui::End();
+    return result;
+  }
+  ImGui::PushItemWidth(170.0f);
+  ToneMap& tone = settings.tone;
+  ImGui::SliderFloat("exposure", &tone.exposure_stops, -10.0f, 10.0f, "%+.2f stops");
+  noteActive("exposure", result);
+  int curve = tone.srgb ? 0 : 1;
+  if (ImGui::Combo("curve", &curve, "sRGB\0gamma\0")) tone.srgb = curve == 0;
+  if (!tone.srgb) {
+    ImGui::SliderFloat("gamma", &tone.gamma, 1.0f, 3.0f, "%.2f");
+    noteActive("gamma", result);
+  }
+  ViewCamera& camera = settings.camera;
+  ImGui::SliderFloat("field of view", &camera.fov_y_deg, kMinFovDeg, kMaxFovDeg, "%.1f deg");
+  noteActive("fov", result);
+  ImGui::Text("yaw %+.1f deg   pitch %+.1f deg", camera.yaw_deg, camera.pitch_deg);
+  ImGui::Checkbox("sharpened display copy", &settings.sharpen);
+  if (ImGui::IsItemHovered()) {
+    ImGui::SetTooltip(
+        "Laplacian-sharpened copy for display only (paper, section 3);\n"
+        "light estimation keeps the original map.");
+  }
+  if (settings.sharpen) {
+    ImGui::SliderFloat("amount", &settings.sharpen_amount, 0.0f, 2.0f, "%.2f");
+    noteActive("sharpen", result);
+    if (sharpen_busy) {
+      ImGui::SameLine();
+      ImGui::TextDisabled("(computing)");
+    }
+  }
+  if (ImGui::Button("Reset view")) camera = ViewCamera{};
+  ImGui::SameLine();
+  if (ImGui::Button("Reset tone")) tone = ToneMap{};
+  camera = normalizedCamera(camera);
+  ImGui::PopItemWidth();
+  ImGui::End();
+  return result;
+}
+
+}  // namespace relume

@@ -1,0 +1,28 @@
+#pragma once
+// The panorama viewer window: the loop that wires the panels, the view input, the undo stack and
+// the probe display together. Each piece keeps its own state; this owns only their lifetimes.
+#include <string>
+
+#include "reconstruct/result.h"
+
+namespace relume {
+
+struct ViewerOptions {
+  std::string probe_path;  // opened at start (empty: none)
+  int width = 1280;        // window size
+  int height = 720;
+  /// Test hooks: quit after this many frames (0: run until closed); GL errors then make the
+  /// exit code non-zero.
+  int max_frames = 0;
+  /// Saves the last frame (with the UI) as PNG on exit (empty: no).
+  std::string screenshot_path;
+  /// Redraw continuously instead of waiting for input when idle (for measuring frame times).
+  bool continuous = false;
+};
+
+/// Runs the window until it is closed. An Error when no window could be opened (no display, no
+/// GL 4.5); otherwise the exit code: 0, 2 when GL errors occurred with max_frames set, 3 when
+/// the exit screenshot could not be written.
+Expected<int> runViewer(const ViewerOptions& options);
+
+}  // namespace relume
