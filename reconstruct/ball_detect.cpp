@@ -1,6 +1,6 @@
 // Mirror-ball circle detection (reconstruct/probe_mapping.h): Hough circles on a tone-mapped
-// 8-bit copy propose candidates; each is refined by a least-squares circle fit to sub-pixel edge
-// points near it and scored by how much of its circumference has edge support.
+// 8-bit copy propose candidates; each is refined by a least-squares circle fit to the rim steps
+// found on radial log-luminance profiles, and scored by how much of its circumference has one.
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -36,41 +36,6 @@ cv::Mat toneMapped8Bit(const Image& image) {
     }
   }
   return out;
-}
-
-struct EdgePoint {
-  double x, y;    // continuous pixel coordinates (centre of pixel i at i + 0.5)
-  double gx, gy;  // unit gradient
-};
-
-// Canny edge pixels, each moved to the sub-pixel maximum of the gradient magnitude along its
-// gradient (parabola through the three samples).
-std::vector<EdgePoint> subPixelEdges(const cv::Mat& gray, double canny_low, double canny_high) {
-  cv::Mat edges, gx, gy;
-  cv::Canny(gray, edges, canny_low, canny_high, 3, true);
-  cv::Sobel(gray, gx, CV_32F, 1, 0, 3);
-  cv::Sobel(gray, gy, CV_32F, 0, 1, 3);
-  cv::Mat mag;
-  cv::magnitude(gx, gy, mag);
-  std::vector<EdgePoint> points;
-  for (int y = 1; y + 1 < gray.rows; ++y) {
-    const auto* e = edges.ptr<uint8_t>(y);
-    for (int x = 1; x + 1 < gray.cols; ++x) {
-      if (!e[x]) continue;
-      const double ux = gx.at<float>(y, x), uy = gy.at<float>(y, x);
-      const double m = std::hypot(ux, uy);
-      if (m <= 0.0) continue;
-      const double nx = ux / m, ny = uy / m;
-      const int sx = static_cast<int>(std::lround(nx)), sy = static_cast<int>(std::lround(ny));
-      const double m0 = mag.at<float>(y, x);
-      const double mp = mag.at<float>(y + sy, x + sx), mm = mag.at<float>(y - sy, x - sx);
-      const double denom = mm - 2.0 * m0 + mp;
-      double t = denom < 0.0 ? 0.5 * (mm - mp) / denom : 0.0;
-      t = std::clamp(t, -0.5, 0.5);
-      points.push_back({x + 0.5 + t * sx, y + 0.5 + t * sy, nx, ny});
-    }
-  }
-  return points;
 }
 
 // Algebraic (Kasa) least-squares circle x^2 + y^2 + D x + E y + F = 0, then Gauss-Newton on the
@@ -118,55 +83,117 @@ bool fitCircle(const std::vector<cv::Point2d>& pts, cv::Point2d* centre, double*
 
 struct Candidate {
   BallCircle circle;
-  double support = 0.0;  // fraction of the visible circumference with edge points
+  double support = 0.0;  // fraction of the visible circumference with a rim step
   double control = 0.0;  // the smaller of the same on concentric circles 4 px in and out
   double score() const { return support - control; }
 };
 
-// Refines a circle from the edge points within `band` of it whose gradient is radial, and scores
-// it by the fraction of 4-degree arcs that hold an edge point.
-std::optional<Candidate> refine(const std::vector<EdgePoint>& edges, cv::Point2d centre,
-                                double radius, double hough_px, int width, int height) {
-  constexpr int kArcs = 90;
-  // The first band covers the Hough estimate's error (about a pixel of its image), the next
-  // ones tighten around the fit.
-  for (double band : {2.0 * hough_px + 1.0, 2.0, 1.5}) {
-    std::vector<cv::Point2d> near;
-    for (const EdgePoint& e : edges) {
-      const double dx = e.x - centre.x, dy = e.y - centre.y, d = std::hypot(dx, dy);
-      if (d <= 0.0 || std::abs(d - radius) > band) continue;
-      if (std::abs((dx * e.gx + dy * e.gy) / d) < 0.8) continue;  // not a circle edge
-      near.emplace_back(e.x, e.y);
+// Log luminance, lightly blurred: a mirror ball's rim is a multiplicative step (the ball's
+// reflectance times what lies just behind it), which is the same size in log units whether the
+// rim reflects a lamp or a shadow.
+// Black is floored at 1e-4 of the mean so that a black surround is a finite step.
+cv::Mat logLuminance(const Image& image) {
+  double mean = 0.0;
+  for (const glm::vec3& p : image.pixels) {
+    const float l = luminance(p);
+    if (std::isfinite(l) && l > 0.0f) mean += l;
+  }
+  mean /= std::max<size_t>(1, image.pixels.size());
+  const float floor = static_cast<float>(std::max(1e-4 * mean, 1e-12));
+  cv::Mat out(image.height, image.width, CV_32F);
+  for (int y = 0; y < image.height; ++y) {
+    auto* row = out.ptr<float>(y);
+    for (int x = 0; x < image.width; ++x) {
+      const float l = luminance(image.at(x, y));
+      row[x] = std::log(std::isfinite(l) ? std::max(l, floor) : floor);
     }
-    if (!fitCircle(near, &centre, &radius)) return std::nullopt;
   }
-  int visible_arcs = 0;
-  for (int k = 0; k < kArcs; ++k) {
-    // Arcs that leave the image cannot have support; they are not counted against the circle.
-    const double a = (k + 0.5) * 2.0 * kPi / kArcs;
-    const double px = centre.x + radius * std::cos(a), py = centre.y + radius * std::sin(a);
-    if (px >= 2.0 && py >= 2.0 && px <= width - 2.0 && py <= height - 2.0) ++visible_arcs;
+  cv::GaussianBlur(out, out, cv::Size(0, 0), 1.0);
+  return out;
+}
+
+// Bilinear sample with pixel centres at +0.5, clamped at the border.
+double sampleAt(const cv::Mat& m, double x, double y) {
+  const double fx = std::clamp(x - 0.5, 0.0, m.cols - 1.001), fy = std::clamp(y - 0.5, 0.0, m.rows - 1.001);
+  const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
+  const double tx = fx - x0, ty = fy - y0;
+  const float* r0 = m.ptr<float>(y0);
+  const float* r1 = m.ptr<float>(y0 + 1);
+  return (r0[x0] * (1 - tx) + r0[x0 + 1] * tx) * (1 - ty) + (r1[x0] * (1 - tx) + r1[x0 + 1] * tx) * ty;
+}
+
+// A rim step needs at least this log-luminance gradient per pixel (after the blur, a 10 % step
+// gives about 0.04).
+constexpr double kMinRimGradient = 0.035;
+constexpr int kAngles = 360;
+
+struct RimPoint {
+  cv::Point2d point;
+  double gradient = 0.0;
+};
+
+// Along the ray from `centre` at angle index k, the position of the strongest radial gradient
+// within `band` px of `radius` (sub-pixel, by a parabola through the three samples around it).
+std::optional<RimPoint> radialStep(const cv::Mat& log_lum, cv::Point2d centre, double radius,
+                                   double band, int k) {
+  const double a = (k + 0.5) * 2.0 * kPi / kAngles;
+  const double dx = std::cos(a), dy = std::sin(a);
+  constexpr double kStep = 0.5;
+  const int n = static_cast<int>(std::ceil(band / kStep));
+  std::vector<double> grad(2 * n + 1);
+  for (int i = -n; i <= n; ++i) {
+    const double r = radius + i * kStep;
+    const double f1 = sampleAt(log_lum, centre.x + (r + 0.5) * dx, centre.y + (r + 0.5) * dy);
+    const double f0 = sampleAt(log_lum, centre.x + (r - 0.5) * dx, centre.y + (r - 0.5) * dy);
+    grad[i + n] = std::abs(f1 - f0);
   }
-  if (visible_arcs < kArcs / 2) return std::nullopt;
+  const int best = static_cast<int>(std::max_element(grad.begin(), grad.end()) - grad.begin());
+  // A step must peak inside the band: a maximum at its end is the tail of a stronger edge
+  // further out (e.g. a ball on a black background seen from 4 px away).
+  if (grad[best] < kMinRimGradient || best == 0 || best == 2 * n) return std::nullopt;
+  double t = 0.0;
+  const double gm = grad[best - 1], g0 = grad[best], gp = grad[best + 1];
+  const double denom = gm - 2.0 * g0 + gp;
+  if (denom < 0.0) t = std::clamp(0.5 * (gm - gp) / denom, -0.5, 0.5);
+  const double r = radius + (best - n + t) * kStep;
+  return RimPoint{{centre.x + r * dx, centre.y + r * dy}, grad[best]};
+}
+
+bool insideImage(cv::Point2d p, int width, int height) {
+  return p.x >= 2.0 && p.y >= 2.0 && p.x <= width - 2.0 && p.y <= height - 2.0;
+}
+
+// Refines a Hough circle by least squares on the rim steps found along 360 radial profiles,
+// tightening the search band, and scores it by the fraction of profiles with a rim step.
+std::optional<Candidate> refine(const cv::Mat& log_lum, cv::Point2d centre, double radius,
+                                double hough_px, int width, int height) {
+  for (double band : {std::max(3.0, 2.0 * hough_px + 1.0), 2.0, 1.5}) {
+    std::vector<cv::Point2d> rim;
+    for (int k = 0; k < kAngles; ++k) {
+      const auto p = radialStep(log_lum, centre, radius, band, k);
+      if (p && insideImage(p->point, width, height)) rim.push_back(p->point);
+    }
+    if (!fitCircle(rim, &centre, &radius)) return std::nullopt;
+  }
   // Support at the circle and, as a control, on circles 4 px inside and outside: texture or
   // noise supports all three alike; a ball's rim supports the first, and the background or the
   // reflection (not both) may support one of the others.
   auto supportAt = [&](double r) {
-    std::vector<bool> arc(kArcs, false);
-    for (const EdgePoint& e : edges) {
-      const double dx = e.x - centre.x, dy = e.y - centre.y, d = std::hypot(dx, dy);
-      if (d <= 0.0 || std::abs(d - r) > 1.5) continue;
-      if (std::abs((dx * e.gx + dy * e.gy) / d) < 0.9) continue;  // texture crossing the circle
-      double a = std::atan2(dy, dx);
-      if (a < 0.0) a += 2.0 * kPi;
-      arc[std::min(kArcs - 1, static_cast<int>(a / (2.0 * kPi) * kArcs))] = true;
+    int visible = 0, supported = 0;
+    for (int k = 0; k < kAngles; ++k) {
+      const double a = (k + 0.5) * 2.0 * kPi / kAngles;
+      if (!insideImage({centre.x + r * std::cos(a), centre.y + r * std::sin(a)}, width, height)) continue;
+      ++visible;
+      const auto p = radialStep(log_lum, centre, r, 1.0, k);
+      if (p && std::abs(std::hypot(p->point.x - centre.x, p->point.y - centre.y) - r) <= 1.0) ++supported;
     }
-    return static_cast<double>(std::count(arc.begin(), arc.end(), true)) / visible_arcs;
+    return visible >= kAngles / 2 ? static_cast<double>(supported) / visible : 0.0;
   };
   Candidate c;
   c.circle.centre = glm::vec2(static_cast<float>(centre.x), static_cast<float>(centre.y));
   c.circle.radius = static_cast<float>(radius);
   c.support = supportAt(radius);
+  if (c.support == 0.0) return std::nullopt;  // less than half the circle inside the image
   c.control = std::min(supportAt(radius - 4.0), supportAt(radius + 4.0));
   return c;
 }
@@ -198,17 +225,16 @@ std::optional<BallCircle> detectBallCircle(const Image& probe) {
   cv::HoughCircles(small, circles, cv::HOUGH_GRADIENT, 1.0, min_dim / 8.0, canny_high, 25.0,
                    min_radius, max_radius);
   if (circles.empty()) return std::nullopt;
-  // Refinement at full resolution, with a lower threshold so that faint parts of the rim count.
-  cv::Mat smooth;
-  cv::GaussianBlur(gray, smooth, cv::Size(0, 0), 1.5);
-  const std::vector<EdgePoint> edges = subPixelEdges(smooth, 20.0, 40.0);
+  // Refinement at full resolution on radial log-luminance profiles, so that faint parts of the
+  // rim (where the ball reflects what lies just behind it) still count.
+  const cv::Mat log_lum = logLuminance(probe);
   const double full_min_radius = min_radius / scale, full_max_radius = max_radius / scale;
   std::optional<Candidate> best;
   const size_t tries = std::min<size_t>(circles.size(), 12);
   for (size_t i = 0; i < tries; ++i) {
     // OpenCV puts pixel centres at integers; Relume at +0.5.
     const auto c =
-        refine(edges, cv::Point2d((circles[i][0] + 0.5) / scale, (circles[i][1] + 0.5) / scale),
+        refine(log_lum, cv::Point2d((circles[i][0] + 0.5) / scale, (circles[i][1] + 0.5) / scale),
                circles[i][2] / scale, 1.0 / scale, probe.width, probe.height);
     if (!c || c->circle.radius < 0.9 * full_min_radius || c->circle.radius > 1.1 * full_max_radius)
       continue;

@@ -29,7 +29,11 @@ glm::vec2 uvFromDirection(glm::vec3 dir) {
     if (u < 0.0) u += 1.0;
   }
   const double v = 0.5 - theta / kPi;
-  return glm::vec2(static_cast<float>(u), static_cast<float>(v));
+  // A u just below 1 in double can round up to 1.0f; 1 is the same column as 0, and callers
+  // rely on u < 1.
+  float u_float = static_cast<float>(u);
+  if (u_float >= 1.0f) u_float = 0.0f;
+  return glm::vec2(u_float, static_cast<float>(v));
 }
 
 glm::vec3 directionFromPixel(int x, int y, int width, int height) {

@@ -34,7 +34,8 @@ TEST(ViewCamera, CentreRayFollowsYawAndPitch) {
   const glm::vec3 top = ViewCamera{0, 0, 60}.rayDirection({50, 0}, 100, 100);
   EXPECT_NEAR(std::asin(top.z), M_PI / 6.0, 1e-5);
   // Image x grows to the right: a ray right of centre turns towards +X.
-  EXPECT_GT(ViewCamera{0, 0, 60}.rayDirection({90, 50}, 100, 100).x, 0.0f);
+  const glm::vec3 right_of_centre = ViewCamera{0, 0, 60}.rayDirection({90, 50}, 100, 100);
+  EXPECT_GT(right_of_centre.x, 0.0f);
 }
 
 TEST(ViewCamera, ProjectInvertsRayDirection) {
