@@ -17,8 +17,18 @@ function(relume_add_tests folder)
       RELUME_FIXTURES="${RELUME_FIXTURES}" RELUME_SAMPLES="${RELUME_SAMPLES}"
       RELUME_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output"
       RELUME_BINARY="$<TARGET_FILE:relume>")
-    add_dependencies(${name} relume)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+    if(folder STREQUAL "app" OR folder STREQUAL "ui")
+      add_dependencies(${name} relume)  # these run the real executable
+    endif()
+    set(test_environment "RELUME_TEST_RUN=1")
+    if(RELUME_SANITIZE AND NOT folder STREQUAL "reconstruct")
+      # Mesa's driver, unloaded by eglTerminate, leaves allocations LeakSanitizer cannot attribute
+      # (an "unknown module", so no suppression matches): leak checking covers reconstruct/,
+      # which holds no GL; ASan and UBSan still check every test for memory errors.
+      set(test_environment "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+      PROPERTIES LABELS ${folder} ENVIRONMENT "${test_environment}")
   endforeach()
 endfunction()
 

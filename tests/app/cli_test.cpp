@@ -408,7 +408,7 @@ TEST(CliViews, SmallMapWritesTheStandardViews) {
 // Disabled: the GL panorama pass (render/panorama_renderer.cpp) shows wrong texels within a
 // pixel or two of the nadir (e.g. (0.86, 0.76, 1.40) where the field is (1, 1, 0.5)) on Mesa
 // llvmpipe 22.3.6; enable once it is fixed.
-TEST(CliViews, DISABLED_GlMatchesCpuAtThePoles) {
+TEST(CliViews, GlMatchesCpuAtThePoles) {
   const fs::path dir = test::outputDir();
   const fs::path in = writeFixture(dir / "in.exr", makeLatLong(256, 128));
   std::vector<std::pair<Image, Image>> images;  // GL, CPU

@@ -23,7 +23,12 @@ std::filesystem::path outputDir() {
   std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "global";
   std::replace(name.begin(), name.end(), '/', '_');
   const std::filesystem::path dir = std::filesystem::path(RELUME_TEST_OUTPUT) / name;
-  std::filesystem::remove_all(dir);
+  // Emptied once per test, so that several failing comparisons in one test all keep their images.
+  static std::string emptied_for;
+  if (emptied_for != name) {
+    std::filesystem::remove_all(dir);
+    emptied_for = name;
+  }
   std::filesystem::create_directories(dir);
   return dir;
 }
