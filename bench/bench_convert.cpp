@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 

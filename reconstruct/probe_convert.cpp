@@ -6,6 +6,8 @@
 #include <mutex>
 
 #include <tbb/blocked_range.h>
+#include <vector>
+
 #include <tbb/parallel_for.h>
 #include <glm/geometric.hpp>
 
@@ -27,15 +29,47 @@ struct SpherePoint {
   double cos_lat;
 };
 
-SpherePoint spherePoint(double u, double v) {
-  const double phi = 2.0 * kPi * (u - 0.5);
-  const double theta = kPi * (0.5 - v);
-  const double sp = std::sin(phi), cp = std::cos(phi), st = std::sin(theta), ct = std::cos(theta);
+SpherePoint spherePoint(double sp, double cp, double st, double ct) {
   return {glm::dvec3(ct * sp, ct * cp, st), glm::dvec3(cp, -sp, 0.0),
           glm::dvec3(-st * sp, -st * cp, ct), ct};
 }
 
-glm::dvec3 directionFromUv(double u, double v) { return spherePoint(u, v).dir; }
+// Sines and cosines of the pixel-centre longitudes (per column) or latitudes (per row): the
+// conversion loop then needs no trigonometry for the common one-sample pixel.
+struct AngleTable {
+  std::vector<double> sin, cos;
+};
+// (sin, cos) of the angle offsets of sub-sample i of n within a pixel, (i + 0.5) / n - 0.5
+// pixels of `radians_per_pixel`, for every n up to the cap.
+class OffsetTable {
+ public:
+  OffsetTable(int cap, double radians_per_pixel) : cap_(cap), table_(cap * cap) {
+    for (int n = 1; n <= cap; ++n) {
+      for (int i = 0; i < n; ++i) {
+        const double a = radians_per_pixel * ((i + 0.5) / n - 0.5);
+        table_[(n - 1) * cap + i] = glm::dvec2(std::sin(a), std::cos(a));
+      }
+    }
+  }
+  glm::dvec2 at(int n, int i) const { return table_[(n - 1) * cap_ + i]; }
+
+ private:
+  int cap_;
+  std::vector<glm::dvec2> table_;
+};
+
+AngleTable angleTable(int n, double scale, double offset) {
+  AngleTable t;
+  t.sin.resize(n);
+  t.cos.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const double a = scale * ((i + 0.5) / n - offset);
+    t.sin[i] = std::sin(a);
+    t.cos[i] = std::cos(a);
+  }
+  return t;
+}
+
 
 // Source-pixel derivative along one tangent direction (pixels per radian), from one-sided
 // differences; the smaller side wins so that a jump (cube face change, equirect seam handled by
@@ -156,8 +190,6 @@ Expected<EnvironmentMap> convertToLatLong(const Image& probe, const ProbeGeometr
   const bool wrap_x = geometry.mapping == ProbeMapping::kEquirect;
   // A silly cap (thousands per axis) would look like a hang: 64^2 taps bound any footprint.
   const int cap = std::min(options.max_samples_per_axis, 64);
-  // Finite-difference step: a quarter of an output row, small against any footprint.
-  const double h = 0.25 * kPi / out_h;
   const double sigma_out = std::min(out_w / (2.0 * kPi), out_h / kPi);
   const double sigma_best = sourceDensity(map, map.referenceDirection(), 1e-4);
   const double sigma_ref = std::max(1e-12, std::min(sigma_out, sigma_best));
@@ -170,27 +202,70 @@ Expected<EnvironmentMap> convertToLatLong(const Image& probe, const ProbeGeometr
     return options.cancel && options.cancel->load(std::memory_order_relaxed);
   };
 
+  const AngleTable longitudes = angleTable(out_w, 2.0 * kPi, 0.5);  // phi = 2pi (u - 0.5)
+  const AngleTable latitudes = angleTable(out_h, -kPi, 0.5);        // theta = pi (0.5 - v)
+  const OffsetTable lon_offsets(cap, 2.0 * kPi / out_w);
+  const OffsetTable lat_offsets(cap, -kPi / out_h);
+
+  // Each output pixel centre is mapped once; the footprint comes from the differences to its
+  // four neighbours' mapped centres (rows above and below kept in a rolling buffer), the
+  // smaller of the two one-sided differences per axis so that a jump (cube face change, the
+  // rim) never inflates it.
+  using MappedRow = std::vector<std::optional<MappedPixel>>;
+  auto mapRow = [&](int y, MappedRow& row) {
+    row.assign(out_w, std::nullopt);
+    if (y < 0 || y >= out_h) return;
+    for (int x = 0; x < out_w; ++x) {
+      const SpherePoint c = spherePoint(longitudes.sin[x], longitudes.cos[x], latitudes.sin[y],
+                                        latitudes.cos[y]);
+      row[x] = map.pixelFromNative(map.nativeFromProbe(c.dir));
+    }
+  };
+  auto difference = [&](const std::optional<MappedPixel>& a,
+                        const std::optional<MappedPixel>& b) -> std::optional<glm::dvec2> {
+    if (!a || !b) return std::nullopt;
+    glm::dvec2 d = b->pixel - a->pixel;
+    if (wrap_x) d.x -= map.width() * std::round(d.x / map.width());  // the seam wraps
+    return d;
+  };
+  // Central difference where both sides agree to within a factor of 2 (second-order accurate),
+  // else the smaller one-sided difference (a jump on the other side).
+  auto step = [](std::optional<glm::dvec2> forward, std::optional<glm::dvec2> backward) {
+    if (!forward) return backward;
+    if (!backward) return forward;
+    const double f = glm::dot(*forward, *forward), b = glm::dot(*backward, *backward);
+    if (f <= 4.0 * b && b <= 4.0 * f) return std::optional<glm::dvec2>(0.5 * (*forward + *backward));
+    return f <= b ? forward : backward;
+  };
+
   tbb::parallel_for(tbb::blocked_range<int>(0, out_h), [&](const tbb::blocked_range<int>& rows) {
+    MappedRow above, current, below;
+    mapRow(rows.begin() - 1, above);
+    mapRow(rows.begin(), current);
     for (int y = rows.begin(); y != rows.end(); ++y) {
       if (cancelled()) return;
+      mapRow(y + 1, below);
+      const double pixel_east_base = 2.0 * kPi / out_w;  // radians, times cos(latitude)
+      const double pixel_north = kPi / out_h;
       for (int x = 0; x < out_w; ++x) {
-        // Footprint of the output pixel in the source, from the derivatives along the local
-        // east (u) and north (v) tangents.
-        const SpherePoint centre = spherePoint((x + 0.5) / out_w, (y + 0.5) / out_h);
+        const SpherePoint centre = spherePoint(longitudes.sin[x], longitudes.cos[x],
+                                               latitudes.sin[y], latitudes.cos[y]);
         const glm::dvec3 dir = map.nativeFromProbe(centre.dir);
-        const glm::dvec3 east = map.nativeFromProbe(centre.east);
-        const glm::dvec3 north = map.nativeFromProbe(centre.north);
+        const std::optional<MappedPixel>& p0 = current[x];
         int nx = 2, ny = 2;  // unseen centre: a few samples still find a partly seen pixel
         double density_term = 0.0;
-        if (const auto p0 = map.pixelFromNative(dir)) {
-          const auto de = sourceDerivative(map, p0->pixel, dir, east, h);
-          const auto dn = sourceDerivative(map, p0->pixel, dir, north, h);
-          if (de && dn) {
-            const double pixel_east = 2.0 * kPi * centre.cos_lat / out_w;  // radians
-            const double pixel_north = kPi / out_h;
-            nx = samplesFor(glm::length(*de) * pixel_east, cap);
-            ny = samplesFor(glm::length(*dn) * pixel_north, cap);
-            density_term = std::clamp(smallestSingularValue(*de, *dn) / sigma_ref, 0.0, 1.0);
+        if (p0) {
+          const int left = x == 0 ? out_w - 1 : x - 1, right = x + 1 == out_w ? 0 : x + 1;
+          const auto step_east = step(difference(p0, current[right]), difference(current[left], p0));
+          const auto step_north = step(difference(p0, above[x]), difference(below[x], p0));
+          if (step_east && step_north) {
+            const double pixel_east = pixel_east_base * centre.cos_lat;
+            nx = samplesFor(glm::length(*step_east), cap);
+            ny = samplesFor(glm::length(*step_north), cap);
+            // Derivatives in source pixels per radian, for the density in the worst direction.
+            density_term = std::clamp(
+                smallestSingularValue(*step_east / pixel_east, *step_north / pixel_north) / sigma_ref,
+                0.0, 1.0);
             // The last pixels inside a ball's rim mix with the background (lens blur,
             // anti-aliasing): no confidence within half a pixel, full from 2.5 pixels in.
             density_term *= std::clamp((map.edgeDistancePx(p0->pixel) - 0.5) / 2.0, 0.0, 1.0);
@@ -200,11 +275,26 @@ Expected<EnvironmentMap> convertToLatLong(const Image& probe, const ProbeGeometr
         // lat-long space so that seam and poles are ordinary directions.
         glm::dvec3 sum(0.0);
         int seen = 0;
-        for (int j = 0; j < ny; ++j) {
-          const double v = (y + (j + 0.5) / ny) / out_h;
+        if (nx == 1 && ny == 1) {
+          // One sample: the pixel centre, already mapped for the footprint.
+          if (!map.inBlindSpot(dir) && insideImage(map, p0->pixel)) {
+            const glm::dvec2 tap = map.clampTap(*p0);
+            sum = glm::dvec3(sampleBilinear(probe, static_cast<float>(tap.x),
+                                            static_cast<float>(tap.y), wrap_x));
+            seen = 1;
+          }
+          nx = ny = 1;
+        }
+        for (int j = 0; j < ny && nx * ny > 1; ++j) {
+          // Sub-sample angles by the angle-addition formulas from the pixel centre's.
+          const glm::dvec2 dlat = lat_offsets.at(ny, j);
+          const double st = latitudes.sin[y] * dlat.y + latitudes.cos[y] * dlat.x;
+          const double ct = latitudes.cos[y] * dlat.y - latitudes.sin[y] * dlat.x;
           for (int i = 0; i < nx; ++i) {
-            const double u = (x + (i + 0.5) / nx) / out_w;
-            const glm::dvec3 d = map.nativeFromProbe(directionFromUv(u, v));
+            const glm::dvec2 dlon = lon_offsets.at(nx, i);
+            const double sp = longitudes.sin[x] * dlon.y + longitudes.cos[x] * dlon.x;
+            const double cp = longitudes.cos[x] * dlon.y - longitudes.sin[x] * dlon.x;
+            const glm::dvec3 d = map.nativeFromProbe(spherePoint(sp, cp, st, ct).dir);
             if (map.inBlindSpot(d)) continue;
             const auto p = map.pixelFromNative(d);
             if (!p || !insideImage(map, p->pixel)) continue;
@@ -218,6 +308,8 @@ Expected<EnvironmentMap> convertToLatLong(const Image& probe, const ProbeGeometr
         const double coverage = static_cast<double>(seen) / (nx * ny);
         env.confidence.at(x, y) = static_cast<float>(coverage * density_term);
       }
+      std::swap(above, current);
+      std::swap(current, below);
       progress.rowDone();
     }
   });
