@@ -9,16 +9,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <optional>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
-#include <glm/geometric.hpp>
-#include <glm/trigonometric.hpp>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 
 #include "bench_report.h"
 #include "benchmarks.h"
@@ -126,8 +126,8 @@ std::string benchConvert(const BenchContext& context) {
     const std::filesystem::path exr_out = context.work_dir / "pfs_out.exr";
     const std::string command = "pfspanoramic mirrorball+polar -w " + std::to_string(kMapWidth) +
                                 " -h " + std::to_string(kMapHeight) + " --oversample " +
-                                std::to_string(oversample) + " --interpolate < " +
-                                pfs_in.string() + " > " + pfs_out.string();
+                                std::to_string(oversample) + " --interpolate < " + pfs_in.string() +
+                                " > " + pfs_out.string();
     std::vector<double> times;
     for (int r = 0; r < (context.quick ? 1 : 3); ++r) times.push_back(runCommandSeconds(command));
     std::sort(times.begin(), times.end());
@@ -144,7 +144,8 @@ std::string benchConvert(const BenchContext& context) {
       for (int shift = 0; shift < kMapWidth; shift += kMapWidth / 4) {
         for (bool fx : {false, true}) {
           for (bool fy : {false, true}) {
-            const double e = maskedError(transformed(result->image, shift, fx, fy), truth, blind_spot);
+            const double e =
+                maskedError(transformed(result->image, shift, fx, fy), truth, blind_spot);
             if (e < best) best = e, best_shift = shift, best_fx = fx, best_fy = fy;
           }
         }
@@ -155,13 +156,15 @@ std::string benchConvert(const BenchContext& context) {
         << (best_fy ? ", flipped top-bottom" : "");
       alignment = a.str();
     }
-    const double error = maskedError(transformed(result->image, best_shift, best_fx, best_fy), truth, blind_spot);
+    const double error =
+        maskedError(transformed(result->image, best_shift, best_fx, best_fy), truth, blind_spot);
     pfs_runs.push_back({oversample, times[times.size() / 2], error});
     pfs_series.seconds.push_back(times[times.size() / 2]);
     pfs_series.errors.push_back(error);
   }
   double reference_seconds = pfs_runs.front().seconds;
-  for (const PfsRun& r : pfs_runs) if (r.oversample == 2) reference_seconds = r.seconds;
+  for (const PfsRun& r : pfs_runs)
+    if (r.oversample == 2) reference_seconds = r.seconds;
 
   // Step 3: Relume, all cores and one core, at several supersampling caps.
   struct RelumeRun {
@@ -181,11 +184,13 @@ std::string benchConvert(const BenchContext& context) {
       options.height = kMapHeight;
       options.max_samples_per_axis = samples;
       std::optional<EnvironmentMap> map;
-      const double seconds = medianSeconds([&] {
-        auto converted = convertToLatLong(ball_image, ball, options);
-        if (!converted) throw std::runtime_error(converted.error().message);
-        map = std::move(*converted);
-      }, repeats);
+      const double seconds = medianSeconds(
+          [&] {
+            auto converted = convertToLatLong(ball_image, ball, options);
+            if (!converted) throw std::runtime_error(converted.error().message);
+            map = std::move(*converted);
+          },
+          repeats);
       const double error = maskedError(map->radiance, truth, blind_spot);
       relume_runs.push_back({samples, threads, seconds, error});
       if (threads == 0) {
@@ -201,8 +206,9 @@ std::string benchConvert(const BenchContext& context) {
                   format(reference_seconds / r.seconds, 2) + "x faster"});
   }
   for (const RelumeRun& r : relume_runs) {
-    table.addRow({"Relume convertToLatLong", "max " + std::to_string(r.samples) + "x" +
-                  std::to_string(r.samples) + " samples (adaptive)",
+    table.addRow({"Relume convertToLatLong",
+                  "max " + std::to_string(r.samples) + "x" + std::to_string(r.samples) +
+                      " samples (adaptive)",
                   r.threads == 1 ? "1" : std::to_string(tbb::info::default_concurrency()),
                   format(r.seconds, 3), format(r.error, 4),
                   format(reference_seconds / r.seconds, 1) + "x faster"});

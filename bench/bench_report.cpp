@@ -20,7 +20,8 @@ double medianSeconds(const std::function<void()>& work, int repeats, bool warm_u
   for (int i = 0; i < std::max(1, repeats); ++i) {
     const auto start = std::chrono::steady_clock::now();
     work();
-    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    times.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   std::sort(times.begin(), times.end());
   return times[times.size() / 2];
@@ -60,8 +61,10 @@ void writeTimeErrorPlot(const std::filesystem::path& png, const std::string& tit
   const double lt0 = std::floor(std::log10(tmin)), lt1 = std::ceil(std::log10(tmax) + 1e-9);
   const double le0 = std::log10(emin) - 0.1, le1 = std::log10(emax) + 0.1;
   auto px = [&](double t, double e) {
-    const double x = left + (std::log10(t) - lt0) / std::max(lt1 - lt0, 1e-9) * (width - left - right);
-    const double y = height - bottom - (std::log10(e) - le0) / std::max(le1 - le0, 1e-9) * (height - top - bottom);
+    const double x =
+        left + (std::log10(t) - lt0) / std::max(lt1 - lt0, 1e-9) * (width - left - right);
+    const double y = height - bottom -
+                     (std::log10(e) - le0) / std::max(le1 - le0, 1e-9) * (height - top - bottom);
     return cv::Point(static_cast<int>(x), static_cast<int>(y));
   };
   const cv::Scalar black(0, 0, 0), grey(200, 200, 200);
@@ -71,7 +74,8 @@ void writeTimeErrorPlot(const std::filesystem::path& png, const std::string& tit
     cv::line(img, {p.x, top}, {p.x, height - bottom}, grey, 1);
     std::ostringstream label;
     label << std::pow(10.0, lt) << " s";
-    cv::putText(img, label.str(), {p.x - 20, height - bottom + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.4, black);
+    cv::putText(img, label.str(), {p.x - 20, height - bottom + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                black);
   }
   for (int i = 0; i <= 4; ++i) {
     const double le = le0 + (le1 - le0) * i / 4.0;
@@ -80,9 +84,10 @@ void writeTimeErrorPlot(const std::filesystem::path& png, const std::string& tit
     label << std::setprecision(2) << std::pow(10.0, le);
     cv::putText(img, label.str(), {5, p.y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, black);
   }
-  cv::putText(img, title, {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.55, black);
-  cv::putText(img, "time (log)", {width / 2 - 60, height - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black);
-  cv::putText(img, error_label + " (log)", {left, height - bottom + 40}, cv::FONT_HERSHEY_SIMPLEX, 0.4, black);
+  cv::putText(img, title, {left, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.55, black);
+  cv::putText(img, "time (log)", {width / 2 - 60, height - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              black);
+  cv::putText(img, error_label + " (log)", {5, top - 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, black);
   const cv::Scalar colours[] = {{200, 80, 20}, {20, 20, 200}, {20, 150, 20}, {150, 20, 150}};
   for (size_t k = 0; k < series.size(); ++k) {
     const Series& s = series[k];

@@ -34,22 +34,29 @@ std::string benchViewer(const BenchContext& context) {
   const struct {
     const char* name;
     ViewCamera camera;
-  } views[] = {{"front, fov 70", {0, 0, 70}}, {"seam, fov 90", {180, 10, 90}},
-               {"zenith, fov 100", {30, 85, 100}}, {"wide, fov 120", {-60, -20, 120}}};
+  } views[] = {{"front, fov 70", {0, 0, 70}},
+               {"seam, fov 90", {180, 10, 90}},
+               {"zenith, fov 100", {30, 85, 100}},
+               {"wide, fov 120", {-60, -20, 120}}};
   for (const auto& v : views) {
     PanoramaView view;
     view.camera = v.camera;
     view.tone_map = false;
     RenderTarget display(kWidth, kHeight, ColorFormat::kRgba8);
     const int frames = context.quick ? 30 : 240;
-    const double gl_seconds = medianSeconds([&] {
-      display.bind();
-      for (int i = 0; i < frames; ++i) {
-        view.camera.yaw_deg = v.camera.yaw_deg + 0.01f * i;  // a real drag changes every frame
-        renderer.draw(view, kWidth, kHeight);
-      }
-      glFinish();
-    }, 3) / frames;
+    const double gl_seconds =
+        medianSeconds(
+            [&] {
+              display.bind();
+              for (int i = 0; i < frames; ++i) {
+                view.camera.yaw_deg =
+                    v.camera.yaw_deg + 0.01f * i;  // a real drag changes every frame
+                renderer.draw(view, kWidth, kHeight);
+              }
+              glFinish();
+            },
+            3) /
+        frames;
     // Error: a float frame of the same view against the CPU reference (2x2 supersampled).
     view.camera = v.camera;
     RenderTarget linear(kWidth, kHeight, ColorFormat::kRgba32F);
@@ -57,7 +64,8 @@ std::string benchViewer(const BenchContext& context) {
     renderer.draw(view, kWidth, kHeight);
     const Image gpu = linear.readback();
     Image cpu;
-    const double cpu_seconds = medianSeconds([&] { cpu = renderViewCpu(probe->image, v.camera, kWidth, kHeight, 2); }, 1, false);
+    const double cpu_seconds = medianSeconds(
+        [&] { cpu = renderViewCpu(probe->image, v.camera, kWidth, kHeight, 2); }, 1, false);
     double rel = 0.0;
     for (size_t i = 0; i < cpu.pixels.size(); ++i) {
       for (int c = 0; c < 3; ++c) {
@@ -65,8 +73,9 @@ std::string benchViewer(const BenchContext& context) {
       }
     }
     rel /= 3.0 * static_cast<double>(cpu.pixels.size());
-    table.addRow({"GL panorama pass", v.name, format(gl_seconds * 1e3, 2), format(1.0 / gl_seconds, 0),
-                  format(rel, 4), format(cpu_seconds / gl_seconds, 0) + "x"});
+    table.addRow({"GL panorama pass", v.name, format(gl_seconds * 1e3, 2),
+                  format(1.0 / gl_seconds, 0), format(rel, 4),
+                  format(cpu_seconds / gl_seconds, 0) + "x"});
     table.addRow({"CPU reference (2x2 samples)", v.name, format(cpu_seconds * 1e3, 0),
                   format(1.0 / cpu_seconds, 2), "0 (reference)", "1x"});
   }

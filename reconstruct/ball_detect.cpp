@@ -114,12 +114,14 @@ cv::Mat logLuminance(const Image& image) {
 
 // Bilinear sample with pixel centres at +0.5, clamped at the border.
 double sampleAt(const cv::Mat& m, double x, double y) {
-  const double fx = std::clamp(x - 0.5, 0.0, m.cols - 1.001), fy = std::clamp(y - 0.5, 0.0, m.rows - 1.001);
+  const double fx = std::clamp(x - 0.5, 0.0, m.cols - 1.001),
+               fy = std::clamp(y - 0.5, 0.0, m.rows - 1.001);
   const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
   const double tx = fx - x0, ty = fy - y0;
   const float* r0 = m.ptr<float>(y0);
   const float* r1 = m.ptr<float>(y0 + 1);
-  return (r0[x0] * (1 - tx) + r0[x0 + 1] * tx) * (1 - ty) + (r1[x0] * (1 - tx) + r1[x0 + 1] * tx) * ty;
+  return (r0[x0] * (1 - tx) + r0[x0 + 1] * tx) * (1 - ty) +
+         (r1[x0] * (1 - tx) + r1[x0 + 1] * tx) * ty;
 }
 
 // A rim step needs at least this log-luminance gradient per pixel (after the blur, a 10 % step
@@ -182,10 +184,12 @@ std::optional<Candidate> refine(const cv::Mat& log_lum, cv::Point2d centre, doub
     int visible = 0, supported = 0;
     for (int k = 0; k < kAngles; ++k) {
       const double a = (k + 0.5) * 2.0 * kPi / kAngles;
-      if (!insideImage({centre.x + r * std::cos(a), centre.y + r * std::sin(a)}, width, height)) continue;
+      if (!insideImage({centre.x + r * std::cos(a), centre.y + r * std::sin(a)}, width, height))
+        continue;
       ++visible;
       const auto p = radialStep(log_lum, centre, r, 1.0, k);
-      if (p && std::abs(std::hypot(p->point.x - centre.x, p->point.y - centre.y) - r) <= 1.0) ++supported;
+      if (p && std::abs(std::hypot(p->point.x - centre.x, p->point.y - centre.y) - r) <= 1.0)
+        ++supported;
     }
     return visible >= kAngles / 2 ? static_cast<double>(supported) / visible : 0.0;
   };

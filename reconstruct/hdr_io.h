@@ -31,14 +31,15 @@ struct RepairReport {
 struct LoadedImage {
   Image image;  // linear RGB
   ImageFormat format = ImageFormat::kExr;
-  bool low_dynamic_range = false;  // 8-bit source: clipped highlights make light estimates unreliable
-  std::string details;             // e.g. "half RGBA, DWAB compression" or "RLE"
+  bool low_dynamic_range =
+      false;            // 8-bit source: clipped highlights make light estimates unreliable
+  std::string details;  // e.g. "half RGBA, DWAB compression" or "RLE"
   RepairReport repairs;
 };
 
 struct ReadOptions {
-  int max_dimension = 65536;                // reject width or height above this
-  size_t max_pixels = size_t(1) << 28;      // reject images above this many pixels (~268 M)
+  int max_dimension = 65536;            // reject width or height above this
+  size_t max_pixels = size_t(1) << 28;  // reject images above this many pixels (~268 M)
 
   bool check() const { return max_dimension > 0 && max_pixels > 0; }
 };

@@ -38,17 +38,19 @@ struct ScalarImage {
 };
 
 /// Luminance (Rec. 709 / sRGB primaries) of linear RGB.
-inline float luminance(glm::vec3 rgb) { return 0.2126f * rgb.r + 0.7152f * rgb.g + 0.0722f * rgb.b; }
+inline float luminance(glm::vec3 rgb) {
+  return 0.2126f * rgb.r + 0.7152f * rgb.g + 0.0722f * rgb.b;
+}
 
 /// Summary statistics of an image's luminance: dynamic range is max/min over pixels with
 /// luminance above `floor` (so black pixels do not make it infinite).
 struct ImageStats {
-  float min_luminance = 0.0f;     // smallest luminance > floor
+  float min_luminance = 0.0f;  // smallest luminance > floor
   float max_luminance = 0.0f;
   float mean_luminance = 0.0f;
-  double dynamic_range = 1.0;     // max / min (1 for a constant image)
-  double dynamic_range_stops = 0; // log2 of dynamic_range
-  size_t black_pixels = 0;        // luminance <= floor
+  double dynamic_range = 1.0;      // max / min (1 for a constant image)
+  double dynamic_range_stops = 0;  // log2 of dynamic_range
+  size_t black_pixels = 0;         // luminance <= floor
   /// Robust range: log2 of the 99.9th over the 0.1st percentile of the luminance above floor,
   /// insensitive to a few noisy or ringing pixels (lossy EXR compression) that make the
   /// absolute max/min meaningless.

@@ -37,8 +37,8 @@ glm::vec2 uvFromDirection(glm::vec3 dir) {
 }
 
 glm::vec3 directionFromPixel(int x, int y, int width, int height) {
-  return directionFromUv(glm::vec2((x + 0.5f) / static_cast<float>(width),
-                                   (y + 0.5f) / static_cast<float>(height)));
+  return directionFromUv(
+      glm::vec2((x + 0.5f) / static_cast<float>(width), (y + 0.5f) / static_cast<float>(height)));
 }
 
 glm::vec2 pixelFromDirection(glm::vec3 dir, int width, int height) {

@@ -70,7 +70,6 @@ AngleTable angleTable(int n, double scale, double offset) {
   return t;
 }
 
-
 // Source-pixel derivative along one tangent direction (pixels per radian), from one-sided
 // differences; the smaller side wins so that a jump (cube face change, equirect seam handled by
 // wrapping, a neighbour beyond the rim) never inflates the footprint. Nothing if both sides fail.
@@ -216,8 +215,8 @@ Expected<EnvironmentMap> convertToLatLong(const Image& probe, const ProbeGeometr
     row.assign(out_w, std::nullopt);
     if (y < 0 || y >= out_h) return;
     for (int x = 0; x < out_w; ++x) {
-      const SpherePoint c = spherePoint(longitudes.sin[x], longitudes.cos[x], latitudes.sin[y],
-                                        latitudes.cos[y]);
+      const SpherePoint c =
+          spherePoint(longitudes.sin[x], longitudes.cos[x], latitudes.sin[y], latitudes.cos[y]);
       row[x] = map.pixelFromNative(map.nativeFromProbe(c.dir));
     }
   };
@@ -234,7 +233,8 @@ Expected<EnvironmentMap> convertToLatLong(const Image& probe, const ProbeGeometr
     if (!forward) return backward;
     if (!backward) return forward;
     const double f = glm::dot(*forward, *forward), b = glm::dot(*backward, *backward);
-    if (f <= 4.0 * b && b <= 4.0 * f) return std::optional<glm::dvec2>(0.5 * (*forward + *backward));
+    if (f <= 4.0 * b && b <= 4.0 * f)
+      return std::optional<glm::dvec2>(0.5 * (*forward + *backward));
     return f <= b ? forward : backward;
   };
 
@@ -248,15 +248,16 @@ Expected<EnvironmentMap> convertToLatLong(const Image& probe, const ProbeGeometr
       const double pixel_east_base = 2.0 * kPi / out_w;  // radians, times cos(latitude)
       const double pixel_north = kPi / out_h;
       for (int x = 0; x < out_w; ++x) {
-        const SpherePoint centre = spherePoint(longitudes.sin[x], longitudes.cos[x],
-                                               latitudes.sin[y], latitudes.cos[y]);
+        const SpherePoint centre =
+            spherePoint(longitudes.sin[x], longitudes.cos[x], latitudes.sin[y], latitudes.cos[y]);
         const glm::dvec3 dir = map.nativeFromProbe(centre.dir);
         const std::optional<MappedPixel>& p0 = current[x];
         int nx = 2, ny = 2;  // unseen centre: a few samples still find a partly seen pixel
         double density_term = 0.0;
         if (p0) {
           const int left = x == 0 ? out_w - 1 : x - 1, right = x + 1 == out_w ? 0 : x + 1;
-          const auto step_east = step(difference(p0, current[right]), difference(current[left], p0));
+          const auto step_east =
+              step(difference(p0, current[right]), difference(current[left], p0));
           const auto step_north = step(difference(p0, above[x]), difference(below[x], p0));
           if (step_east && step_north) {
             const double pixel_east = pixel_east_base * centre.cos_lat;
@@ -264,7 +265,8 @@ Expected<EnvironmentMap> convertToLatLong(const Image& probe, const ProbeGeometr
             ny = samplesFor(glm::length(*step_north), cap);
             // Derivatives in source pixels per radian, for the density in the worst direction.
             density_term = std::clamp(
-                smallestSingularValue(*step_east / pixel_east, *step_north / pixel_north) / sigma_ref,
+                smallestSingularValue(*step_east / pixel_east, *step_north / pixel_north) /
+                    sigma_ref,
                 0.0, 1.0);
             // The last pixels inside a ball's rim mix with the background (lens blur,
             // anti-aliasing): no confidence within half a pixel, full from 2.5 pixels in.

@@ -35,7 +35,8 @@ enum class ProbeMapping {
   kAngularMap,
   kCubeCross,
 };
-const char* mappingName(ProbeMapping mapping);  // "equirect", "mirrorball", "mirrorball-perspective", "angular", "cubecross"
+const char* mappingName(ProbeMapping mapping);  // "equirect", "mirrorball",
+                                                // "mirrorball-perspective", "angular", "cubecross"
 std::optional<ProbeMapping> parseMapping(const std::string& name);
 
 /// A disc in image pixels (continuous coordinates, y down).
@@ -47,7 +48,7 @@ struct BallCircle {
 
 struct ProbeGeometry {
   ProbeMapping mapping = ProbeMapping::kEquirect;
-  int width = 0;   // the probe image's size in pixels
+  int width = 0;  // the probe image's size in pixels
   int height = 0;
   /// The ball (mirror ball) or disc (angular map). Unset: the largest centred disc.
   std::optional<BallCircle> circle;

@@ -17,8 +17,8 @@ struct PreconditionError : std::logic_error {
   using std::logic_error::logic_error;
 };
 
-#define RELUME_REQUIRE(cond, msg)                                                        \
-  do {                                                                                   \
+#define RELUME_REQUIRE(cond, msg)                                                         \
+  do {                                                                                    \
     if (!(cond)) throw ::relume::PreconditionError(std::string(__func__) + ": " + (msg)); \
   } while (0)
 #define RELUME_ASSERT(cond) assert(cond)

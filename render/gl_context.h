@@ -17,7 +17,8 @@ class GlContext {
  public:
   virtual ~GlContext() = default;
   virtual void makeCurrent() = 0;
-  /// GL_RENDERER and GL_VERSION of the context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6".
+  /// GL_RENDERER and GL_VERSION of the context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core
+  /// Profile) Mesa 22.3.6".
   std::string description() const;
 };
 

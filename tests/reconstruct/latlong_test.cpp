@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 namespace relume {
 namespace {
@@ -22,8 +22,8 @@ TEST(LatLong, KnownDirections) {
   expectDirNear(latlong::directionFromUv({0.25f, 0.5f}), {-1, 0, 0}, 1e-6f);  // left: -X
   expectDirNear(latlong::directionFromUv({0.0f, 0.5f}), {0, -1, 0}, 1e-6f);   // seam: behind
   expectDirNear(latlong::directionFromUv({1.0f, 0.5f}), {0, -1, 0}, 1e-6f);
-  expectDirNear(latlong::directionFromUv({0.3f, 0.0f}), {0, 0, 1}, 1e-6f);    // top row: zenith
-  expectDirNear(latlong::directionFromUv({0.3f, 1.0f}), {0, 0, -1}, 1e-6f);   // nadir
+  expectDirNear(latlong::directionFromUv({0.3f, 0.0f}), {0, 0, 1}, 1e-6f);   // top row: zenith
+  expectDirNear(latlong::directionFromUv({0.3f, 1.0f}), {0, 0, -1}, 1e-6f);  // nadir
 }
 
 TEST(LatLong, PixelRoundTripEverywhere) {

@@ -61,8 +61,8 @@ ImageDifference compareImages(const Image& actual, const Image& expected, float 
                                       const std::string& name) {
   const ImageDifference d = compareImages(actual, expected);
   if (d.mean_relative <= mean_relative_tolerance && d.max_abs <= max_abs_tolerance) {
-    return ::testing::AssertionSuccess() << name << ": mean relative " << d.mean_relative
-                                         << ", max abs " << d.max_abs;
+    return ::testing::AssertionSuccess()
+           << name << ": mean relative " << d.mean_relative << ", max abs " << d.max_abs;
   }
   std::ostringstream out;
   out << name << ": mean relative difference " << d.mean_relative << " (tolerance "

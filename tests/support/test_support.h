@@ -20,7 +20,8 @@ struct ImageDifference {
   double max_abs = 0.0;        // largest per-channel absolute difference
   double mean_relative = 0.0;  // mean |a-b| / max(|b|, floor) per channel
 };
-ImageDifference compareImages(const Image& actual, const Image& expected, float relative_floor = 1e-3f);
+ImageDifference compareImages(const Image& actual, const Image& expected,
+                              float relative_floor = 1e-3f);
 
 /// Passes when the mean relative difference is at most `mean_relative_tolerance` and no pixel
 /// differs by more than `max_abs_tolerance`; on failure writes actual.exr, expected.exr and

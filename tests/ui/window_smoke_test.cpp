@@ -438,7 +438,8 @@ TEST_F(WindowSmoke, DragUndoZoomRedoWithRealInput) {
 
   // The documentation's picture is refreshed on request only, so a test run never dirties the
   // source tree: RELUME_UPDATE_DOCS=1 ctest -R WindowSmoke.
-  if (const char* update = std::getenv("RELUME_UPDATE_DOCS"); update && std::string(update) == "1") {
+  if (const char* update = std::getenv("RELUME_UPDATE_DOCS");
+      update && std::string(update) == "1") {
     const fs::path images = test::samplePath("").parent_path().parent_path() / "docs" / "images";
     std::error_code ec;
     fs::create_directories(images, ec);
