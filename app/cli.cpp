@@ -481,6 +481,7 @@ int runInfo(const InfoArgs& a) {
         {"min", stats.min_luminance}, {"max", stats.max_luminance}, {"mean", stats.mean_luminance}};
     j["dynamic_range"] = stats.dynamic_range;
     j["dynamic_range_stops"] = stats.dynamic_range_stops;
+    j["robust_range_stops"] = stats.robust_range_stops;
     j["black_pixels"] = stats.black_pixels;
     j["repairs"] = {{"nan", loaded.repairs.nan_values},
                     {"inf", loaded.repairs.inf_values},
@@ -507,6 +508,8 @@ int runInfo(const InfoArgs& a) {
       << stats.max_luminance << ", mean " << stats.mean_luminance << "\n";
   out << "dynamic range: " << stats.dynamic_range << " (" << std::fixed << std::setprecision(1)
       << stats.dynamic_range_stops << " stops), " << stats.black_pixels << " black pixels\n";
+  out << "robust range: " << stats.robust_range_stops
+      << " stops (0.1st to 99.9th percentile of luminance)\n";
   out.unsetf(std::ios::fixed);
   out << "repairs: " << (loaded.repairs.total() ? loaded.repairs.summary() : "none") << "\n";
   out << "low dynamic range: "

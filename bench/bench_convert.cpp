@@ -104,7 +104,7 @@ std::string benchConvert(const BenchContext& context) {
 
   const int repeats = context.quick ? 1 : 5;
   Table table({"converter", "settings", "threads", "time (s)", "error (mean rel.)",
-               "time vs pfspanoramic -o 2 -i"});
+               "speed-up over pfspanoramic -o 2 -i"});
   Series relume_series{"Relume", {}, {}};
   Series pfs_series{"pfspanoramic -i", {}, {}};
 
@@ -203,7 +203,7 @@ std::string benchConvert(const BenchContext& context) {
   for (const PfsRun& r : pfs_runs) {
     table.addRow({"pfspanoramic", "--oversample " + std::to_string(r.oversample) + " --interpolate",
                   "1", format(r.seconds, 3), format(r.error, 4),
-                  format(reference_seconds / r.seconds, 2) + "x faster"});
+                  format(reference_seconds / r.seconds, 2) + "x"});
   }
   for (const RelumeRun& r : relume_runs) {
     table.addRow({"Relume convertToLatLong",
@@ -211,7 +211,7 @@ std::string benchConvert(const BenchContext& context) {
                       " samples (adaptive)",
                   r.threads == 1 ? "1" : std::to_string(tbb::info::default_concurrency()),
                   format(r.seconds, 3), format(r.error, 4),
-                  format(reference_seconds / r.seconds, 1) + "x faster"});
+                  format(reference_seconds / r.seconds, 1) + "x"});
   }
   const std::filesystem::path plot = context.source_dir / "docs/images/bench_convert.png";
   writeTimeErrorPlot(plot, "Mirror ball 1024^2 -> lat-long 2048x1024", "mean relative error",

@@ -83,7 +83,7 @@ std::string benchViewer(const BenchContext& context) {
   md << "### Panorama viewer, 1280x720\n\n"
      << "Device: " << device << ". GL: frames drawn back to back into an RGBA8 target and "
      << "finished (glFinish), median of 3 batches. Peer: the CPU reference renderer of the same "
-     << "view (reconstruct/view_camera.h, 2x2 supersampled bilinear, all cores not used). The "
+     << "view (reconstruct/view_camera.h, 2x2 supersampled bilinear, one thread). The "
      << "error compares a float frame of the GL pass with the CPU reference.\n\n"
      << table.markdown();
   return md.str();

@@ -15,7 +15,7 @@ std::string probeSummary(const LoadedProbe& p) {
                 std::filesystem::path(p.selection.path).filename().string().c_str(),
                 formatName(p.format), p.details.empty() ? "" : ", ", p.details.c_str(),
                 p.probe_width, p.probe_height, mappingName(p.geometry.mapping),
-                p.env.radiance.width, p.env.radiance.height, p.stats.dynamic_range_stops);
+                p.env.radiance.width, p.env.radiance.height, p.stats.robust_range_stops);
   std::string line = buf;
   // The repairs, short: only the kinds that occurred (RepairReport::summary() has them all).
   const RepairReport& r = p.repairs;
