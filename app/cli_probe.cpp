@@ -31,10 +31,6 @@ std::string describeCircle(const BallCircle& circle) {
 }
 
 // A rotation by `angle` radians about a unit axis, as a 3x3 matrix.
-glm::mat3 rotation(float angle, glm::vec3 axis) {
-  return glm::mat3(glm::rotate(glm::mat4(1.0f), angle, axis));
-}
-
 }  // namespace
 
 std::string MappingOptions::check() const {
@@ -83,12 +79,6 @@ bool MappingOptions::parse(const std::string& option, ArgCursor& args,
   return true;
 }
 
-glm::mat3 probeFromMapping(glm::vec3 yaw_pitch_roll_deg) {
-  const glm::vec3 r = glm::radians(yaw_pitch_roll_deg);
-  // Rotating about +Z by a positive angle turns +Y towards -X, so yaw right is a negative angle.
-  return rotation(-r.x, {0, 0, 1}) * rotation(r.y, {1, 0, 0}) * rotation(r.z, {0, 1, 0});
-}
-
 Expected<Probe> loadProbe(const std::filesystem::path& path, const MappingOptions& options) {
   Expected<LoadedImage> loaded = readImage(path);
   if (!loaded) return loaded.error();
@@ -104,19 +94,22 @@ Expected<Probe> loadProbe(const std::filesystem::path& path, const MappingOption
   geometry.height = height;
   geometry.camera_fov_y_deg = options.camera_fov_deg;
   geometry.blind_spot_deg = options.blind_spot_deg;
-  geometry.probe_from_mapping = probeFromMapping(options.rotate_deg);
+  geometry.probe_from_mapping =
+      probeFromMappingAngles(options.rotate_deg.x, options.rotate_deg.y, options.rotate_deg.z);
 
   bool detect = options.detect_circle;
   if (options.mapping) {
     geometry.mapping = *options.mapping;
     probe.notes.push_back(std::string("mapping: ") + mappingName(geometry.mapping));
-  } else if (width == 2 * height) {
-    geometry.mapping = ProbeMapping::kEquirect;
-    probe.notes.push_back("mapping: equirect (guessed: the image is 2:1)");
   } else {
-    geometry.mapping = ProbeMapping::kMirrorBallOrthographic;
-    probe.notes.push_back("mapping: mirrorball (guessed: the image is not 2:1)");
-    detect = !options.circle;
+    geometry.mapping = guessMapping(width, height);
+    const char* why = geometry.mapping == ProbeMapping::kEquirect ? "the image is 2:1"
+                      : geometry.mapping == ProbeMapping::kCubeCross
+                          ? "the image is 4:3"
+                          : "the image is not 2:1 or 4:3";
+    probe.notes.push_back(std::string("mapping: ") + mappingName(geometry.mapping) +
+                          " (guessed: " + why + ")");
+    detect = isDiscMapping(geometry.mapping) && !options.circle;
   }
 
   if (!isDiscMapping(geometry.mapping)) {

@@ -34,7 +34,7 @@ struct MappingOptions {
   bool detect_circle = false;        // --detect-circle
   float camera_fov_deg = 20.0f;      // perspective mirror ball: the camera's vertical fov
   float blind_spot_deg = 20.0f;      // mirror balls: half-angle of the invalid cone behind
-  glm::vec3 rotate_deg{0.0f};        // --rotate YAW,PITCH,ROLL (see probeFromMapping)
+  glm::vec3 rotate_deg{0.0f};        // --rotate YAW,PITCH,ROLL (see probeFromMappingAngles)
 
   /// Empty when consistent, else what is wrong (a usage error).
   std::string check() const;
@@ -50,7 +50,6 @@ struct MappingOptions {
 /// pitch about +X (positive tilts forward up towards +Z), then yaw about +Z (positive turns
 /// forward right, towards +X, as ViewCamera's yaw does). So with --rotate 90,0,0 what the
 /// mapping sees straight ahead lands at u = 0.75 of the lat-long map.
-glm::mat3 probeFromMapping(glm::vec3 yaw_pitch_roll_deg);
 
 /// A probe image with its resolved geometry and how that geometry was chosen.
 struct Probe {

@@ -3,6 +3,9 @@
 // sharpen.cpp; all share PreparedMapping (probe_mapping_internal.h).
 #include "reconstruct/probe_mapping.h"
 
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/trigonometric.hpp>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -457,6 +460,23 @@ std::optional<glm::vec3> directionFromPixel(const ProbeGeometry& geometry, glm::
   const auto native = map.nativeFromPixel(glm::dvec2(pixel));
   if (!native) return std::nullopt;
   return glm::vec3(glm::normalize(map.probeFromNative(*native)));
+}
+
+ProbeMapping guessMapping(int width, int height) {
+  if (width <= 0 || height <= 0) return ProbeMapping::kEquirect;
+  const double aspect = static_cast<double>(width) / height;
+  if (std::abs(aspect - 2.0) < 0.02) return ProbeMapping::kEquirect;
+  if (3 * width == 4 * height) return ProbeMapping::kCubeCross;
+  return ProbeMapping::kMirrorBallOrthographic;
+}
+
+glm::mat3 probeFromMappingAngles(float yaw_deg, float pitch_deg, float roll_deg) {
+  auto rotation = [](float deg, glm::vec3 axis) {
+    return glm::mat3(glm::rotate(glm::mat4(1.0f), glm::radians(deg), axis));
+  };
+  // Rotating about +Z by a positive angle turns +Y towards -X, so yaw right is a negative angle.
+  return rotation(-yaw_deg, {0, 0, 1}) * rotation(pitch_deg, {1, 0, 0}) *
+         rotation(roll_deg, {0, 1, 0});
 }
 
 }  // namespace relume

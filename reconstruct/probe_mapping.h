@@ -39,6 +39,15 @@ const char* mappingName(ProbeMapping mapping);  // "equirect", "mirrorball",
                                                 // "mirrorball-perspective", "angular", "cubecross"
 std::optional<ProbeMapping> parseMapping(const std::string& name);
 
+/// The mapping an image's shape suggests: 2:1 (within 1 %) an equirect panorama, exactly 4:3 a
+/// cube cross, anything else a photograph of a mirror ball (orthographic model).
+ProbeMapping guessMapping(int width, int height);
+
+/// The probe orientation `probe_from_mapping` from angles in degrees, Rz(-yaw) Rx(pitch) Ry(roll):
+/// applied to a direction, first roll about forward (+Y), then pitch about +X (positive tilts
+/// forward up), then yaw about +Z (positive turns right, as ViewCamera's yaw does).
+glm::mat3 probeFromMappingAngles(float yaw_deg, float pitch_deg, float roll_deg);
+
 /// A disc in image pixels (continuous coordinates, y down).
 struct BallCircle {
   glm::vec2 centre{0.0f};

@@ -9,22 +9,6 @@
 
 namespace relume {
 
-ProbeMapping guessMapping(int width, int height) {
-  if (width <= 0 || height <= 0) return ProbeMapping::kEquirect;
-  const double aspect = static_cast<double>(width) / height;
-  if (std::abs(aspect - 2.0) < 0.02) return ProbeMapping::kEquirect;
-  if (std::abs(aspect - 4.0 / 3.0) < 0.01) return ProbeMapping::kCubeCross;
-  if (std::abs(aspect - 1.0) < 0.05) return ProbeMapping::kMirrorBallOrthographic;
-  return ProbeMapping::kEquirect;
-}
-
-glm::mat3 probeFromMappingRotation(float yaw_deg, float pitch_deg, float roll_deg) {
-  const glm::mat4 rz = glm::rotate(glm::mat4(1.0f), glm::radians(yaw_deg), glm::vec3(0, 0, 1));
-  const glm::mat4 rx = glm::rotate(glm::mat4(1.0f), glm::radians(pitch_deg), glm::vec3(1, 0, 0));
-  const glm::mat4 ry = glm::rotate(glm::mat4(1.0f), glm::radians(roll_deg), glm::vec3(0, 1, 0));
-  return glm::mat3(rz * rx * ry);
-}
-
 Expected<ProbeGeometry> resolveGeometry(const MappingOptions& options, const Image& probe,
                                         std::string* notes) {
   ProbeGeometry geometry;
@@ -59,7 +43,7 @@ Expected<ProbeGeometry> resolveGeometry(const MappingOptions& options, const Ima
   geometry.camera_fov_y_deg = options.camera_fov_y_deg;
   geometry.blind_spot_deg = options.blind_spot_deg;
   geometry.probe_from_mapping =
-      probeFromMappingRotation(options.yaw_deg, options.pitch_deg, options.roll_deg);
+      probeFromMappingAngles(options.yaw_deg, options.pitch_deg, options.roll_deg);
   if (const std::string problem = geometry.check(); !problem.empty()) {
     return Error{"mapping options: " + problem};
   }

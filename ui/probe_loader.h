@@ -29,13 +29,8 @@ struct LoadedProbe {
   double seconds = 0.0;
 };
 
-/// The mapping a probe image of this size most likely has: 2:1 equirect, 4:3 cube cross, square
-/// mirror ball (orthographic); anything else is read as equirect.
-ProbeMapping guessMapping(int width, int height);
-
-/// probe_from_mapping of an orientation in degrees: Rz(yaw) * Rx(pitch) * Ry(roll) (yaw about
-/// up, pitch about right, roll about forward).
-glm::mat3 probeFromMappingRotation(float yaw_deg, float pitch_deg, float roll_deg);
+// The mapping guess (guessMapping) and the orientation (probeFromMappingAngles) are
+// reconstruct/probe_mapping.h's, shared with the command line.
 
 /// Resolves options against a probe image. Errors say what is wrong with them.
 Expected<ProbeGeometry> resolveGeometry(const MappingOptions& options, const Image& probe,

@@ -170,11 +170,11 @@ TEST(CliConvert, MirrorBallBackToLatLongOutsideTheBlindSpot) {
 
 TEST(CliConvert, RotationTurnsTheMapByYaw) {
   // probe_from_mapping for a yaw of 90 degrees takes forward (+Y) to the right (+X).
-  const glm::mat3 r = cli::probeFromMapping({90, 0, 0});
+  const glm::mat3 r = probeFromMappingAngles(90, 0, 0);
   EXPECT_LT(glm::length(r * glm::vec3(0, 1, 0) - glm::vec3(1, 0, 0)), 1e-6f);
-  const glm::mat3 p = cli::probeFromMapping({0, 90, 0});
+  const glm::mat3 p = probeFromMappingAngles(0, 90, 0);
   EXPECT_LT(glm::length(p * glm::vec3(0, 1, 0) - glm::vec3(0, 0, 1)), 1e-6f);
-  const glm::mat3 roll = cli::probeFromMapping({0, 0, 90});
+  const glm::mat3 roll = probeFromMappingAngles(0, 0, 90);
   EXPECT_LT(glm::length(roll * glm::vec3(0, 0, 1) - glm::vec3(1, 0, 0)), 1e-6f);
 
   const fs::path dir = test::outputDir();

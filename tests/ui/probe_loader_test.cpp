@@ -13,23 +13,27 @@ TEST(ProbeLoader, GuessesTheMappingFromTheShape) {
   EXPECT_EQ(guessMapping(1024, 512), ProbeMapping::kEquirect);
   EXPECT_EQ(guessMapping(1200, 900), ProbeMapping::kCubeCross);
   EXPECT_EQ(guessMapping(800, 800), ProbeMapping::kMirrorBallOrthographic);
-  EXPECT_EQ(guessMapping(1000, 300), ProbeMapping::kEquirect);
+  EXPECT_EQ(guessMapping(1000, 300), ProbeMapping::kMirrorBallOrthographic);  // a cropped photo
+  // Positive yaw turns right: forward (+Y) goes to +X, as in the view camera and the CLI.
+  EXPECT_LT(
+      glm::length(probeFromMappingAngles(90.0f, 0, 0) * glm::vec3(0, 1, 0) - glm::vec3(1, 0, 0)),
+      1e-6f);
 }
 
 TEST(ProbeLoader, OrientationIsARotation) {
-  const glm::mat3 r = probeFromMappingRotation(30.0f, -20.0f, 10.0f);
+  const glm::mat3 r = probeFromMappingAngles(30.0f, -20.0f, 10.0f);
   const glm::mat3 should_be_identity = glm::transpose(r) * r;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) EXPECT_NEAR(should_be_identity[i][j], i == j ? 1.0f : 0.0f, 1e-6f);
   }
   // Yaw is about +Z (up): it keeps the zenith; roll is about +Y (forward): it keeps forward.
   EXPECT_LT(
-      glm::length(probeFromMappingRotation(40.0f, 0, 0) * glm::vec3(0, 0, 1) - glm::vec3(0, 0, 1)),
+      glm::length(probeFromMappingAngles(40.0f, 0, 0) * glm::vec3(0, 0, 1) - glm::vec3(0, 0, 1)),
       1e-6f);
   EXPECT_LT(
-      glm::length(probeFromMappingRotation(0, 0, 40.0f) * glm::vec3(0, 1, 0) - glm::vec3(0, 1, 0)),
+      glm::length(probeFromMappingAngles(0, 0, 40.0f) * glm::vec3(0, 1, 0) - glm::vec3(0, 1, 0)),
       1e-6f);
-  EXPECT_EQ(probeFromMappingRotation(0, 0, 0), glm::mat3(1.0f));
+  EXPECT_EQ(probeFromMappingAngles(0, 0, 0), glm::mat3(1.0f));
 }
 
 TEST(ProbeLoader, LoadsTheSampleAsIs) {
