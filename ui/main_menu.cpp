@@ -9,7 +9,7 @@ MenuActions DrawMainMenu(PanelVisibility& panels, bool can_undo, bool can_redo) 
   if (!ImGui::BeginMainMenuBar()) return actions;
   if (ImGui::BeginMenu("File")) {
     actions.open = ImGui::MenuItem("Open...", "Ctrl+O");
-    actions.save_view = ImGui::MenuItem("Save view as PNG/EXR...", "Ctrl+S");
+    actions.save_view = ImGui::MenuItem("Save as (view, lat-long map, cube cross)...", "Ctrl+S");
     ImGui::Separator();
     actions.quit = ImGui::MenuItem("Quit", "Ctrl+Q");
     ImGui::EndMenu();

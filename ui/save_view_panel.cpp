@@ -3,6 +3,13 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include <algorithm>
+#include <filesystem>
+
+#include "reconstruct/hdr_io.h"
+#include "render/panorama_renderer.h"
+#include "render/render_target.h"
+
 namespace relume {
 
 bool DrawSaveViewPanel(const char* title, bool* open, SaveViewState& state) {
@@ -13,6 +20,17 @@ bool DrawSaveViewPanel(const char* title, bool* open, SaveViewState& state) {
   if (!ImGui::Begin(title, open, ImGuiWindowFlags_NoCollapse)) {
     ImGui::End();
     return false;
+  }
+  constexpr const char* kWhat[] = {"the current view",
+                                   "the lat-long map (EXR: confidence as alpha)",
+                                   "a cube cross (inspection)", "the confidence channel"};
+  int what = static_cast<int>(state.what);
+  if (ImGui::Combo("save", &what, kWhat, IM_ARRAYSIZE(kWhat))) {
+    state.what = static_cast<SaveWhat>(what);
+  }
+  if (state.what == SaveWhat::kCubeCross) {
+    ImGui::InputInt("face size", &state.cube_face, 32, 128);
+    state.cube_face = std::clamp(state.cube_face, 8, 4096);
   }
   if (state.focus_path) {
     ImGui::SetKeyboardFocusHere();
@@ -32,6 +50,43 @@ bool DrawSaveViewPanel(const char* title, bool* open, SaveViewState& state) {
   }
   ImGui::End();
   return save;
+}
+
+Status saveRequested(const SaveViewState& request, const EnvironmentMap* env,
+                     const PanoramaRenderer& renderer, const ViewCamera& camera,
+                     const ToneMap& tone, int width, int height) {
+  const std::string& path = request.path;
+  if (env == nullptr || !renderer.hasEnvironment()) return Error{"no probe loaded"};
+  const bool exr = std::filesystem::path(path).extension() == ".exr";
+  switch (request.what) {
+    case SaveWhat::kView: {
+      RenderTarget target(width, height, ColorFormat::kRgba32F);
+      target.bind();
+      PanoramaView view;
+      view.camera = camera;
+      view.tone_map = false;
+      renderer.draw(view, width, height);
+      return writeImage(path, target.readback(), tone);
+    }
+    case SaveWhat::kLatLong:
+      return exr ? writeExr(path, env->radiance, &env->confidence)
+                 : writeImage(path, env->radiance, tone);
+    case SaveWhat::kCubeCross: {
+      ProbeGeometry cross;
+      cross.mapping = ProbeMapping::kCubeCross;
+      cross.width = 4 * request.cube_face;
+      cross.height = 3 * request.cube_face;
+      return writeImage(path, latLongToProbe(env->radiance, cross), tone);
+    }
+    case SaveWhat::kConfidence: {
+      Image confidence(env->confidence.width, env->confidence.height);
+      for (size_t i = 0; i < confidence.pixels.size(); ++i) {
+        confidence.pixels[i] = glm::vec3(env->confidence.values[i]);
+      }
+      return writeImage(path, confidence, ToneMap{});  // linear values, sRGB-encoded in PNG
+    }
+  }
+  return Error{"unknown save request"};
 }
 
 }  // namespace relume

@@ -109,22 +109,6 @@ class FrameTimer {
 // A line on stdout that tests and scripts wait for; flushed at once.
 void announce(const std::string& line) { std::cout << "relume: " << line << std::endl; }
 
-// Renders the current view without the UI at the window's size and writes it: PNG tone-mapped as
-// on screen, EXR/HDR/PFM linear.
-Status saveView(const std::string& path, const PanoramaRenderer& renderer,
-                const ViewerSettings& settings, int width, int height) {
-  if (!renderer.hasEnvironment()) return Error{"no probe loaded"};
-  RenderTarget target(width, height, ColorFormat::kRgba32F);
-  target.bind();
-  PanoramaView view;
-  view.camera = settings.camera;
-  view.tone = settings.tone;
-  view.tone_map = false;
-  renderer.draw(view, width, height);
-  const Image image = target.readback();
-  return writeImage(path, image, settings.tone);
-}
-
 void setTitle(GLFWwindow* window, const LoadedProbe* probe) {
   std::string title = "Relume";
   if (probe) title += " - " + std::filesystem::path(probe->selection.path).filename().string();
@@ -298,8 +282,10 @@ Expected<int> runViewer(const ViewerOptions& options) {
       }
     }
     if (panels.visible.save_view &&
-        DrawSaveViewPanel("Save view as", &panels.visible.save_view, panels.save)) {
-      const Status saved = saveView(panels.save.path, *renderer, edited, fb.x, fb.y);
+        DrawSaveViewPanel("Save as", &panels.visible.save_view, panels.save)) {
+      const Status saved =
+          saveRequested(panels.save, display.shown() ? &display.shown()->env : nullptr, *renderer,
+                        edited.camera, edited.tone, fb.x, fb.y);
       panels.save.message = saved.ok() ? "saved " + panels.save.path : saved.message();
       panels.save.message_is_error = !saved.ok();
       status.set(panels.save.message, !saved.ok());

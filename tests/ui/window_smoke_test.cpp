@@ -493,7 +493,7 @@ TEST_F(WindowSmoke, PanelsWithRealInput) {
       20s))
       << readFile(dir_ / "relume.err");
 
-  // Ctrl+S opens "Save view as" with its path field focused; Enter saves.
+  // Ctrl+S opens "Save as" (the current view by default) with its path field focused; Enter saves.
   const fs::path saved = dir_ / "view.exr";
   xdotool(
       {"key", "ctrl+s", "sleep", "0.3", "key", "ctrl+a", "type", "--delay", "20", saved.string()});
