@@ -5,5 +5,6 @@ add_library(relume_reconstruct STATIC ${relume_reconstruct_sources})
 target_include_directories(relume_reconstruct PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(relume_reconstruct
   PUBLIC glm::glm relume_policy
-  PRIVATE ${OpenCV_LIBS} OpenEXR::OpenEXR TBB::tbb nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE ${OpenCV_LIBS} OpenEXR::OpenEXR TBB::tbb nlohmann_json::nlohmann_json Threads::Threads
+          Eigen3::Eigen)
 target_include_directories(relume_reconstruct SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
