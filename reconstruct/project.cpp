@@ -1,0 +1,503 @@
+#include "reconstruct/project.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+
+#include "reconstruct/hdr_io.h"
+
+namespace relume {
+namespace {
+
+namespace fs = std::filesystem;
+// ordered_json keeps the members in the order written, so a saved file reads top to bottom in
+// the order of docs/project-format.md and `primitives` keeps the order it was given in.
+using Json = nlohmann::ordered_json;
+
+// A field that is wrong: its JSON path ("lines[3].a") and what is wrong. Thrown inside the
+// reader only and turned into an Error naming the file at loadProject()'s boundary.
+struct FieldError {
+  std::string field;
+  std::string what;
+};
+
+// Directions already unit within this are kept bit for bit, so save -> load is exact; others
+// are renormalised.
+constexpr double kUnitTolerance = 1e-12;
+
+std::string member(const std::string& parent, const char* key) {
+  return parent.empty() ? std::string(key) : parent + "." + key;
+}
+std::string element(const std::string& parent, size_t index) {
+  return parent + "[" + std::to_string(index) + "]";
+}
+
+const char* typeName(const Json& value) {
+  return value.is_number() ? "a number" : value.type_name();
+}
+
+// Reads one project document; collects warnings for fields it does not know.
+class Reader {
+ public:
+  explicit Reader(std::vector<std::string>* warnings) : warnings_(warnings) {}
+
+  const Json& object(const Json& value, const std::string& field,
+                     std::initializer_list<const char*> known) {
+    if (!value.is_object()) fail(field, std::string("expected an object, got ") + typeName(value));
+    for (const auto& [key, unused] : value.items()) {
+      const bool is_known =
+          std::any_of(known.begin(), known.end(), [&](const char* k) { return key == k; });
+      if (!is_known && warnings_) {
+        warnings_->push_back(member(field, key.c_str()) + ": unknown field, ignored");
+      }
+    }
+    return value;
+  }
+
+  // The member `key`, or nullptr when absent (or null, for optional members).
+  static const Json* optional(const Json& object, const char* key) {
+    const auto it = object.find(key);
+    if (it == object.end() || it->is_null()) return nullptr;
+    return &*it;
+  }
+  static const Json& required(const Json& object, const std::string& parent, const char* key) {
+    const Json* value = optional(object, key);
+    if (!value) fail(member(parent, key), "missing (required)");
+    return *value;
+  }
+
+  static double number(const Json& value, const std::string& field) {
+    if (!value.is_number()) fail(field, std::string("expected a number, got ") + typeName(value));
+    const double x = value.get<double>();
+    if (!std::isfinite(x)) fail(field, "expected a finite number");
+    return x;
+  }
+  static float numberFloat(const Json& value, const std::string& field) {
+    const double x = number(value, field);
+    if (std::abs(x) > std::numeric_limits<float>::max()) fail(field, "number out of range");
+    return static_cast<float>(x);
+  }
+  static int integer(const Json& value, const std::string& field) {
+    if (!value.is_number_integer()) {
+      fail(field, std::string("expected an integer, got ") + typeName(value));
+    }
+    if (value.is_number_unsigned()
+            ? value.get<std::uint64_t>() > std::uint64_t{INT32_MAX}
+            : (value.get<std::int64_t>() < INT32_MIN || value.get<std::int64_t>() > INT32_MAX)) {
+      fail(field, "integer out of range");
+    }
+    return static_cast<int>(value.get<std::int64_t>());
+  }
+  static bool boolean(const Json& value, const std::string& field) {
+    if (!value.is_boolean())
+      fail(field, std::string("expected true or false, got ") + typeName(value));
+    return value.get<bool>();
+  }
+  static std::string string(const Json& value, const std::string& field) {
+    if (!value.is_string()) fail(field, std::string("expected a string, got ") + typeName(value));
+    return value.get<std::string>();
+  }
+  static glm::dvec3 direction(const Json& value, const std::string& field) {
+    if (!value.is_array() || value.size() != 3 ||
+        !std::all_of(value.begin(), value.end(), [](const Json& x) { return x.is_number(); })) {
+      fail(field, "expected an array of 3 numbers");
+    }
+    const glm::dvec3 d(number(value[0], field), number(value[1], field), number(value[2], field));
+    const double length = glm::length(d);
+    if (!std::isfinite(length)) fail(field, "direction too large");
+    if (!(length > 0.0)) fail(field, "zero direction");
+    return std::abs(length - 1.0) <= kUnitTolerance ? d : d / length;
+  }
+  static void range(bool ok, const std::string& field, const std::string& what) {
+    if (!ok) fail(field, what);
+  }
+
+  [[noreturn]] static void fail(const std::string& field, const std::string& what) {
+    throw FieldError{field, what};
+  }
+
+  Project read(const Json& root, const fs::path& folder) {
+    Project project;
+    object(root, "", {"format_version", "probe", "lines", "scale", "view", "primitives"});
+    // The version first: a file from the future may have fields this build cannot read.
+    const int version = integer(required(root, "", "format_version"), "format_version");
+    if (version > kProjectFormatVersion) {
+      fail("format_version", "format_version " + std::to_string(version) +
+                                 " is newer than this Relume understands (" +
+                                 std::to_string(kProjectFormatVersion) + ")");
+    }
+    range(version >= 1, "format_version", "expected 1 or more, got " + std::to_string(version));
+    project.format_version = version;
+
+    project.probe = readProbe(required(root, "", "probe"), folder);
+    if (const Json* lines = optional(root, "lines")) project.lines = readLines(*lines);
+    if (const Json* scale = optional(root, "scale")) project.scale = readScale(*scale);
+    if (const Json* view = optional(root, "view")) project.view = readView(*view);
+    if (const Json* primitives = optional(root, "primitives")) {
+      if (!primitives->is_array()) {
+        fail("primitives", std::string("expected an array, got ") + typeName(*primitives));
+      }
+      project.primitives_json = primitives->dump();
+    }
+    return project;
+  }
+
+ private:
+  ProjectProbe readProbe(const Json& value, const fs::path& folder) {
+    const std::string f = "probe";
+    object(value, f,
+           {"path", "mapping", "circle", "camera_fov_y_deg", "blind_spot_deg", "orientation",
+            "latlong_width"});
+    ProjectProbe probe;
+    const std::string path = string(required(value, f, "path"), "probe.path");
+    range(!path.empty(), "probe.path", "empty path");
+    const fs::path stored(path);
+    probe.path = (stored.is_absolute() ? stored : folder / stored).lexically_normal();
+
+    const std::string mapping = string(required(value, f, "mapping"), "probe.mapping");
+    const std::optional<ProbeMapping> parsed = parseMapping(mapping);
+    range(parsed.has_value(), "probe.mapping",
+          "unknown mapping '" + mapping +
+              "' (expected equirect, mirrorball, mirrorball-perspective, angular or cubecross)");
+    probe.mapping = *parsed;
+
+    if (const Json* circle = optional(value, "circle")) {
+      object(*circle, "probe.circle", {"centre", "radius"});
+      const Json& centre = required(*circle, "probe.circle", "centre");
+      if (!centre.is_array() || centre.size() != 2) {
+        fail("probe.circle.centre", "expected an array of 2 numbers");
+      }
+      BallCircle c;
+      c.centre = {numberFloat(centre[0], "probe.circle.centre"),
+                  numberFloat(centre[1], "probe.circle.centre")};
+      c.radius = numberFloat(required(*circle, "probe.circle", "radius"), "probe.circle.radius");
+      range(c.radius > 0.0f, "probe.circle.radius", "expected a positive radius");
+      probe.circle = c;
+    }
+    if (const Json* fov = optional(value, "camera_fov_y_deg")) {
+      probe.camera_fov_y_deg = numberFloat(*fov, "probe.camera_fov_y_deg");
+      range(probe.camera_fov_y_deg > 0.0f && probe.camera_fov_y_deg < 180.0f,
+            "probe.camera_fov_y_deg", "expected degrees in (0, 180)");
+    }
+    if (const Json* blind = optional(value, "blind_spot_deg")) {
+      probe.blind_spot_deg = numberFloat(*blind, "probe.blind_spot_deg");
+      range(probe.blind_spot_deg >= 0.0f && probe.blind_spot_deg < 180.0f, "probe.blind_spot_deg",
+            "expected degrees in [0, 180)");
+    }
+    if (const Json* orientation = optional(value, "orientation")) {
+      const std::string o = "probe.orientation";
+      object(*orientation, o, {"yaw_deg", "pitch_deg", "roll_deg"});
+      if (const Json* x = optional(*orientation, "yaw_deg")) {
+        probe.yaw_deg = numberFloat(*x, member(o, "yaw_deg"));
+      }
+      if (const Json* x = optional(*orientation, "pitch_deg")) {
+        probe.pitch_deg = numberFloat(*x, member(o, "pitch_deg"));
+      }
+      if (const Json* x = optional(*orientation, "roll_deg")) {
+        probe.roll_deg = numberFloat(*x, member(o, "roll_deg"));
+      }
+    }
+    if (const Json* width = optional(value, "latlong_width")) {
+      probe.latlong_width = integer(*width, "probe.latlong_width");
+      range(probe.latlong_width >= 1 && probe.latlong_width <= 65536, "probe.latlong_width",
+            "expected a width in [1, 65536]");
+    }
+    return probe;
+  }
+
+  std::vector<ProjectLine> readLines(const Json& value) {
+    if (!value.is_array()) fail("lines", std::string("expected an array, got ") + typeName(value));
+    std::vector<ProjectLine> lines;
+    std::set<int> ids;
+    for (size_t i = 0; i < value.size(); ++i) {
+      const std::string f = element("lines", i);
+      object(value[i], f, {"id", "axis", "a", "b"});
+      ProjectLine line;
+      line.id = integer(required(value[i], f, "id"), member(f, "id"));
+      range(ids.insert(line.id).second, member(f, "id"), "duplicate id " + std::to_string(line.id));
+      const std::string axis = string(required(value[i], f, "axis"), member(f, "axis"));
+      if (axis == "X") {
+        line.axis = Axis::kX;
+      } else if (axis == "Y") {
+        line.axis = Axis::kY;
+      } else if (axis == "Z") {
+        line.axis = Axis::kZ;
+      } else {
+        fail(member(f, "axis"), "unknown axis '" + axis + "' (expected X, Y or Z)");
+      }
+      line.a = direction(required(value[i], f, "a"), member(f, "a"));
+      line.b = direction(required(value[i], f, "b"), member(f, "b"));
+      lines.push_back(line);
+    }
+    return lines;
+  }
+
+  KnownDistance readScale(const Json& value) {
+    object(value, "scale", {"kind", "metres", "a", "b"});
+    KnownDistance scale;
+    const std::string kind = string(required(value, "scale", "kind"), "scale.kind");
+    const std::optional<ScaleKind> parsed = parseScaleKind(kind);
+    range(parsed.has_value(), "scale.kind",
+          "unknown kind '" + kind + "' (expected probe_height, floor_to_ceiling or two_points)");
+    scale.kind = *parsed;
+    scale.metres = number(required(value, "scale", "metres"), "scale.metres");
+    range(scale.metres > 0.0, "scale.metres", "expected a positive distance");
+    if (scale.kind == ScaleKind::kTwoPoints) {
+      scale.pick_a = direction(required(value, "scale", "a"), "scale.a");
+      scale.pick_b = direction(required(value, "scale", "b"), "scale.b");
+    }
+    return scale;
+  }
+
+  ProjectView readView(const Json& value) {
+    object(value, "view", {"camera", "tone"});
+    ProjectView view;
+    if (const Json* camera = optional(value, "camera")) {
+      const std::string c = "view.camera";
+      object(*camera, c, {"yaw_deg", "pitch_deg", "fov_y_deg"});
+      if (const Json* x = optional(*camera, "yaw_deg")) {
+        view.camera.yaw_deg = numberFloat(*x, member(c, "yaw_deg"));
+      }
+      if (const Json* x = optional(*camera, "pitch_deg")) {
+        view.camera.pitch_deg = numberFloat(*x, member(c, "pitch_deg"));
+      }
+      if (const Json* x = optional(*camera, "fov_y_deg")) {
+        view.camera.fov_y_deg = numberFloat(*x, member(c, "fov_y_deg"));
+        range(view.camera.fov_y_deg > 0.0f && view.camera.fov_y_deg < 180.0f,
+              member(c, "fov_y_deg"), "expected degrees in (0, 180)");
+      }
+    }
+    if (const Json* tone = optional(value, "tone")) {
+      const std::string t = "view.tone";
+      object(*tone, t, {"exposure_stops", "srgb", "gamma"});
+      if (const Json* x = optional(*tone, "exposure_stops")) {
+        view.tone.exposure_stops = numberFloat(*x, member(t, "exposure_stops"));
+      }
+      if (const Json* x = optional(*tone, "srgb")) view.tone.srgb = boolean(*x, member(t, "srgb"));
+      if (const Json* x = optional(*tone, "gamma")) {
+        view.tone.gamma = numberFloat(*x, member(t, "gamma"));
+        range(view.tone.gamma > 0.0f, member(t, "gamma"), "expected a positive gamma");
+      }
+    }
+    return view;
+  }
+
+  std::vector<std::string>* warnings_;
+};
+
+// 1-based line and column of a 0-based byte offset into `text`.
+std::pair<size_t, size_t> lineAndColumn(const std::string& text, size_t offset) {
+  offset = std::min(offset, text.size());
+  const size_t line =
+      1 + static_cast<size_t>(std::count(text.begin(), text.begin() + offset, '\n'));
+  const size_t last_newline = offset == 0 ? std::string::npos : text.rfind('\n', offset - 1);
+  const size_t column = last_newline == std::string::npos ? offset + 1 : offset - last_newline;
+  return {line, column};
+}
+
+// A float as the double with the float's shortest decimal form (17.3f is written "17.3", not
+// "17.299999237060547"); narrowing it back gives the same float, so the round trip stays exact.
+double shortest(float x) {
+  if (!std::isfinite(x)) return x;
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text - 1, x).ptr;
+  *end = '\0';
+  return std::strtod(text, nullptr);
+}
+
+Json vec3(const glm::dvec3& v) { return Json::array({v.x, v.y, v.z}); }
+
+}  // namespace
+
+ProbeGeometry ProjectProbe::geometry(int width, int height) const {
+  ProbeGeometry geometry;
+  geometry.mapping = mapping;
+  geometry.width = width;
+  geometry.height = height;
+  geometry.circle = circle;
+  geometry.camera_fov_y_deg = camera_fov_y_deg;
+  geometry.blind_spot_deg = blind_spot_deg;
+  geometry.probe_from_mapping = probeFromMappingAngles(yaw_deg, pitch_deg, roll_deg);
+  return geometry;
+}
+
+const char* scaleKindName(ScaleKind kind) {
+  switch (kind) {
+    case ScaleKind::kProbeHeight:
+      return "probe_height";
+    case ScaleKind::kFloorToCeiling:
+      return "floor_to_ceiling";
+    case ScaleKind::kTwoPoints:
+      return "two_points";
+  }
+  return "?";
+}
+
+std::optional<ScaleKind> parseScaleKind(const std::string& name) {
+  for (ScaleKind kind :
+       {ScaleKind::kProbeHeight, ScaleKind::kFloorToCeiling, ScaleKind::kTwoPoints}) {
+    if (name == scaleKindName(kind)) return kind;
+  }
+  return std::nullopt;
+}
+
+Expected<Project> loadProject(const fs::path& path, std::vector<std::string>* warnings) {
+  const std::string file = path.string();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    return Error{file + (fs::exists(path, ec) ? ": not a regular file" : ": no such file")};
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error{file + ": cannot open for reading"};
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) return Error{file + ": read error"};
+  const std::string text = buffer.str();
+
+  Json root;
+  try {
+    root = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    // e.byte is the 1-based position of the character the parser stopped at.
+    const auto [line, column] = lineAndColumn(text, e.byte > 0 ? e.byte - 1 : 0);
+    std::string what = e.what();
+    const size_t colon = what.find(": ", what.find("parse error"));
+    if (colon != std::string::npos) what = what.substr(colon + 2);
+    return Error{file + ": line " + std::to_string(line) + ", column " + std::to_string(column) +
+                 ": not valid JSON: " + what};
+  }
+
+  std::vector<std::string> found;
+  try {
+    Reader reader(&found);
+    Project project = reader.read(root, fs::absolute(path).parent_path());
+    if (warnings) {
+      for (const std::string& w : found) warnings->push_back(file + ": " + w);
+    }
+    return project;
+  } catch (const FieldError& e) {
+    return Error{file + ": " + (e.field.empty() ? std::string("top level") : e.field) + ": " +
+                 e.what};
+  } catch (const Json::exception& e) {
+    return Error{file + ": " + e.what()};  // a check missed above; still no crash
+  }
+}
+
+Status saveProject(const Project& project, const fs::path& path) {
+  const std::string file = path.string();
+  const ProjectProbe& probe = project.probe;
+  if (probe.path.empty()) return Error{"cannot write '" + file + "': probe.path is empty"};
+  // The probe path relative to the project's folder, so the folder can move as a whole.
+  const fs::path folder = fs::absolute(path).parent_path().lexically_normal();
+  const fs::path probe_path = fs::absolute(probe.path).lexically_normal();
+  const fs::path relative = probe_path.lexically_relative(folder);
+  const std::string stored =
+      relative.empty() ? probe_path.generic_string() : relative.generic_string();
+
+  Json root;
+  root["format_version"] = kProjectFormatVersion;
+  Json& p = root["probe"];
+  p["path"] = stored;
+  p["mapping"] = mappingName(probe.mapping);
+  if (probe.circle) {
+    p["circle"] = {{"centre", {shortest(probe.circle->centre.x), shortest(probe.circle->centre.y)}},
+                   {"radius", shortest(probe.circle->radius)}};
+  }
+  p["camera_fov_y_deg"] = shortest(probe.camera_fov_y_deg);
+  p["blind_spot_deg"] = shortest(probe.blind_spot_deg);
+  p["orientation"] = {{"yaw_deg", shortest(probe.yaw_deg)},
+                      {"pitch_deg", shortest(probe.pitch_deg)},
+                      {"roll_deg", shortest(probe.roll_deg)}};
+  p["latlong_width"] = probe.latlong_width;
+
+  Json& lines = root["lines"] = Json::array();
+  for (const ProjectLine& line : project.lines) {
+    lines.push_back(
+        {{"id", line.id}, {"axis", axisName(line.axis)}, {"a", vec3(line.a)}, {"b", vec3(line.b)}});
+  }
+  if (project.scale) {
+    Json& s = root["scale"];
+    s["kind"] = scaleKindName(project.scale->kind);
+    s["metres"] = project.scale->metres;
+    if (project.scale->kind == ScaleKind::kTwoPoints) {
+      s["a"] = vec3(project.scale->pick_a);
+      s["b"] = vec3(project.scale->pick_b);
+    }
+  }
+  const ViewCamera& camera = project.view.camera;
+  const ToneMap& tone = project.view.tone;
+  root["view"] = {{"camera",
+                   {{"yaw_deg", shortest(camera.yaw_deg)},
+                    {"pitch_deg", shortest(camera.pitch_deg)},
+                    {"fov_y_deg", shortest(camera.fov_y_deg)}}},
+                  {"tone",
+                   {{"exposure_stops", shortest(tone.exposure_stops)},
+                    {"srgb", tone.srgb},
+                    {"gamma", shortest(tone.gamma)}}}};
+
+  Json primitives = Json::parse(project.primitives_json, nullptr, /*allow_exceptions=*/false);
+  if (!primitives.is_array()) {
+    return Error{"cannot write '" + file + "': primitives_json is not a JSON array"};
+  }
+  root["primitives"] = std::move(primitives);
+
+  // Check what is about to be written with the reader itself, so a project that would not load
+  // back (a zero or non-finite direction, a duplicate line id, a negative distance) is refused
+  // rather than saved.
+  try {
+    Reader(nullptr).read(root, folder);
+  } catch (const FieldError& e) {
+    return Error{"cannot write '" + file + "': " + e.field + ": " + e.what};
+  }
+  // nlohmann writes the shortest decimal that reads back to the same double, so save -> load is
+  // exact; floats go through shortest() above and narrow back to themselves.
+  return writeFileAtomically(path, root.dump(2) + "\n");
+}
+
+fs::path autosavePath(const fs::path& project) {
+  std::string name = project.filename().string();
+  const std::string suffix = ".json";
+  if (name.size() > suffix.size() &&
+      name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    name.resize(name.size() - suffix.size());
+  }
+  return project.parent_path() / (name + ".autosave.json");
+}
+
+Expected<Project> loadNewest(const fs::path& project, fs::path* used,
+                             std::vector<std::string>* warnings) {
+  const fs::path autosave = autosavePath(project);
+  std::error_code ec;
+  bool prefer_autosave = fs::is_regular_file(autosave, ec);
+  if (prefer_autosave && fs::exists(project, ec)) {
+    const auto autosave_time = fs::last_write_time(autosave, ec);
+    const auto project_time = fs::last_write_time(project, ec);
+    prefer_autosave = !ec && autosave_time > project_time;
+  }
+  if (prefer_autosave) {
+    std::vector<std::string> autosave_warnings;
+    Expected<Project> loaded = loadProject(autosave, &autosave_warnings);
+    if (loaded) {
+      if (used) *used = autosave;
+      if (warnings)
+        warnings->insert(warnings->end(), autosave_warnings.begin(), autosave_warnings.end());
+      return loaded;
+    }
+    if (warnings) warnings->push_back("newer autosave not used: " + loaded.error().message);
+  }
+  if (used) *used = project;
+  return loadProject(project, warnings);
+}
+
+}  // namespace relume

@@ -1,0 +1,406 @@
+// The scene project file (reconstruct/project.h, docs/project-format.md): exact round trips,
+// relative probe paths, defaults, forward-compatible warnings, an Error naming the field for
+// every kind of malformed input, atomic saves and the autosave choice.
+#include "reconstruct/project.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+
+#include "support/test_support.h"
+
+namespace relume {
+namespace {
+
+namespace fs = std::filesystem;
+
+void writeText(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+std::string readText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A valid project touching every field; malformed cases replace one piece of it.
+const std::string kValid = R"({
+  "format_version": 1,
+  "probe": {
+    "path": "interior.exr",
+    "mapping": "mirrorball",
+    "circle": {"centre": [512, 384], "radius": 300},
+    "camera_fov_y_deg": 20,
+    "blind_spot_deg": 15,
+    "orientation": {"yaw_deg": 10, "pitch_deg": 2, "roll_deg": -1},
+    "latlong_width": 1024
+  },
+  "lines": [
+    {"id": 4, "axis": "X", "a": [1, 0.5, 0], "b": [1, -0.5, 0]},
+    {"id": 7, "axis": "Z", "a": [0, 1, 1], "b": [0, 1, -1]}
+  ],
+  "scale": {"kind": "two_points", "metres": 2.5, "a": [0.3, 0.4, -1], "b": [-0.3, 0.4, -1]},
+  "view": {"camera": {"yaw_deg": 30, "pitch_deg": -5, "fov_y_deg": 60},
+           "tone": {"exposure_stops": -1.5, "srgb": false, "gamma": 2.4}},
+  "primitives": []
+}
+)";
+
+std::string replaced(const std::string& text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "test bug: '" << from << "' not in the document";
+  if (at == std::string::npos) return text;
+  return text.substr(0, at) + to + text.substr(at + from.size());
+}
+
+Project fullProject(const fs::path& dir) {
+  Project p;
+  p.probe.path = dir / "probes" / "room.exr";
+  p.probe.mapping = ProbeMapping::kMirrorBallPerspective;
+  p.probe.circle = BallCircle{{511.25f, 383.7f}, 301.123f};
+  p.probe.camera_fov_y_deg = 17.3f;
+  p.probe.blind_spot_deg = 12.5f;
+  p.probe.yaw_deg = 33.3f;
+  p.probe.pitch_deg = -2.1f;
+  p.probe.roll_deg = 0.7f;
+  p.probe.latlong_width = 4096;
+  // Directions with no short decimal form, to check full double precision.
+  p.lines.push_back({3, Axis::kX, glm::normalize(glm::dvec3(0.3, -0.7, 0.11)),
+                     glm::normalize(glm::dvec3(0.1 + 0.2, 0.7, 1.0 / 3.0))});
+  p.lines.push_back({11, Axis::kZ, glm::normalize(glm::dvec3(1e-9, 1.0, 0.9)),
+                     glm::normalize(glm::dvec3(-0.2, 1.0, -std::sqrt(2.0)))});
+  p.lines.push_back(
+      {12, Axis::kY, glm::normalize(glm::dvec3(0.5, 0.5, -0.5)), glm::dvec3(0.0, 0.0, -1.0)});
+  p.scale = KnownDistance{ScaleKind::kTwoPoints, 3.14159265358979,
+                          glm::normalize(glm::dvec3(0.3, 0.4, -1.0)),
+                          glm::normalize(glm::dvec3(-0.3, 0.45, -1.0))};
+  p.view.camera = ViewCamera{-123.456f, 12.75f, 63.3f};
+  p.view.tone = ToneMap{-2.25f, false, 2.4f};
+  p.primitives_json = R"([{"kind":"box","size":[1,2.5,3],"zeta":null,"alpha":true}])";
+  return p;
+}
+
+TEST(Project, RoundTripOfEveryFieldIsExact) {
+  const fs::path dir = test::outputDir();
+  const Project project = fullProject(dir);
+  const fs::path file = dir / "room.relume.json";
+  ASSERT_TRUE(saveProject(project, file)) << saveProject(project, file).message();
+
+  std::vector<std::string> warnings;
+  Expected<Project> loaded = loadProject(file, &warnings);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  EXPECT_TRUE(warnings.empty());
+  EXPECT_TRUE(*loaded == project);  // bit-exact: operator== compares every double and float
+  EXPECT_EQ(loaded->lines[0].a, project.lines[0].a);
+  EXPECT_EQ(loaded->primitives_json, project.primitives_json);  // member order kept
+
+  // Saving what was loaded writes the same bytes.
+  const std::string first = readText(file);
+  const fs::path again = dir / "again.relume.json";
+  ASSERT_TRUE(saveProject(*loaded, again));
+  EXPECT_EQ(readText(again), first);
+  // Pretty JSON with a 2-space indent, in the documented order.
+  EXPECT_EQ(first.rfind("{\n  \"format_version\": 1,\n  \"probe\": {\n    \"path\": ", 0), 0u)
+      << first;
+}
+
+TEST(Project, ProbePathIsWrittenRelativeAndResolvedOnLoad) {
+  const fs::path dir = test::outputDir();
+  fs::create_directories(dir / "projects");
+  Project project;
+  project.probe.path = dir / "shared" / "probe.exr";
+  const fs::path file = dir / "projects" / "a.relume.json";
+  ASSERT_TRUE(saveProject(project, file));
+  EXPECT_NE(readText(file).find("\"path\": \"../shared/probe.exr\""), std::string::npos)
+      << readText(file);
+  Expected<Project> loaded = loadProject(file);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  EXPECT_EQ(loaded->probe.path, dir / "shared" / "probe.exr");
+  EXPECT_TRUE(loaded->probe.path.is_absolute());
+
+  // Beside the project: just the file name. A stored absolute path is kept.
+  project.probe.path = dir / "projects" / "probe.exr";
+  ASSERT_TRUE(saveProject(project, file));
+  EXPECT_NE(readText(file).find("\"path\": \"probe.exr\""), std::string::npos);
+  writeText(file, replaced(kValid, "\"interior.exr\"", "\"/data/probes/x.exr\""));
+  loaded = loadProject(file);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  EXPECT_EQ(loaded->probe.path, fs::path("/data/probes/x.exr"));
+}
+
+TEST(Project, HandWrittenFileLoadsWithRenormalisedDirections) {
+  const fs::path file = test::outputDir() / "hand.relume.json";
+  writeText(file, replaced(kValid, "[0, 1, 1]", "[0, 3, 4]"));
+  Expected<Project> loaded = loadProject(file);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  const Project& p = *loaded;
+  EXPECT_EQ(p.probe.path, file.parent_path() / "interior.exr");
+  EXPECT_EQ(p.probe.mapping, ProbeMapping::kMirrorBallOrthographic);
+  ASSERT_TRUE(p.probe.circle.has_value());
+  EXPECT_EQ(p.probe.circle->centre, glm::vec2(512, 384));
+  EXPECT_EQ(p.probe.circle->radius, 300.0f);
+  EXPECT_EQ(p.probe.latlong_width, 1024);
+  ASSERT_EQ(p.lines.size(), 2u);
+  EXPECT_EQ(p.lines[1].id, 7);
+  EXPECT_EQ(p.lines[1].axis, Axis::kZ);
+  // [0,3,4] -> [0,0.6,0.8]; tolerance 1e-15 (one rounding in the division).
+  EXPECT_NEAR(p.lines[1].a.y, 0.6, 1e-15);
+  EXPECT_NEAR(p.lines[1].a.z, 0.8, 1e-15);
+  EXPECT_NEAR(glm::length(p.lines[0].a), 1.0, 1e-15);
+  ASSERT_TRUE(p.scale.has_value());
+  EXPECT_EQ(p.scale->kind, ScaleKind::kTwoPoints);
+  EXPECT_EQ(p.scale->metres, 2.5);
+  EXPECT_NEAR(glm::length(p.scale->pick_b), 1.0, 1e-15);
+  EXPECT_EQ(p.view.camera, (ViewCamera{30.0f, -5.0f, 60.0f}));
+  EXPECT_EQ(p.view.tone, (ToneMap{-1.5f, false, 2.4f}));
+
+  // The geometry for the converter carries the orientation.
+  const ProbeGeometry g = p.probe.geometry(1024, 768);
+  EXPECT_EQ(g.mapping, ProbeMapping::kMirrorBallOrthographic);
+  EXPECT_EQ(g.width, 1024);
+  EXPECT_EQ(g.circle, p.probe.circle);
+  EXPECT_EQ(g.blind_spot_deg, 15.0f);
+  EXPECT_EQ(g.probe_from_mapping, probeFromMappingAngles(10.0f, 2.0f, -1.0f));
+}
+
+TEST(Project, MissingOptionalFieldsTakeDefaults) {
+  const fs::path file = test::outputDir() / "minimal.relume.json";
+  writeText(file, R"({"format_version": 1, "probe": {"path": "p.exr", "mapping": "equirect"}})");
+  Expected<Project> loaded = loadProject(file);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  Project expected;
+  expected.probe.path = file.parent_path() / "p.exr";
+  EXPECT_TRUE(*loaded == expected);
+}
+
+TEST(Project, UnknownFieldsAreWarningsNotErrors) {
+  const fs::path file = test::outputDir() / "future.relume.json";
+  std::string text =
+      replaced(kValid, "\"format_version\": 1,", R"("format_version": 1, "sky": 3,)");
+  text = replaced(text, "\"latlong_width\": 1024", R"("latlong_width": 1024, "sharpness": 0.5)");
+  writeText(file, text);
+  std::vector<std::string> warnings;
+  Expected<Project> loaded = loadProject(file, &warnings);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_EQ(warnings[0], file.string() + ": sky: unknown field, ignored");
+  EXPECT_EQ(warnings[1], file.string() + ": probe.sharpness: unknown field, ignored");
+}
+
+TEST(Project, NotJsonGivesLineAndColumn) {
+  const fs::path file = test::outputDir() / "bad.relume.json";
+  writeText(file, "{\n  \"format_version\": 1,\n  \"probe\": x\n}\n");
+  Expected<Project> loaded = loadProject(file);
+  ASSERT_FALSE(loaded);
+  const std::string& m = loaded.error().message;
+  EXPECT_EQ(m.rfind(file.string() + ": line 3, column 12: not valid JSON", 0), 0u) << m;
+
+  // A file cut off half way (a crash while writing with a non-atomic tool), and an empty one.
+  const std::string truncated = kValid.substr(0, kValid.find("\"view\""));
+  writeText(file, truncated);
+  loaded = loadProject(file);
+  ASSERT_FALSE(loaded);
+  const size_t last_line = 1 + std::count(truncated.begin(), truncated.end(), '\n');
+  EXPECT_NE(loaded.error().message.find(": line " + std::to_string(last_line) + ", column "),
+            std::string::npos)
+      << loaded.error().message;
+  EXPECT_NE(loaded.error().message.find("unexpected end of input"), std::string::npos)
+      << loaded.error().message;
+  writeText(file, "");
+  loaded = loadProject(file);
+  ASSERT_FALSE(loaded);
+  EXPECT_NE(loaded.error().message.find(": line 1, column 1: not valid JSON"), std::string::npos)
+      << loaded.error().message;
+
+  loaded = loadProject(test::outputDir() / "nope.relume.json");
+  ASSERT_FALSE(loaded);
+  EXPECT_NE(loaded.error().message.find("nope.relume.json: no such file"), std::string::npos);
+  loaded = loadProject(test::outputDir());
+  ASSERT_FALSE(loaded);
+  EXPECT_NE(loaded.error().message.find(": not a regular file"), std::string::npos);
+}
+
+struct Malformed {
+  const char* from;
+  const char* to;
+  const char* message;  // expected after "<file>: "
+};
+
+TEST(Project, EveryMalformedFieldIsNamed) {
+  const Malformed cases[] = {
+      // Each kind of field with the wrong type.
+      {"\"mapping\": \"mirrorball\"", "\"mapping\": 3", "probe.mapping: expected a string"},
+      {"\"blind_spot_deg\": 15", "\"blind_spot_deg\": \"15\"",
+       "probe.blind_spot_deg: expected a number"},
+      {"\"latlong_width\": 1024", "\"latlong_width\": 10.5",
+       "probe.latlong_width: expected an integer"},
+      {"\"srgb\": false", "\"srgb\": 0", "view.tone.srgb: expected true or false"},
+      {"\"primitives\": []", "\"primitives\": {}", "primitives: expected an array"},
+      {"\"lines\": [", "\"lines\": 5, \"x\": [", "lines: expected an array"},
+      {"{\"id\": 7, \"axis\": \"Z\", \"a\": [0, 1, 1], \"b\": [0, 1, -1]}", "[7]",
+       "lines[1]: expected an object"},
+      {"\"id\": 7", "\"id\": \"7\"", "lines[1].id: expected an integer"},
+      {"\"yaw_deg\": 10", "\"yaw_deg\": [10]", "probe.orientation.yaw_deg: expected a number"},
+      {"\"probe\": {", "\"probe\": true, \"x\": {", "probe: expected an object"},
+      {"[0, 1, 1]", "[0, 1]", "lines[1].a: expected an array of 3 numbers"},
+      {"[0, 1, -1]", "[0, \"1\", -1]", "lines[1].b: expected an array of 3 numbers"},
+      {"[0.3, 0.4, -1]", "{}", "scale.a: expected an array of 3 numbers"},
+      {"[512, 384]", "[512]", "probe.circle.centre: expected an array of 2 numbers"},
+      // Values that are the right type but wrong.
+      {"[0, 1, 1]", "[0, 0, 0]", "lines[1].a: zero direction"},
+      {"[-0.3, 0.4, -1]", "[0, 0, 0.0]", "scale.b: zero direction"},
+      {"\"axis\": \"Z\"", "\"axis\": \"W\"", "lines[1].axis: unknown axis 'W'"},
+      {"\"mirrorball\"", "\"fisheye\"", "probe.mapping: unknown mapping 'fisheye'"},
+      {"\"two_points\"", "\"two_pints\"", "scale.kind: unknown kind 'two_pints'"},
+      {"\"format_version\": 1", "\"format_version\": 7",
+       "format_version: format_version 7 is newer than this Relume understands (1)"},
+      {"\"format_version\": 1", "\"format_version\": 0", "format_version: expected 1 or more"},
+      {"\"id\": 7", "\"id\": 4", "lines[1].id: duplicate id 4"},
+      {"\"metres\": 2.5", "\"metres\": -2", "scale.metres: expected a positive distance"},
+      {"\"radius\": 300", "\"radius\": 0", "probe.circle.radius: expected a positive radius"},
+      {"\"latlong_width\": 1024", "\"latlong_width\": 99999999999",
+       "probe.latlong_width: integer out of range"},
+      {"\"fov_y_deg\": 60", "\"fov_y_deg\": 1e300", "view.camera.fov_y_deg: number out of range"},
+      // Required fields that are missing.
+      {"\"path\": \"interior.exr\",", "", "probe.path: missing (required)"},
+      {"\"path\": \"interior.exr\",", "\"path\": \"\",", "probe.path: empty path"},
+      {"\"format_version\": 1,", "", "format_version: missing (required)"},
+      {"\"axis\": \"Z\",", "", "lines[1].axis: missing (required)"},
+      {", \"a\": [0.3, 0.4, -1]", "", "scale.a: missing (required)"},
+  };
+  const fs::path file = test::outputDir() / "room.relume.json";
+  for (const Malformed& c : cases) {
+    writeText(file, replaced(kValid, c.from, c.to));
+    Expected<Project> loaded = loadProject(file);
+    ASSERT_FALSE(loaded) << "accepted: " << c.to;
+    EXPECT_EQ(loaded.error().message.rfind(file.string() + ": " + c.message, 0), 0u)
+        << "got: " << loaded.error().message << "\nwanted: " << c.message;
+  }
+  writeText(file, "[1, 2]");
+  Expected<Project> loaded = loadProject(file);
+  ASSERT_FALSE(loaded);
+  EXPECT_EQ(loaded.error().message, file.string() + ": top level: expected an object, got array");
+}
+
+TEST(Project, SaveNeverLeavesAHalfWrittenFile) {
+  const fs::path dir = test::outputDir();
+  const Project project = fullProject(dir);
+
+  // Into a missing folder: an Error, no folder made, nothing left behind.
+  Status status = saveProject(project, dir / "missing" / "p.relume.json");
+  EXPECT_FALSE(status);
+  EXPECT_NE(status.message().find("does not exist"), std::string::npos) << status.message();
+  EXPECT_FALSE(fs::exists(dir / "missing"));
+  EXPECT_TRUE(fs::is_empty(dir));
+
+  // A save that fails over an existing project leaves it as it was, and no temporary beside it.
+  const fs::path file = dir / "room.relume.json";
+  ASSERT_TRUE(saveProject(project, file));
+  const std::string before = readText(file);
+  Project broken = project;
+  broken.primitives_json = "{\"not\": \"an array\"}";
+  EXPECT_FALSE(saveProject(broken, file));
+  broken = project;
+  broken.lines[1].b.y = std::nan("");
+  status = saveProject(broken, file);
+  EXPECT_FALSE(status);
+  EXPECT_NE(status.message().find("lines[1].b: expected a finite number"), std::string::npos)
+      << status.message();
+  broken = project;
+  broken.lines[1].id = broken.lines[0].id;
+  status = saveProject(broken, file);
+  EXPECT_NE(status.message().find("lines[1].id: duplicate id 3"), std::string::npos)
+      << status.message();
+  EXPECT_EQ(readText(file), before);
+  int entries = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(dir)) ++entries;
+  EXPECT_EQ(entries, 1);
+}
+
+TEST(Project, DocumentedExampleLoads) {
+  // The example in docs/project-format.md is the first ```json block after "## Example".
+  const std::string doc = readText(test::samplePath("../docs/project-format.md"));
+  const size_t heading = doc.find("## Example");
+  ASSERT_NE(heading, std::string::npos);
+  const size_t begin = doc.find("```json\n", heading);
+  ASSERT_NE(begin, std::string::npos);
+  const size_t end = doc.find("```", begin + 8);
+  ASSERT_NE(end, std::string::npos);
+  const fs::path file = test::outputDir() / "example.relume.json";
+  writeText(file, doc.substr(begin + 8, end - begin - 8));
+  std::vector<std::string> warnings;
+  Expected<Project> loaded = loadProject(file, &warnings);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  EXPECT_TRUE(warnings.empty());
+  EXPECT_EQ(loaded->probe.path, file.parent_path() / "probes" / "interior.exr");
+  EXPECT_EQ(loaded->lines.size(), 2u);
+  ASSERT_TRUE(loaded->scale.has_value());
+  EXPECT_EQ(loaded->scale->kind, ScaleKind::kTwoPoints);
+}
+
+TEST(Project, AutosavePathSitsBesideTheProject) {
+  EXPECT_EQ(autosavePath("/x/room.relume.json"), fs::path("/x/room.relume.autosave.json"));
+  EXPECT_EQ(autosavePath("/x/room"), fs::path("/x/room.autosave.json"));
+  EXPECT_EQ(autosavePath("room.json"), fs::path("room.autosave.json"));
+}
+
+TEST(Project, LoadNewestPrefersANewerParsingAutosave) {
+  const fs::path dir = test::outputDir();
+  const fs::path file = dir / "room.relume.json";
+  const fs::path autosave = autosavePath(file);
+  Project saved = fullProject(dir);
+  saved.view.camera.yaw_deg = 1.0f;
+  Project autosaved = saved;
+  autosaved.view.camera.yaw_deg = 2.0f;
+  ASSERT_TRUE(saveProject(saved, file));
+
+  fs::path used;
+  Expected<Project> loaded = loadNewest(file, &used);  // no autosave yet
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  EXPECT_EQ(used, file);
+
+  // Times set explicitly, 10 s apart, so the test does not depend on the clock's resolution.
+  ASSERT_TRUE(saveProject(autosaved, autosave));
+  const auto t = fs::last_write_time(file);
+  fs::last_write_time(autosave, t + std::chrono::seconds(10));
+  loaded = loadNewest(file, &used);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  EXPECT_EQ(used, autosave);
+  EXPECT_TRUE(*loaded == autosaved);
+
+  fs::last_write_time(autosave, t - std::chrono::seconds(10));  // older: the project wins
+  loaded = loadNewest(file, &used);
+  ASSERT_TRUE(loaded);
+  EXPECT_EQ(used, file);
+  EXPECT_TRUE(*loaded == saved);
+
+  writeText(autosave, "{\"format_version\": 1, \"probe\": ");  // newer but broken
+  fs::last_write_time(autosave, t + std::chrono::seconds(10));
+  std::vector<std::string> warnings;
+  loaded = loadNewest(file, &used, &warnings);
+  ASSERT_TRUE(loaded);
+  EXPECT_EQ(used, file);
+  EXPECT_TRUE(*loaded == saved);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("autosave not used"), std::string::npos) << warnings[0];
+
+  // Only the autosave exists (the project was never saved, or was lost).
+  ASSERT_TRUE(saveProject(autosaved, autosave));
+  fs::remove(file);
+  loaded = loadNewest(file, &used);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  EXPECT_EQ(used, autosave);
+}
+
+}  // namespace
+}  // namespace relume
