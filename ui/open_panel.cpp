@@ -5,6 +5,8 @@
 
 #include <filesystem>
 
+#include "ui/panel_message.h"
+
 namespace relume {
 
 namespace {
@@ -118,13 +120,7 @@ OpenPanelResult DrawOpenPanel(const char* title, bool* open, OpenPanelState& sta
     if (ImGui::Button("Cancel")) result.cancel = true;
     ImGui::ProgressBar(progress.fraction, ImVec2(-1, 0), progress.phase.c_str());
   }
-  if (!state.message.empty()) {
-    const ImVec4 colour =
-        state.message_is_error ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.7f, 0.8f, 0.7f, 1);
-    ImGui::PushTextWrapPos(0.0f);
-    ImGui::TextColored(colour, "%s", state.message.c_str());
-    ImGui::PopTextWrapPos();
-  }
+  DrawPanelMessage(state.message, state.message_is_error);
   ImGui::PopItemWidth();
   ImGui::End();
   return result;

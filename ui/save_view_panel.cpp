@@ -9,6 +9,7 @@
 #include "reconstruct/hdr_io.h"
 #include "render/panorama_renderer.h"
 #include "render/render_target.h"
+#include "ui/panel_message.h"
 
 namespace relume {
 
@@ -41,13 +42,7 @@ bool DrawSaveViewPanel(const char* title, bool* open, SaveViewState& state) {
   if (ImGui::Button("Save")) save = true;
   ImGui::SameLine();
   if (ImGui::Button("Close") && open) *open = false;
-  if (!state.message.empty()) {
-    const ImVec4 colour =
-        state.message_is_error ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.7f, 0.8f, 0.7f, 1);
-    ImGui::PushTextWrapPos(0.0f);
-    ImGui::TextColored(colour, "%s", state.message.c_str());
-    ImGui::PopTextWrapPos();
-  }
+  DrawPanelMessage(state.message, state.message_is_error);
   ImGui::End();
   return save;
 }

@@ -66,15 +66,8 @@ const unsigned char kJpeg[] = {
     0xc2, 0x8a, 0x28, 0xa0, 0x0f, 0xff, 0xd9,
 };
 
-void writeBytes(const fs::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
-
-std::string readBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using test::readBytes;
+using test::writeBytes;
 
 Image testImage(int width, int height) {
   Image image(width, height);

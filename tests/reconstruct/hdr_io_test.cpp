@@ -33,15 +33,8 @@ Image makeTestImage(int width, int height, float lo = 1e-3f, float hi = 1e3f) {
   return image;
 }
 
-void writeBytes(const fs::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
-
-std::string readBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using test::readBytes;
+using test::writeBytes;
 
 LoadedImage readOk(const fs::path& path, const ReadOptions& options = {}) {
   Expected<LoadedImage> loaded = readImage(path, options);

@@ -22,16 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void writeText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+const auto& writeText = test::writeBytes;
+const auto& readText = test::readBytes;
 
 // A valid project touching every field; malformed cases replace one piece of it.
 const std::string kValid = R"({

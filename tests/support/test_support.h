@@ -15,6 +15,11 @@ std::filesystem::path samplePath(const std::string& relative);   // samples/...
 /// A fresh, empty folder under the build's test-output/ for this test (named suite.test).
 std::filesystem::path outputDir();
 
+/// Writes `bytes` to `path` as they are (for hand-made and damaged files).
+void writeBytes(const std::filesystem::path& path, const std::string& bytes);
+/// The whole file as bytes ("" when it cannot be read).
+std::string readBytes(const std::filesystem::path& path);
+
 struct ImageDifference {
   double rmse = 0.0;           // root mean square over all channels
   double max_abs = 0.0;        // largest per-channel absolute difference

@@ -1,0 +1,15 @@
+#include "ui/panel_message.h"
+
+#include <imgui.h>
+
+namespace relume {
+
+void DrawPanelMessage(const std::string& message, bool is_error) {
+  if (message.empty()) return;
+  const ImVec4 colour = is_error ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.7f, 0.8f, 0.7f, 1);
+  ImGui::PushTextWrapPos(0.0f);
+  ImGui::TextColored(colour, "%s", message.c_str());
+  ImGui::PopTextWrapPos();
+}
+
+}  // namespace relume
