@@ -24,11 +24,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-void report(const std::string& name, double value) {
-  ::testing::Test::RecordProperty(name, std::to_string(value));
-  std::printf("[ measured ] %s = %.4g\n", name.c_str(), value);
-}
-
 // A smooth sky plus three bright lamps (lobes about 8 degrees wide), in the probe frame.
 glm::vec3 analyticRadiance(glm::dvec3 d) {
   glm::dvec3 c(0.4 + 0.2 * d.z + 0.1 * d.x, 0.35 + 0.15 * d.y * d.z + 0.1 * d.z,
@@ -131,8 +126,8 @@ TEST(ProbeConvert, AnalyticEnvironmentRoundTripsThroughEveryMapping) {
     EXPECT_GT(count, 3 * 128 * 64 * 0.6) << c.name;
     EXPECT_LT(mean, c.mean_tolerance) << c.name;
     EXPECT_LT(worst, c.max_tolerance) << c.name;
-    report(c.name + "_mean_relative_error", mean);
-    report(c.name + "_max_relative_error", worst);
+    test::reportMeasured(c.name + "_mean_relative_error", mean);
+    test::reportMeasured(c.name + "_max_relative_error", worst);
   }
 }
 
@@ -165,9 +160,9 @@ TEST(ProbeConvert, MinificationMatchesAreaAverage) {
   err_naive /= kOut * kOut / 2;
   EXPECT_LT(max_filtered, 0.02);
   EXPECT_GT(err_naive, 10 * err_filtered + 0.1);  // point sampling aliases
-  report("minify_mean_abs_error_filtered", err_filtered);
-  report("minify_max_abs_error_filtered", max_filtered);
-  report("minify_mean_abs_error_point_sampled", err_naive);
+  test::reportMeasured("minify_mean_abs_error_filtered", err_filtered);
+  test::reportMeasured("minify_max_abs_error_filtered", max_filtered);
+  test::reportMeasured("minify_mean_abs_error_point_sampled", err_naive);
 }
 
 TEST(ProbeConvert, MinifyingABallDoesNotAlias) {
@@ -194,8 +189,8 @@ TEST(ProbeConvert, MinifyingABallDoesNotAlias) {
   EXPECT_GT(n, 50);
   EXPECT_LT(dev_filtered, 0.1);
   EXPECT_GT(dev_naive, 0.3);
-  report("ball_minify_max_deviation_filtered", dev_filtered);
-  report("ball_minify_max_deviation_point_sampled", dev_naive);
+  test::reportMeasured("ball_minify_max_deviation_filtered", dev_filtered);
+  test::reportMeasured("ball_minify_max_deviation_point_sampled", dev_naive);
 }
 
 TEST(ProbeConvert, MagnificationIsSmooth) {
@@ -232,9 +227,9 @@ TEST(ProbeConvert, MagnificationIsSmooth) {
   EXPECT_NEAR(nearest_step, coarse_step, 0.2 * coarse_step);
   // Linear interpolation error of this function at a 11.25-degree spacing.
   EXPECT_LT(worst_error, 0.03);
-  report("magnify_max_adjacent_step", fine_step);
-  report("magnify_coarse_max_step", coarse_step);
-  report("magnify_max_abs_error", worst_error);
+  test::reportMeasured("magnify_max_adjacent_step", fine_step);
+  test::reportMeasured("magnify_coarse_max_step", coarse_step);
+  test::reportMeasured("magnify_max_abs_error", worst_error);
 }
 
 TEST(ProbeConvert, SeamAndPolesHaveNoOutliers) {
@@ -270,9 +265,9 @@ TEST(ProbeConvert, SeamAndPolesHaveNoOutliers) {
   }
   EXPECT_LT(worst_spread, 0.005);
   EXPECT_LT(worst_pole_step, 1.5);
-  report("seam_step_over_max_inner_step", worst_seam_ratio);
-  report("pole_row_max_relative_error", worst_spread);
-  report("pole_step_over_next_step", worst_pole_step);
+  test::reportMeasured("seam_step_over_max_inner_step", worst_seam_ratio);
+  test::reportMeasured("pole_row_max_relative_error", worst_spread);
+  test::reportMeasured("pole_step_over_next_step", worst_pole_step);
 }
 
 TEST(ProbeConvert, ConfidenceFollowsTheBall) {
@@ -312,8 +307,8 @@ TEST(ProbeConvert, ConfidenceFollowsTheBall) {
   EXPECT_GT(blind_pixels, 100);
   EXPECT_GT(centre, 0.999);
   EXPECT_LT(worst_density_error, 0.03);
-  report("confidence_at_ball_centre", centre);
-  report("confidence_vs_cos_half_angle_max_error", worst_density_error);
+  test::reportMeasured("confidence_at_ball_centre", centre);
+  test::reportMeasured("confidence_vs_cos_half_angle_max_error", worst_density_error);
 
   // A big ball into a small map: sampled as densely as the map needs almost everywhere.
   const ProbeGeometry big = geometryOf(ProbeMapping::kMirrorBallOrthographic, 256, 256);
@@ -431,8 +426,8 @@ TEST(ProbeConvert, DetectsBallCircle) {
     worst_centre = std::max(worst_centre, dc);
     worst_radius = std::max(worst_radius, dr);
   }
-  report("detect_centre_error_px", worst_centre);
-  report("detect_radius_error_px", worst_radius);
+  test::reportMeasured("detect_centre_error_px", worst_centre);
+  test::reportMeasured("detect_radius_error_px", worst_radius);
   // No ball: noise and texture only.
   Image noise(320, 240);
   std::mt19937 rng(5);
@@ -455,8 +450,8 @@ TEST(ProbeConvert, DetectsBallRenderedFromTheRealSample) {
   const double dr = std::abs(found->radius - truth.radius);
   EXPECT_LT(dc, 1.5);
   EXPECT_LT(dr, 1.5);
-  report("detect_real_sample_centre_error_px", dc);
-  report("detect_real_sample_radius_error_px", dr);
+  test::reportMeasured("detect_real_sample_centre_error_px", dc);
+  test::reportMeasured("detect_real_sample_radius_error_px", dr);
 }
 
 double localContrast(const Image& img) {
@@ -500,8 +495,8 @@ TEST(ProbeConvert, LaplacianSharpenRaisesContrastKeepsMean) {
   // The seam is an ordinary neighbour: a map that is constant across it stays constant there.
   const Image flat = laplacianSharpen(Image(16, 8, glm::vec3(2.0f)), 1.0f);
   for (const glm::vec3& p : flat.pixels) EXPECT_NEAR(p.x, 2.0f, 1e-4f);
-  report("sharpen_relative_mean_change", mean_change);
-  report("sharpen_local_contrast_gain", contrast_gain);
+  test::reportMeasured("sharpen_relative_mean_change", mean_change);
+  test::reportMeasured("sharpen_local_contrast_gain", contrast_gain);
 }
 
 }  // namespace

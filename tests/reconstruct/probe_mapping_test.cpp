@@ -14,16 +14,12 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include "support/test_support.h"
+
 namespace relume {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// Measured errors are printed and recorded (test XML) so the docs can quote them.
-void report(const std::string& name, double value) {
-  ::testing::Test::RecordProperty(name, std::to_string(value));
-  std::printf("[ measured ] %s = %.3g\n", name.c_str(), value);
-}
 
 double angleBetween(glm::vec3 a, glm::vec3 b) {
   const glm::dvec3 da = glm::normalize(glm::dvec3(a)), db = glm::normalize(glm::dvec3(b));
@@ -106,7 +102,7 @@ TEST(ProbeMapping, OrthographicBallKnownDirections) {
   const auto rim = directionFromPixel(g, {100 + 100 * (1 - 1e-6f), 100});
   ASSERT_TRUE(rim.has_value());
   EXPECT_LT(angleBetween(*rim, {0, 1, 0}), 0.2 * kPi / 180);
-  report("ortho_rim_angle_to_plus_y_deg", angleBetween(*rim, {0, 1, 0}) * 180 / kPi);
+  test::reportMeasured("ortho_rim_angle_to_plus_y_deg", angleBetween(*rim, {0, 1, 0}) * 180 / kPi);
   EXPECT_FALSE(directionFromPixel(g, {100, 100 - 100.5f}).has_value());  // outside the disc
   // Inverse: the analytic n = normalize(r + v).
   const auto c = pixelFromDirection(g, {0, -1, 0});
@@ -252,7 +248,7 @@ TEST(ProbeMapping, PixelDirectionPixelRoundTrips) {
     EXPECT_GT(tested, 500) << rc.name;
     // Float directions (6e-8) magnified by the rim's stretch (dr/dangle up to ~R/(2 cos) px).
     EXPECT_LT(worst, 2e-2) << rc.name;
-    report("pixel_roundtrip_max_px_" + rc.name, worst);
+    test::reportMeasured("pixel_roundtrip_max_px_" + rc.name, worst);
   }
 }
 
@@ -287,7 +283,7 @@ TEST(ProbeMapping, DirectionPixelDirectionRoundTrips) {
     // Radians. Dominated by the perspective ball next to its hidden cone, where the silhouette
     // turns a float pixel's rounding (1e-5 px) into a large angle; elsewhere ~1e-5.
     EXPECT_LT(worst, 1e-3) << rc.name;
-    report("direction_roundtrip_max_rad_" + rc.name, worst);
+    test::reportMeasured("direction_roundtrip_max_rad_" + rc.name, worst);
   }
 }
 
@@ -323,8 +319,8 @@ TEST(ProbeMapping, PerspectiveBallSilhouetteAndHiddenCone) {
       ASSERT_TRUE(p.has_value()) << fov;
       EXPECT_NEAR(glm::length(*p - c.centre), c.radius, 1.0f) << fov;
     }
-    report("perspective_fov" + std::to_string(static_cast<int>(fov)) + "_alpha_deg",
-           alpha * 180 / kPi);
+    test::reportMeasured("perspective_fov" + std::to_string(static_cast<int>(fov)) + "_alpha_deg",
+                         alpha * 180 / kPi);
   }
 }
 
@@ -346,7 +342,7 @@ TEST(ProbeMapping, PerspectiveApproachesOrthographic) {
     }
     EXPECT_LT(worst, previous) << fov;
     previous = worst;
-    report("perspective_vs_ortho_max_rad_fov" + std::to_string(fov), worst);
+    test::reportMeasured("perspective_vs_ortho_max_rad_fov" + std::to_string(fov), worst);
   }
   EXPECT_LT(previous, 5e-3);  // at 0.25 degrees the two agree to a few milliradians
 }

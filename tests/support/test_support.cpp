@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -33,6 +34,11 @@ std::filesystem::path outputDir() {
   }
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+void reportMeasured(const std::string& name, double value) {
+  ::testing::Test::RecordProperty(name, std::to_string(value));
+  std::printf("[ measured ] %s = %.4g\n", name.c_str(), value);
 }
 
 void writeBytes(const std::filesystem::path& path, const std::string& bytes) {

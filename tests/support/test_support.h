@@ -15,6 +15,10 @@ std::filesystem::path samplePath(const std::string& relative);   // samples/...
 /// A fresh, empty folder under the build's test-output/ for this test (named suite.test).
 std::filesystem::path outputDir();
 
+/// Prints a measured figure ("[ measured ] name = value") and records it in the test XML, so the
+/// docs can quote what a test measured.
+void reportMeasured(const std::string& name, double value);
+
 /// Writes `bytes` to `path` as they are (for hand-made and damaged files).
 void writeBytes(const std::filesystem::path& path, const std::string& bytes);
 /// The whole file as bytes ("" when it cannot be read).
