@@ -4,7 +4,7 @@ file(GLOB relume_reconstruct_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DI
 add_library(relume_reconstruct STATIC ${relume_reconstruct_sources})
 target_include_directories(relume_reconstruct PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(relume_reconstruct
-  PUBLIC glm::glm relume_policy
+  PUBLIC glm::glm relume_policy OpenMeshCore
   PRIVATE ${OpenCV_LIBS} OpenEXR::OpenEXR TBB::tbb nlohmann_json::nlohmann_json Threads::Threads
-          Eigen3::Eigen)
+          Eigen3::Eigen Ceres::ceres)
 target_include_directories(relume_reconstruct SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

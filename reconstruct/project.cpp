@@ -148,7 +148,7 @@ class Reader {
       if (!primitives->is_array()) {
         fail("primitives", std::string("expected an array, got ") + typeName(*primitives));
       }
-      project.primitives_json = primitives->dump();
+      (void)primitives;  // TODO(project helper): read the typed primitives
     }
     return project;
   }
@@ -446,11 +446,7 @@ Status saveProject(const Project& project, const fs::path& path) {
                     {"srgb", tone.srgb},
                     {"gamma", shortest(tone.gamma)}}}};
 
-  Json primitives = Json::parse(project.primitives_json, nullptr, /*allow_exceptions=*/false);
-  if (!primitives.is_array()) {
-    return Error{"cannot write '" + file + "': primitives_json is not a JSON array"};
-  }
-  root["primitives"] = std::move(primitives);
+  root["primitives"] = Json::array();  // TODO(project helper): write the typed primitives
 
   // Check what is about to be written with the reader itself, so a project that would not load
   // back (a zero or non-finite direction, a duplicate line id, a negative distance) is refused

@@ -17,6 +17,7 @@
 #include "reconstruct/calibration.h"
 #include "reconstruct/probe_mapping.h"
 #include "reconstruct/result.h"
+#include "reconstruct/room_model.h"
 #include "reconstruct/tonemap.h"
 #include "reconstruct/view_camera.h"
 
@@ -87,9 +88,10 @@ struct Project {
   std::vector<ProjectLine> lines;
   std::optional<KnownDistance> scale;
   ProjectView view;
-  /// Reserved for the next step (primitives with their constraints): the `primitives` array as
-  /// compact JSON text, preserved unchanged through load and save. Always a JSON array.
-  std::string primitives_json = "[]";
+  /// The room's primitives with their picks and constraints (room_model.h), in creation order.
+  std::vector<Primitive> primitives;
+  /// Material groups; Primitive::material indexes this.
+  std::vector<MaterialGroup> materials = defaultMaterialGroups();
 
   bool operator==(const Project&) const = default;
 };
