@@ -15,6 +15,7 @@
 
 #include "app/cli_args.h"
 #include "app/cli_probe.h"
+#include "app/cli_solve.h"
 #include "reconstruct/hdr_io.h"
 #include "reconstruct/image.h"
 #include "reconstruct/probe_mapping.h"
@@ -43,6 +44,7 @@ With no command, relume opens the window. Commands (all headless, no display nee
   view IN OUT       render a perspective view of a probe to EXR (linear) or PNG
   info IN           describe an image: format, size, dynamic range, repairs, likely mapping
   views OUTDIR [IN] render the standard views of a probe (default: the bundled sample)
+  solve PROJECT     re-solve a scene project: room dimensions, mesh (OBJ/PLY), report (JSON)
   help [COMMAND]    this text, or a command's usage ('relume COMMAND --help' too)
 )";
 
@@ -128,6 +130,7 @@ const char* usageOf(const std::string& command) {
   if (command == "view") return kViewUsage;
   if (command == "info") return kInfoUsage;
   if (command == "views") return kViewsUsage;
+  if (command == "solve") return kSolveUsage;
   return nullptr;
 }
 
@@ -673,7 +676,8 @@ int runHelp(const std::vector<std::string>& rest) {
   }
   if (rest.size() > 1) throw UsageError("unexpected argument '" + rest[1] + "'");
   if (!usageOf(rest[0])) {
-    throw UsageError("unknown command '" + rest[0] + "' (commands: convert, view, info, views)");
+    throw UsageError("unknown command '" + rest[0] +
+                     "' (commands: convert, view, info, views, solve)");
   }
   printUsage(std::cout, rest[0]);
   return 0;
@@ -699,14 +703,16 @@ int dispatch(const std::string& command, const std::vector<std::string>& rest) {
   if (command == "view") return parseAndRun<ViewArgs>(command, rest, runView);
   if (command == "info") return parseAndRun<InfoArgs>(command, rest, runInfo);
   if (command == "views") return parseAndRun<ViewsArgs>(command, rest, runViews);
-  throw UsageError("unknown command '" + command + "' (commands: convert, view, info, views)");
+  if (command == "solve") return parseAndRun<SolveArgs>(command, rest, runSolve);
+  throw UsageError("unknown command '" + command +
+                   "' (commands: convert, view, info, views, solve)");
 }
 
 }  // namespace
 
 bool isCommand(const std::string& name) {
   return name == "convert" || name == "view" || name == "info" || name == "views" ||
-         name == "help" || isHelpFlag(name);
+         name == "solve" || name == "help" || isHelpFlag(name);
 }
 
 int runCommand(const std::vector<std::string>& args) {

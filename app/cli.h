@@ -1,13 +1,13 @@
 #pragma once
-// The command-line subcommands of `relume` (no ImGui): convert, view, info, views. The window
-// program and the tests call the same functions.
+// The command-line subcommands of `relume` (no ImGui): convert, view, info, views, solve. The
+// window program and the tests call the same functions.
 #include <filesystem>
 #include <string>
 #include <vector>
 
 namespace relume::cli {
 
-/// True when `name` is a subcommand (convert, view, info, views, help).
+/// True when `name` is a subcommand (convert, view, info, views, solve, help).
 bool isCommand(const std::string& name);
 /// Runs a subcommand; args[0] is its name. Prints results to stdout and errors (naming the file
 /// and what is wrong) to stderr. Returns the process exit code (0 on success).

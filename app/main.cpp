@@ -2,6 +2,7 @@
 //   relume                      open the window on the bundled sample probe; without a display,
 //                               render the sample's standard views headless instead
 //   relume PROBEFILE [options]  open the window on a probe
+//   relume --project FILE       open the window on a scene project (its probe, view and model)
 //   relume <command> ...        convert, view, info, views, help (no window)
 // Window options: --size WxH, --frames N (quit after N frames; GL errors then fail the run),
 // --screenshot PATH (save the last frame as PNG), --continuous (redraw without waiting for
@@ -46,11 +47,17 @@ bool displayAvailable() {
 
 void printUsage() {
   std::cout
-      << "usage: relume [PROBEFILE] [--size WxH] [--frames N] [--screenshot PATH] [--continuous]\n"
+      << "usage: relume [PROBEFILE] [--project FILE] [--size WxH] [--frames N]\n"
+         "              [--screenshot PATH] [--continuous]\n"
          "       relume <command> ...   (relume help lists the commands)\n"
          "In the window: drag to look around, scroll or +/- to zoom, arrows turn, R resets,\n"
-         "Ctrl+Z / Ctrl+Shift+Z undo/redo, Ctrl+O open, Ctrl+S save view, F12 screenshot,\n"
-         "Ctrl+Q quit.\n";
+         "Ctrl+Z / Ctrl+Shift+Z (Ctrl+Y) undo/redo, Ctrl+O open a probe, Ctrl+S save the project\n"
+         "(the view before there is one), Ctrl+Shift+S save the project as, F12 screenshot,\n"
+         "Ctrl+Q quit.\n"
+         "Modelling tools: N navigate, L line (X/Y/Z axis; Shift: of the selected line), W wall, C "
+         "ceiling, T rectangle,\n"
+         "B box, M scale, S select; right or middle drag turns the view in any tool; Escape\n"
+         "cancels, Delete removes the selection, V vanishing lines, G loupe.\n";
 }
 
 bool parseSize(const std::string& text, int* width, int* height) {
@@ -106,6 +113,10 @@ int main(int argc, char** argv) {
       const std::string* v = value("--screenshot");
       if (!v) return 1;
       options.screenshot_path = *v;
+    } else if (a == "--project") {
+      const std::string* v = value("--project");
+      if (!v) return 1;
+      options.project_path = *v;
     } else if (a == "--continuous") {
       options.continuous = true;
     } else if (a == "--screenshot-on-key") {
@@ -126,7 +137,7 @@ int main(int argc, char** argv) {
   }
 
   const fs::path sample = findSampleProbe();
-  if (!explicit_probe) {
+  if (!explicit_probe && options.project_path.empty()) {
     if (sample.empty()) {
       std::cerr << "relume: the sample probe " << kSampleProbe
                 << " was not found beside the executable or in the current folder\n";
@@ -141,7 +152,7 @@ int main(int argc, char** argv) {
     if (ran) return ran.value();
     why_no_window = ran.error().message;
   }
-  if (explicit_probe || !args.empty()) {
+  if (explicit_probe || !options.project_path.empty() || !args.empty()) {
     std::cerr << "relume: cannot open the window: " << why_no_window
               << "\n(use `relume view` or `relume convert` to work without one)\n";
     return 1;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 #include <system_error>
@@ -129,7 +130,8 @@ class Reader {
 
   Project read(const Json& root, const fs::path& folder) {
     Project project;
-    object(root, "", {"format_version", "probe", "lines", "scale", "view", "primitives"});
+    object(root, "",
+           {"format_version", "probe", "lines", "scale", "view", "materials", "primitives"});
     // The version first: a file from the future may have fields this build cannot read.
     const int version = integer(required(root, "", "format_version"), "format_version");
     if (version > kProjectFormatVersion) {
@@ -144,14 +146,20 @@ class Reader {
     if (const Json* lines = optional(root, "lines")) project.lines = readLines(*lines);
     if (const Json* scale = optional(root, "scale")) project.scale = readScale(*scale);
     if (const Json* view = optional(root, "view")) project.view = readView(*view);
+    // Materials before primitives: a primitive's material indexes them. A file without the
+    // member (written before it existed) gets the default groups.
+    if (const Json* materials = optional(root, "materials")) {
+      project.materials = readMaterials(*materials);
+    }
     if (const Json* primitives = optional(root, "primitives")) {
-      if (!primitives->is_array()) {
-        fail("primitives", std::string("expected an array, got ") + typeName(*primitives));
-      }
-      (void)primitives;  // TODO(project helper): read the typed primitives
+      project.primitives = readPrimitives(*primitives, project.materials.size());
     }
     return project;
   }
+
+  // Strict mode is for saveProject's check: a pick direction that load would renormalise is
+  // refused, so that save -> load stays exact.
+  void setStrictDirections(bool strict) { strict_directions_ = strict; }
 
  private:
   ProjectProbe readProbe(const Json& value, const fs::path& folder) {
@@ -293,7 +301,241 @@ class Reader {
     return view;
   }
 
+  std::vector<MaterialGroup> readMaterials(const Json& value) {
+    if (!value.is_array()) {
+      fail("materials", std::string("expected an array, got ") + typeName(value));
+    }
+    std::vector<MaterialGroup> materials;
+    for (size_t i = 0; i < value.size(); ++i) {
+      const std::string f = element("materials", i);
+      object(value[i], f, {"name", "colour"});
+      MaterialGroup group;
+      group.name = string(required(value[i], f, "name"), member(f, "name"));
+      if (const Json* colour = optional(value[i], "colour")) {
+        const std::string c = member(f, "colour");
+        if (!colour->is_array() || colour->size() != 3 ||
+            !std::all_of(colour->begin(), colour->end(),
+                         [](const Json& x) { return x.is_number(); })) {
+          fail(c, "expected an array of 3 numbers");
+        }
+        for (int k = 0; k < 3; ++k) {
+          group.display_colour[k] = numberFloat((*colour)[k], c);
+          range(group.display_colour[k] >= 0.0f && group.display_colour[k] <= 1.0f, c,
+                "expected sRGB components in [0, 1]");
+        }
+      }
+      materials.push_back(group);
+    }
+    return materials;
+  }
+
+  std::vector<Primitive> readPrimitives(const Json& value, size_t material_count) {
+    if (!value.is_array()) {
+      fail("primitives", std::string("expected an array, got ") + typeName(value));
+    }
+    std::vector<Primitive> primitives;
+    for (size_t i = 0; i < value.size(); ++i) {
+      primitives.push_back(readPrimitive(value[i], element("primitives", i), material_count));
+    }
+    checkReferences(primitives);
+    return primitives;
+  }
+
+  Primitive readPrimitive(const Json& value, const std::string& f, size_t material_count) {
+    object(value, f, {"id", "kind", "name", "material", "axis", "support", "snaps", "picks"});
+    Primitive p;
+    p.id = integer(required(value, f, "id"), member(f, "id"));
+    const std::string kind = string(required(value, f, "kind"), member(f, "kind"));
+    const std::optional<PrimitiveKind> parsed = parsePrimitiveKind(kind);
+    range(parsed.has_value(), member(f, "kind"),
+          "unknown kind '" + kind + "' (expected floor, ceiling, wall, rectangle or box)");
+    p.kind = *parsed;
+    if (const Json* name = optional(value, "name")) p.name = string(*name, member(f, "name"));
+    if (const Json* material = optional(value, "material")) {
+      p.material = integer(*material, member(f, "material"));
+      range(p.material >= 0 && static_cast<size_t>(p.material) < material_count,
+            member(f, "material"),
+            material_count == 0
+                ? "no material groups to index (materials is empty)"
+                : "expected an index into materials (0.." + std::to_string(material_count - 1) +
+                      "), got " + std::to_string(p.material));
+    }
+
+    if (p.kind == PrimitiveKind::kWall) {
+      const std::string axis = string(required(value, f, "axis"), member(f, "axis"));
+      if (axis == "X") {
+        p.wall_axis = Axis::kX;
+      } else if (axis == "Y") {
+        p.wall_axis = Axis::kY;
+      } else {
+        fail(member(f, "axis"),
+             "unknown wall axis '" + axis + "' (expected X for x = d or Y for y = d)");
+      }
+    }
+    if (p.kind == PrimitiveKind::kRectangle || p.kind == PrimitiveKind::kBox) {
+      p.support = readSupport(required(value, f, "support"), member(f, "support"), p.kind);
+    }
+    if (p.kind == PrimitiveKind::kBox) {
+      if (const Json* snaps = optional(value, "snaps")) {
+        const std::string s = member(f, "snaps");
+        if (!snaps->is_array()) fail(s, std::string("expected an array, got ") + typeName(*snaps));
+        for (size_t k = 0; k < snaps->size(); ++k) {
+          const std::string sk = element(s, k);
+          object((*snaps)[k], sk, {"wall"});
+          p.snaps.push_back({integer(required((*snaps)[k], sk, "wall"), member(sk, "wall"))});
+        }
+      }
+    }
+
+    if (const Json* picks = optional(value, "picks")) {
+      const std::string pf = member(f, "picks");
+      if (!picks->is_array()) fail(pf, std::string("expected an array, got ") + typeName(*picks));
+      for (size_t k = 0; k < picks->size(); ++k) {
+        p.picks.push_back(readPick((*picks)[k], element(pf, k), p.kind));
+      }
+    }
+    return p;
+  }
+
+  SupportRef readSupport(const Json& value, const std::string& f, PrimitiveKind owner) {
+    object(value, f, {"kind", "id"});
+    SupportRef support;
+    const std::string kind = string(required(value, f, "kind"), member(f, "kind"));
+    const std::optional<SupportRef::Kind> parsed = parseSupportKind(kind);
+    range(parsed.has_value(), member(f, "kind"),
+          "unknown support '" + kind + "' (expected floor, ceiling, wall or box_top)");
+    support.kind = *parsed;
+    if (owner == PrimitiveKind::kBox) {
+      range(support.kind == SupportRef::Kind::kFloor || support.kind == SupportRef::Kind::kBoxTop,
+            member(f, "kind"), "a box rests on the floor or on a box_top, not on a " + kind);
+    }
+    if (support.kind == SupportRef::Kind::kWall || support.kind == SupportRef::Kind::kBoxTop) {
+      support.primitive_id = integer(required(value, f, "id"), member(f, "id"));
+    }
+    return support;
+  }
+
+  PrimitivePick readPick(const Json& value, const std::string& f, PrimitiveKind owner) {
+    object(value, f, {"role", "corner", "dir"});
+    PrimitivePick pick;
+    const std::string role = string(required(value, f, "role"), member(f, "role"));
+    const std::optional<PickRole> parsed = parsePickRole(role);
+    range(parsed.has_value(), member(f, "role"),
+          "unknown role '" + role + "' (expected floor_edge, ceiling_edge, corner or top)");
+    pick.role = *parsed;
+    // Which roles make sense on which primitive (room_model.h). The floor and the ceiling take
+    // any: the solve does not use their own picks (it warns), and a file keeps them.
+    bool allowed = false;
+    switch (owner) {
+      case PrimitiveKind::kFloor:
+      case PrimitiveKind::kCeiling:
+        allowed = true;
+        break;
+      case PrimitiveKind::kRectangle:
+        allowed = pick.role == PickRole::kCorner;
+        break;
+      case PrimitiveKind::kWall:
+        allowed = pick.role == PickRole::kFloorEdge || pick.role == PickRole::kCeilingEdge;
+        break;
+      case PrimitiveKind::kBox:
+        allowed = pick.role == PickRole::kCorner || pick.role == PickRole::kTop;
+        break;
+    }
+    range(allowed, member(f, "role"),
+          "a " + std::string(primitiveKindName(owner)) + " has no '" + role + "' picks");
+    if (pick.role == PickRole::kCorner || pick.role == PickRole::kTop) {
+      const Json& corner = required(value, f, "corner");
+      const std::string c = member(f, "corner");
+      if (!corner.is_number_integer() || corner.get<std::int64_t>() < 0 ||
+          corner.get<std::int64_t>() > 3) {
+        fail(c, "expected an integer 0..3, got " + corner.dump());
+      }
+      pick.corner = corner.get<int>();
+    }
+    const std::string d = member(f, "dir");
+    const Json& dir = required(value, f, "dir");
+    pick.dir = direction(dir, d);
+    if (strict_directions_) {
+      const double length =
+          glm::length(glm::dvec3(dir[0].get<double>(), dir[1].get<double>(), dir[2].get<double>()));
+      range(std::abs(length - 1.0) <= kUnitTolerance, d,
+            "not a unit direction (length " + Json(length).dump() + ")");
+    }
+    return pick;
+  }
+
+  // Ids unique; supports and snaps name existing primitives of the right kind; no box stacked
+  // on itself, directly or through others; at most one snap per wall axis.
+  static void checkReferences(const std::vector<Primitive>& primitives) {
+    std::map<int, size_t> index_of;
+    int floors = 0, ceilings = 0;
+    for (size_t i = 0; i < primitives.size(); ++i) {
+      const Primitive& p = primitives[i];
+      const std::string f = element("primitives", i);
+      range(index_of.emplace(p.id, i).second, member(f, "id"),
+            "duplicate id " + std::to_string(p.id));
+      floors += p.kind == PrimitiveKind::kFloor;
+      ceilings += p.kind == PrimitiveKind::kCeiling;
+      range(floors <= 1 && ceilings <= 1, member(f, "kind"),
+            std::string("a second ") + primitiveKindName(p.kind) + " (a room has one)");
+    }
+    const auto kindOf = [&](int id) -> const Primitive* {
+      const auto it = index_of.find(id);
+      return it == index_of.end() ? nullptr : &primitives[it->second];
+    };
+    const auto expectKind = [&](const std::string& field, int id, PrimitiveKind kind) {
+      const Primitive* target = kindOf(id);
+      range(target != nullptr, field, "no primitive with id " + std::to_string(id));
+      range(target->kind == kind, field,
+            "primitive " + std::to_string(id) + " is a " + primitiveKindName(target->kind) +
+                ", expected a " + primitiveKindName(kind));
+    };
+    for (size_t i = 0; i < primitives.size(); ++i) {
+      const Primitive& p = primitives[i];
+      const std::string f = element("primitives", i);
+      if (p.kind == PrimitiveKind::kRectangle || p.kind == PrimitiveKind::kBox) {
+        const std::string s = member(f, "support");
+        switch (p.support.kind) {
+          case SupportRef::Kind::kWall:
+            expectKind(member(s, "id"), p.support.primitive_id, PrimitiveKind::kWall);
+            break;
+          case SupportRef::Kind::kBoxTop:
+            range(p.support.primitive_id != p.id, member(s, "id"), "a box cannot rest on itself");
+            expectKind(member(s, "id"), p.support.primitive_id, PrimitiveKind::kBox);
+            break;
+          case SupportRef::Kind::kCeiling:
+            range(ceilings == 1, member(s, "kind"), "the project has no ceiling");
+            break;
+          case SupportRef::Kind::kFloor:
+            break;
+        }
+      }
+      bool snapped[2] = {false, false};
+      for (size_t k = 0; k < p.snaps.size(); ++k) {
+        const std::string sk = member(element(member(f, "snaps"), k), "wall");
+        expectKind(sk, p.snaps[k].wall_id, PrimitiveKind::kWall);
+        const int axis = static_cast<int>(kindOf(p.snaps[k].wall_id)->wall_axis);
+        range(!snapped[axis], sk,
+              std::string("a second snap on a wall of axis ") + axisName(static_cast<Axis>(axis)) +
+                  " (at most one per axis)");
+        snapped[axis] = true;
+      }
+    }
+    // Stacks end on the floor: following box_top supports from any box reaches a box on the
+    // floor within as many steps as there are boxes.
+    for (size_t i = 0; i < primitives.size(); ++i) {
+      const Primitive* p = &primitives[i];
+      if (p->kind != PrimitiveKind::kBox) continue;
+      for (size_t steps = 0; p->support.kind == SupportRef::Kind::kBoxTop; ++steps) {
+        range(steps <= primitives.size(), member(element("primitives", i), "support"),
+              "boxes stacked in a cycle");
+        p = kindOf(p->support.primitive_id);
+      }
+    }
+  }
+
   std::vector<std::string>* warnings_;
+  bool strict_directions_ = false;
 };
 
 // 1-based line and column of a 0-based byte offset into `text`.
@@ -317,6 +559,37 @@ double shortest(float x) {
 }
 
 Json vec3(const glm::dvec3& v) { return Json::array({v.x, v.y, v.z}); }
+
+// Only the members a kind uses are written (axis for walls, support for rectangles and boxes,
+// snaps for boxes, corner for corner and top picks), as the reader reads them.
+Json primitiveJson(const Primitive& p) {
+  Json j;
+  j["id"] = p.id;
+  j["kind"] = primitiveKindName(p.kind);
+  j["name"] = p.name;
+  j["material"] = p.material;
+  if (p.kind == PrimitiveKind::kWall) j["axis"] = axisName(p.wall_axis);
+  if (p.kind == PrimitiveKind::kRectangle || p.kind == PrimitiveKind::kBox) {
+    Json& support = j["support"];
+    support["kind"] = supportKindName(p.support.kind);
+    if (p.support.kind == SupportRef::Kind::kWall || p.support.kind == SupportRef::Kind::kBoxTop) {
+      support["id"] = p.support.primitive_id;
+    }
+  }
+  if (p.kind == PrimitiveKind::kBox) {
+    Json& snaps = j["snaps"] = Json::array();
+    for (const WallSnap& snap : p.snaps) snaps.push_back({{"wall", snap.wall_id}});
+  }
+  Json& picks = j["picks"] = Json::array();
+  for (const PrimitivePick& pick : p.picks) {
+    Json pj;
+    pj["role"] = pickRoleName(pick.role);
+    if (pick.role == PickRole::kCorner || pick.role == PickRole::kTop) pj["corner"] = pick.corner;
+    pj["dir"] = vec3(pick.dir);
+    picks.push_back(std::move(pj));
+  }
+  return j;
+}
 
 }  // namespace
 
@@ -446,13 +719,24 @@ Status saveProject(const Project& project, const fs::path& path) {
                     {"srgb", tone.srgb},
                     {"gamma", shortest(tone.gamma)}}}};
 
-  root["primitives"] = Json::array();  // TODO(project helper): write the typed primitives
+  Json& materials = root["materials"] = Json::array();
+  for (const MaterialGroup& group : project.materials) {
+    materials.push_back({{"name", group.name},
+                         {"colour",
+                          {shortest(group.display_colour.r), shortest(group.display_colour.g),
+                           shortest(group.display_colour.b)}}});
+  }
+  Json& primitives = root["primitives"] = Json::array();
+  for (const Primitive& primitive : project.primitives)
+    primitives.push_back(primitiveJson(primitive));
 
   // Check what is about to be written with the reader itself, so a project that would not load
   // back (a zero or non-finite direction, a duplicate line id, a negative distance) is refused
   // rather than saved.
   try {
-    Reader(nullptr).read(root, folder);
+    Reader checker(nullptr);
+    checker.setStrictDirections(true);
+    checker.read(root, folder);
   } catch (const FieldError& e) {
     return Error{"cannot write '" + file + "': " + e.field + ": " + e.what};
   }

@@ -105,7 +105,10 @@ Expected<Project> loadProject(const std::filesystem::path& path,
                               std::vector<std::string>* warnings = nullptr);
 
 /// Writes the project as pretty JSON (2-space indent), atomically (temporary file + rename), the
-/// probe path relative to the project file's folder. save -> load is exact.
+/// probe path relative to the project file's folder. save -> load is exact. A project that would
+/// not load back is refused with the field named: duplicate ids, a support or snap naming a
+/// missing primitive or one of the wrong kind, a material index out of range, a zero or
+/// non-unit pick direction (docs/project-format.md, "Primitives").
 Status saveProject(const Project& project, const std::filesystem::path& path);
 
 /// The autosave file beside a project: "room.relume.json" -> "room.relume.autosave.json".

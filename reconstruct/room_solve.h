@@ -8,15 +8,20 @@
 // is its wall's offset, a box on a box stands at its top, a rectangle on a wall lies at the wall's
 // offset). The solve runs in model units with the probe centre 1 unit above the floor, which fixes
 // the gauge: angular residuals do not change when the whole room is scaled about the floor point
-// below the probe. The known distance then gives metres per unit.
+// below the probe. The known distance then gives metres per unit (for two_points, the two floor
+// points are unknowns too, so their picks' noise reaches the scale's uncertainty).
 //
-// Residuals, all angles (radians inside, degrees in the report): a calibration line's two end
-// directions against the great circle through its axis's vanishing direction, the same as
-// calibrate(); a corner or top pick against the direction from the probe centre to its predicted
-// corner; an edge pick against the great circle of its predicted edge line. Ceres
-// (Levenberg-Marquardt, a Cauchy loss on picks flagged as outliers) minimises their sum of
-// squares; the covariance of the parameters, scaled to the pick noise, gives the uncertainty of
-// every dimension.
+// Residuals, all angles (radians inside, degrees in the report), each in units of one pick
+// direction's noise: a calibration line's great circle against its axis's vanishing direction
+// R^T e_axis (the sine of the angle between them, as calibrate() reports it, divided by its
+// standard deviation per unit end-direction noise, so a line weighs what its two end picks say;
+// lines calibrate() flags likely_misassigned are left out); a corner or top pick against the
+// direction from the probe centre to its predicted corner (two tangent-plane components); an
+// edge pick against the plane through the probe centre and its predicted edge line. Ceres
+// (Levenberg-Marquardt) minimises their sum of squares; picks far above the others are flagged as
+// outliers (judged against a fit with a Cauchy loss on every pick) and keep a Cauchy loss in the
+// final fit. The covariance of the parameters, scaled to the pick noise sigma^2, propagated
+// linearly (with the scale's own uncertainty), gives the uncertainty of every dimension.
 #include <array>
 #include <optional>
 #include <string>
@@ -46,6 +51,9 @@ struct RoomSolveOptions {
   bool uncertainties = true;
   /// Grazing guard for picks placed on a plane by intersection (calibration.h).
   double min_plane_angle_deg = kMinPlaneElevationDeg;
+
+  /// True when every field is in range (solveRoom requires it).
+  bool check() const;
 };
 
 /// A length of the model and its standard deviation, metres.
@@ -91,10 +99,10 @@ struct RoomSolution {
   Calibration calibration;  // calibrate()'s result (its world_from_probe before refinement)
   glm::dmat3 world_from_probe{1.0};  // after the joint refinement
   double metres_per_unit = 1.0;
-  Dimension probe_height;  // the probe centre above the floor, metres
-  std::vector<SolvedPrimitive> primitives;  // in input order
-  std::vector<PickResidual> picks;           // every pick of every primitive
-  std::vector<double> line_residual_deg;     // per calibration line, after refinement
+  Dimension probe_height;                   // the probe centre above the floor, metres
+  std::vector<SolvedPrimitive> primitives;  // one per input primitive, in input order
+  std::vector<PickResidual> picks;          // every pick of every primitive
+  std::vector<double> line_residual_deg;    // per calibration line, after refinement
   RoomDimensions room;
   double rms_pick_residual_deg = 0.0;
   double rms_line_residual_deg = 0.0;
@@ -103,8 +111,9 @@ struct RoomSolution {
   double sigma_deg = 0.0;
   int iterations = 0;
   double solve_ms = 0.0;
-  /// Primitives that could not be placed are left out of `primitives` and described here
-  /// (naming the primitive and pick), as are ill-conditioned axes and outlier picks.
+  /// Ill-conditioned axes, lines left out as likely mis-assigned, outlier picks, an unset scale,
+  /// a rank-deficient covariance, ignored picks (naming the line, primitive or pick). A
+  /// primitive that cannot be placed is an error of solveRoom, not a warning.
   std::vector<std::string> warnings;
 };
 

@@ -463,7 +463,8 @@ TEST(CliHelp, EveryCommandHasUsage) {
   EXPECT_TRUE(cli::isCommand("--help"));
   EXPECT_FALSE(cli::isCommand("--width"));
   EXPECT_FALSE(cli::isCommand("probe.exr"));
-  for (const char* command : {"convert", "view", "info", "views"}) {
+  EXPECT_TRUE(cli::isCommand("solve"));
+  for (const char* command : {"convert", "view", "info", "views", "solve"}) {
     for (const std::vector<std::string>& args :
          {std::vector<std::string>{command, "--help"}, {command, "-h"}, {"help", command}}) {
       const RunResult r = run(args);

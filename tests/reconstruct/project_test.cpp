@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -44,7 +45,18 @@ const std::string kValid = R"({
   "scale": {"kind": "two_points", "metres": 2.5, "a": [0.3, 0.4, -1], "b": [-0.3, 0.4, -1]},
   "view": {"camera": {"yaw_deg": 30, "pitch_deg": -5, "fov_y_deg": 60},
            "tone": {"exposure_stops": -1.5, "srgb": false, "gamma": 2.4}},
-  "primitives": []
+  "materials": [{"name": "floor", "colour": [0.5, 0.25, 0]}, {"name": "walls", "colour": [1, 1, 1]}],
+  "primitives": [
+    {"id": 1, "kind": "floor", "material": 0},
+    {"id": 2, "kind": "wall", "name": "north", "material": 1, "axis": "Y",
+     "picks": [{"role": "floor_edge", "dir": [0, 1, -0.5]}]},
+    {"id": 3, "kind": "box", "name": "bed", "material": 1, "support": {"kind": "floor"},
+     "snaps": [{"wall": 2}],
+     "picks": [{"role": "corner", "corner": 0, "dir": [0.5, 1, -1]},
+               {"role": "top", "corner": 1, "dir": [-0.5, 1, -0.2]}]},
+    {"id": 4, "kind": "rectangle", "name": "door", "support": {"kind": "wall", "id": 2},
+     "picks": [{"role": "corner", "corner": 2, "dir": [0.2, 1, 0.1]}]}
+  ]
 }
 )";
 
@@ -78,7 +90,89 @@ Project fullProject(const fs::path& dir) {
                           glm::normalize(glm::dvec3(-0.3, 0.45, -1.0))};
   p.view.camera = ViewCamera{-123.456f, 12.75f, 63.3f};
   p.view.tone = ToneMap{-2.25f, false, 2.4f};
-  p.primitives_json = R"([{"kind":"box","size":[1,2.5,3],"zeta":null,"alpha":true}])";
+  p.materials = {{"oak floor", {0.61f, 0.4321f, 0.1f}},
+                 {"plaster", {0.9f, 0.9f, 0.85f}},
+                 {"", {0.0f, 1.0f, 1.0f / 3.0f}}};
+  // Every kind, pick role, support kind and a two-wall snap, with directions that have no
+  // short decimal form; ids neither sorted nor contiguous, and sharing numbers with line ids.
+  const auto unit = [](double x, double y, double z) {
+    return glm::normalize(glm::dvec3(x, y, z));
+  };
+  using K = PrimitiveKind;
+  using R = PickRole;
+  using S = SupportRef::Kind;
+  p.primitives = {
+      {20, K::kFloor, "floor", 0, Axis::kX, {}, {}, {}},
+      {3,
+       K::kCeiling,
+       "ceiling",
+       1,
+       Axis::kX,
+       {},
+       {},
+       {{unit(0.1, 0.7, 1.0 / 3.0), R::kCorner, 0}}},
+      {5,
+       K::kWall,
+       "east",
+       1,
+       Axis::kX,
+       {},
+       {},
+       {{unit(1.0, 0.3, -0.4), R::kFloorEdge, 0}, {unit(1.0, -0.2, 0.45), R::kCeilingEdge, 0}}},
+      {6, K::kWall, "north", 1, Axis::kY, {}, {}, {{unit(-0.1, 1.0, -0.3), R::kFloorEdge, 0}}},
+      {7,
+       K::kRectangle,
+       "door",
+       2,
+       Axis::kX,
+       {S::kWall, 6},
+       {},
+       {{unit(0.2, 1.0, -0.3), R::kCorner, 0}, {unit(0.4, 1.0, 0.2), R::kCorner, 1}}},
+      {8,
+       K::kBox,
+       "bed",
+       2,
+       Axis::kX,
+       {S::kFloor, -1},
+       {{5}, {6}},
+       {{unit(0.5, 0.9, -0.7), R::kCorner, 0},
+        {unit(0.7, 0.8, -0.6), R::kCorner, 1},
+        {unit(0.6, 0.9, -0.5), R::kCorner, 2},
+        {unit(0.6, 0.8, -0.1), R::kTop, 3}}},
+      {9,
+       K::kBox,
+       "lamp",
+       2,
+       Axis::kX,
+       {S::kBoxTop, 8},
+       {},
+       {{unit(0.55, 0.85, -0.4), R::kCorner, 3}, {unit(0.55, 0.85, -0.2), R::kTop, 2}}},
+      {10,
+       K::kRectangle,
+       "rug",
+       0,
+       Axis::kX,
+       {S::kFloor, -1},
+       {},
+       {{unit(-0.2, -0.5, -1.0), R::kCorner, 0}, {unit(0.1, -0.6, -1.0), R::kCorner, 1}}},
+      {11,
+       K::kRectangle,
+       "book",
+       2,
+       Axis::kX,
+       {S::kBoxTop, 8},
+       {},
+       {{unit(0.5, 0.85, -0.55), R::kCorner, 1}}},
+      {12,
+       K::kRectangle,
+       "skylight",
+       2,
+       Axis::kX,
+       {S::kCeiling, -1},
+       {},
+       {{unit(0.1, 0.2, 1.0), R::kCorner, 0}, {unit(-0.1, 0.3, 1.0), R::kCorner, 1}}},
+      {-4, K::kBox, "", 2, Axis::kX, {S::kFloor, -1}, {}, {}},  // no picks yet
+  };
   return p;
 }
 
@@ -94,7 +188,9 @@ TEST(Project, RoundTripOfEveryFieldIsExact) {
   EXPECT_TRUE(warnings.empty());
   EXPECT_TRUE(*loaded == project);  // bit-exact: operator== compares every double and float
   EXPECT_EQ(loaded->lines[0].a, project.lines[0].a);
-  EXPECT_EQ(loaded->primitives_json, project.primitives_json);  // member order kept
+  EXPECT_TRUE(loaded->primitives == project.primitives);  // in the order given
+  EXPECT_TRUE(loaded->materials == project.materials);
+  EXPECT_EQ(loaded->primitives[5].picks[3].dir, project.primitives[5].picks[3].dir);
 
   // Saving what was loaded writes the same bytes.
   const std::string first = readText(file);
@@ -189,6 +285,155 @@ TEST(Project, UnknownFieldsAreWarningsNotErrors) {
   EXPECT_EQ(warnings[1], file.string() + ": probe.sharpness: unknown field, ignored");
 }
 
+TEST(Project, UnknownFieldsInPrimitivesAndMaterialsAreWarnings) {
+  const fs::path file = test::outputDir() / "future.relume.json";
+  std::string text = replaced(kValid, "{\"name\": \"walls\",", R"({"name": "walls", "gloss": 1,)");
+  text = replaced(text, "\"name\": \"bed\",", R"("name": "bed", "mass_kg": 80,)");
+  text = replaced(text, "{\"kind\": \"floor\"}", R"({"kind": "floor", "tilt": 0})");
+  text = replaced(text, "{\"wall\": 2}", R"({"wall": 2, "gap": 0.01})");
+  text = replaced(text, "\"role\": \"top\",", R"("role": "top", "weight": 2,)");
+  // Members a kind does not use are known fields, read by the kinds that use them.
+  text = replaced(text, "{\"id\": 1, \"kind\": \"floor\",",
+                  R"({"id": 1, "kind": "floor", "axis": "Q",)");
+  writeText(file, text);
+  std::vector<std::string> warnings;
+  Expected<Project> loaded = loadProject(file, &warnings);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  const std::vector<std::string> expected = {
+      file.string() + ": materials[1].gloss: unknown field, ignored",
+      file.string() + ": primitives[2].mass_kg: unknown field, ignored",
+      file.string() + ": primitives[2].support.tilt: unknown field, ignored",
+      file.string() + ": primitives[2].snaps[0].gap: unknown field, ignored",
+      file.string() + ": primitives[2].picks[1].weight: unknown field, ignored",
+  };
+  EXPECT_EQ(warnings, expected);
+
+  // What was read is the document's content.
+  const Project& p = *loaded;
+  ASSERT_EQ(p.materials.size(), 2u);
+  EXPECT_EQ(p.materials[0].name, "floor");
+  EXPECT_EQ(p.materials[0].display_colour, glm::vec3(0.5f, 0.25f, 0.0f));
+  ASSERT_EQ(p.primitives.size(), 4u);
+  EXPECT_EQ(p.primitives[0].kind, PrimitiveKind::kFloor);
+  EXPECT_EQ(p.primitives[0].wall_axis, Axis::kX);  // not a wall: "axis" is not read
+  EXPECT_EQ(p.primitives[1].wall_axis, Axis::kY);
+  ASSERT_EQ(p.primitives[1].picks.size(), 1u);
+  EXPECT_EQ(p.primitives[1].picks[0].role, PickRole::kFloorEdge);
+  EXPECT_NEAR(glm::length(p.primitives[1].picks[0].dir), 1.0, 1e-15);  // renormalised
+  EXPECT_NEAR(p.primitives[1].picks[0].dir.z, -0.5 / std::sqrt(1.25), 1e-15);
+  const Primitive& bed = p.primitives[2];
+  EXPECT_EQ(bed.name, "bed");
+  EXPECT_EQ(bed.material, 1);
+  EXPECT_EQ(bed.support, (SupportRef{SupportRef::Kind::kFloor, -1}));
+  ASSERT_EQ(bed.snaps.size(), 1u);
+  EXPECT_EQ(bed.snaps[0].wall_id, 2);
+  ASSERT_EQ(bed.picks.size(), 2u);
+  EXPECT_EQ(bed.picks[1].role, PickRole::kTop);
+  EXPECT_EQ(bed.picks[1].corner, 1);
+  const Primitive& door = p.primitives[3];
+  EXPECT_EQ(door.material, 0);  // "material" left out: the first group
+  EXPECT_EQ(door.support, (SupportRef{SupportRef::Kind::kWall, 2}));
+  EXPECT_EQ(door.picks[0].corner, 2);
+}
+
+TEST(Project, FileWithoutMaterialsGetsTheDefaultGroups) {
+  const fs::path file = test::outputDir() / "old.relume.json";
+  writeText(file, R"({"format_version": 1, "probe": {"path": "p.exr", "mapping": "equirect"},
+                      "primitives": [{"id": 0, "kind": "floor", "material": 4}]})");
+  Expected<Project> loaded = loadProject(file);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  EXPECT_TRUE(loaded->materials == defaultMaterialGroups());
+  EXPECT_EQ(loaded->primitives.at(0).material, 4);  // "furniture" of the defaults
+  // An explicitly empty list is the user's choice and is kept; nothing may index it then.
+  writeText(file, R"({"format_version": 1, "probe": {"path": "p.exr", "mapping": "equirect"},
+                      "materials": []})");
+  loaded = loadProject(file);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  EXPECT_TRUE(loaded->materials.empty());
+  writeText(file, R"({"format_version": 1, "probe": {"path": "p.exr", "mapping": "equirect"},
+                      "materials": [], "primitives": [{"id": 0, "kind": "floor", "material": 0}]})");
+  loaded = loadProject(file);
+  ASSERT_FALSE(loaded);
+  EXPECT_NE(loaded.error().message.find("primitives[0].material: no material groups"),
+            std::string::npos)
+      << loaded.error().message;
+}
+
+TEST(Project, SaveRefusesPrimitivesThatWouldNotLoadBack) {
+  const fs::path dir = test::outputDir();
+  const Project project = fullProject(dir);
+  const fs::path file = dir / "room.relume.json";
+  struct Case {
+    std::function<void(Project&)> edit;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {[](Project& p) { p.primitives[4].id = 5; }, "primitives[4].id: duplicate id 5"},
+      {[](Project& p) { p.primitives[4].support.primitive_id = 8; },
+       "primitives[4].support.id: primitive 8 is a box, expected a wall"},
+      {[](Project& p) { p.primitives[6].support.primitive_id = 42; },
+       "primitives[6].support.id: no primitive with id 42"},
+      {[](Project& p) {
+         p.primitives[5].support = {SupportRef::Kind::kBoxTop, 9};
+       },
+       "primitives[5].support: boxes stacked in a cycle"},
+      {[](Project& p) {
+         p.primitives[5].support = {SupportRef::Kind::kCeiling, -1};
+       },
+       "primitives[5].support.kind: a box rests on the floor or on a box_top, not on a ceiling"},
+      {[](Project& p) {
+         p.primitives[5].snaps = {{5}, {20}};
+       },
+       "primitives[5].snaps[1].wall: primitive 20 is a floor, expected a wall"},
+      {[](Project& p) {
+         p.primitives[5].snaps = {{6}, {6}};
+       },
+       "primitives[5].snaps[1].wall: a second snap on a wall of axis Y (at most one per axis)"},
+      {[](Project& p) { p.primitives[2].material = 3; },
+       "primitives[2].material: expected an index into materials (0..2), got 3"},
+      {[](Project& p) { p.primitives[5].picks[1].corner = 4; },
+       "primitives[5].picks[1].corner: expected an integer 0..3, got 4"},
+      {[](Project& p) {
+         p.primitives[3].picks[0].dir = {0.0, 0.0, 0.0};
+       },
+       "primitives[3].picks[0].dir: zero direction"},
+      {[](Project& p) {
+         p.primitives[3].picks[0].dir = {0.0, 2.0, 0.0};
+       },
+       "primitives[3].picks[0].dir: not a unit direction (length 2.0)"},
+      {[](Project& p) { p.primitives[3].picks[0].dir.x = std::nan(""); },
+       "primitives[3].picks[0].dir: expected a finite number"},
+      {[](Project& p) { p.primitives[2].wall_axis = Axis::kZ; },
+       "primitives[2].axis: unknown wall axis 'Z'"},
+      {[](Project& p) { p.primitives[2].picks[0].role = PickRole::kTop; },
+       "primitives[2].picks[0].role: a wall has no 'top' picks"},
+      {[](Project& p) { p.materials[1].display_colour.g = 1.5f; },
+       "materials[1].colour: expected sRGB components in [0, 1]"},
+      {[](Project& p) { p.primitives.push_back(p.primitives[1]), p.primitives.back().id = 99; },
+       "primitives[11].kind: a second ceiling (a room has one)"},
+      {[](Project& p) { p.primitives.erase(p.primitives.begin() + 1); },
+       "primitives[8].support.kind: the project has no ceiling"},
+  };
+  ASSERT_TRUE(saveProject(project, file));
+  const std::string before = readText(file);
+  for (const Case& c : cases) {
+    Project broken = project;
+    c.edit(broken);
+    const Status status = saveProject(broken, file);
+    ASSERT_FALSE(status) << "saved: " << c.message;
+    EXPECT_EQ(status.message().rfind("cannot write '" + file.string() + "': " + c.message, 0), 0u)
+        << "got: " << status.message() << "\nwanted: " << c.message;
+  }
+  EXPECT_EQ(readText(file), before);
+  // Directions that are unit to the last bit but not exactly 1 in length are kept as they are.
+  Project fine = project;
+  fine.primitives[3].picks[0].dir = glm::normalize(glm::dvec3(1.0, 1.0, 1.0));
+  ASSERT_TRUE(saveProject(fine, file)) << saveProject(fine, file).message();
+  Expected<Project> loaded = loadProject(file);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  EXPECT_TRUE(*loaded == fine);
+}
+
 TEST(Project, NotJsonGivesLineAndColumn) {
   const fs::path file = test::outputDir() / "bad.relume.json";
   writeText(file, "{\n  \"format_version\": 1,\n  \"probe\": x\n}\n");
@@ -237,7 +482,7 @@ TEST(Project, EveryMalformedFieldIsNamed) {
       {"\"latlong_width\": 1024", "\"latlong_width\": 10.5",
        "probe.latlong_width: expected an integer"},
       {"\"srgb\": false", "\"srgb\": 0", "view.tone.srgb: expected true or false"},
-      {"\"primitives\": []", "\"primitives\": {}", "primitives: expected an array"},
+      {"\"primitives\": [", "\"primitives\": {}, \"x\": [", "primitives: expected an array"},
       {"\"lines\": [", "\"lines\": 5, \"x\": [", "lines: expected an array"},
       {"{\"id\": 7, \"axis\": \"Z\", \"a\": [0, 1, 1], \"b\": [0, 1, -1]}", "[7]",
        "lines[1]: expected an object"},
@@ -269,6 +514,68 @@ TEST(Project, EveryMalformedFieldIsNamed) {
       {"\"format_version\": 1,", "", "format_version: missing (required)"},
       {"\"axis\": \"Z\",", "", "lines[1].axis: missing (required)"},
       {", \"a\": [0.3, 0.4, -1]", "", "scale.a: missing (required)"},
+      // Primitives and materials: wrong types, values and references, each naming its path.
+      {"\"materials\": [", "\"materials\": 3, \"y\": [", "materials: expected an array"},
+      {"{\"name\": \"walls\", ", "{", "materials[1].name: missing (required)"},
+      {"[1, 1, 1]", "[1, 2, 1]", "materials[1].colour: expected sRGB components in [0, 1]"},
+      {"[0.5, 0.25, 0]", "[0.5, 0.25]", "materials[0].colour: expected an array of 3 numbers"},
+      {"{\"id\": 1, \"kind\": \"floor\", \"material\": 0}", "[1]",
+       "primitives[0]: expected an object"},
+      {"\"id\": 1, \"kind\": \"floor\", ", "\"kind\": \"floor\", ",
+       "primitives[0].id: missing (required)"},
+      {"\"kind\": \"box\"", "\"kind\": \"sofa\"", "primitives[2].kind: unknown kind 'sofa'"},
+      {"\"name\": \"bed\"", "\"name\": 5", "primitives[2].name: expected a string"},
+      {"\"corner\": 2", "\"corner\": 5",
+       "primitives[3].picks[0].corner: expected an integer 0..3, got 5"},
+      {"\"corner\": 0", "\"corner\": 1.5",
+       "primitives[2].picks[0].corner: expected an integer 0..3, got 1.5"},
+      {"\"role\": \"top\", \"corner\": 1, ", "\"role\": \"top\", ",
+       "primitives[2].picks[1].corner: missing (required)"},
+      {"\"role\": \"top\"", "\"role\": \"side\"",
+       "primitives[2].picks[1].role: unknown role 'side'"},
+      {"\"role\": \"top\"", "\"role\": \"floor_edge\"",
+       "primitives[2].picks[1].role: a box has no 'floor_edge' picks"},
+      {"\"role\": \"floor_edge\"", "\"role\": \"corner\"",
+       "primitives[1].picks[0].role: a wall has no 'corner' picks"},
+      {"[-0.5, 1, -0.2]", "[0, 0, 0]", "primitives[2].picks[1].dir: zero direction"},
+      {"[-0.5, 1, -0.2]", "[-0.5, 1]",
+       "primitives[2].picks[1].dir: expected an array of 3 numbers"},
+      {", \"dir\": [0.2, 1, 0.1]", "", "primitives[3].picks[0].dir: missing (required)"},
+      {"\"picks\": [{\"role\": \"floor_edge\", \"dir\": [0, 1, -0.5]}]", "\"picks\": 1",
+       "primitives[1].picks: expected an array"},
+      {"\"axis\": \"Y\"", "\"axis\": \"Z\"", "primitives[1].axis: unknown wall axis 'Z'"},
+      {", \"axis\": \"Y\"", "", "primitives[1].axis: missing (required)"},
+      {"\"material\": 1, \"axis\"", "\"material\": 2, \"axis\"",
+       "primitives[1].material: expected an index into materials (0..1), got 2"},
+      {"\"material\": 0}", "\"material\": -1}",
+       "primitives[0].material: expected an index into materials (0..1), got -1"},
+      {"\"id\": 3, \"kind\": \"box\"", "\"id\": 2, \"kind\": \"box\"",
+       "primitives[2].id: duplicate id 2"},
+      {"\"support\": {\"kind\": \"floor\"},", "", "primitives[2].support: missing (required)"},
+      {"{\"kind\": \"floor\"}", "{\"kind\": \"attic\"}",
+       "primitives[2].support.kind: unknown support 'attic'"},
+      {"{\"kind\": \"floor\"}", "{\"kind\": \"wall\", \"id\": 2}",
+       "primitives[2].support.kind: a box rests on the floor or on a box_top, not on a wall"},
+      {"{\"kind\": \"floor\"}", "{\"kind\": \"box_top\", \"id\": 3}",
+       "primitives[2].support.id: a box cannot rest on itself"},
+      {"{\"kind\": \"floor\"}", "{\"kind\": \"box_top\"}",
+       "primitives[2].support.id: missing (required)"},
+      {"\"kind\": \"wall\", \"id\": 2", "\"kind\": \"wall\", \"id\": 3",
+       "primitives[3].support.id: primitive 3 is a box, expected a wall"},
+      {"\"kind\": \"wall\", \"id\": 2", "\"kind\": \"wall\", \"id\": 99",
+       "primitives[3].support.id: no primitive with id 99"},
+      {"\"kind\": \"wall\", \"id\": 2}", "\"kind\": \"ceiling\"}",
+       "primitives[3].support.kind: the project has no ceiling"},
+      {"{\"wall\": 2}", "{\"wall\": 3}",
+       "primitives[2].snaps[0].wall: primitive 3 is a box, expected a wall"},
+      {"{\"wall\": 2}", "{\"wall\": 9}", "primitives[2].snaps[0].wall: no primitive with id 9"},
+      {"{\"wall\": 2}", "{\"wall\": 2}, {\"wall\": 2}",
+       "primitives[2].snaps[1].wall: a second snap on a wall of axis Y (at most one per axis)"},
+      {"\"snaps\": [{\"wall\": 2}]", "\"snaps\": {\"wall\": 2}",
+       "primitives[2].snaps: expected an array"},
+      {"{\"id\": 1, \"kind\": \"floor\", \"material\": 0}",
+       "{\"id\": 1, \"kind\": \"floor\", \"material\": 0}, {\"id\": 8, \"kind\": \"floor\"}",
+       "primitives[1].kind: a second floor (a room has one)"},
   };
   const fs::path file = test::outputDir() / "room.relume.json";
   for (const Malformed& c : cases) {
@@ -300,7 +607,7 @@ TEST(Project, SaveNeverLeavesAHalfWrittenFile) {
   ASSERT_TRUE(saveProject(project, file));
   const std::string before = readText(file);
   Project broken = project;
-  broken.primitives_json = "{\"not\": \"an array\"}";
+  broken.primitives[1].id = broken.primitives[0].id;
   EXPECT_FALSE(saveProject(broken, file));
   broken = project;
   broken.lines[1].b.y = std::nan("");
@@ -338,6 +645,19 @@ TEST(Project, DocumentedExampleLoads) {
   EXPECT_EQ(loaded->lines.size(), 2u);
   ASSERT_TRUE(loaded->scale.has_value());
   EXPECT_EQ(loaded->scale->kind, ScaleKind::kTwoPoints);
+  ASSERT_EQ(loaded->materials.size(), 4u);
+  EXPECT_EQ(loaded->materials[3].name, "furniture");
+  ASSERT_EQ(loaded->primitives.size(), 4u);
+  const Primitive& bed = loaded->primitives[3];
+  EXPECT_EQ(bed.kind, PrimitiveKind::kBox);
+  EXPECT_EQ(bed.snaps, std::vector<WallSnap>{{1}});
+  ASSERT_EQ(bed.picks.size(), 3u);
+  EXPECT_EQ(bed.picks[2].role, PickRole::kTop);
+  EXPECT_EQ(bed.picks[2].corner, 3);
+  // The picks are what the prose says: the bed's base corner 1 at (-1.2, 0.8, 0) seen from the
+  // probe 1.3 m up.
+  EXPECT_NEAR(glm::length(glm::normalize(glm::dvec3(-1.2, 0.8, -1.3)) - bed.picks[1].dir), 0.0,
+              1e-15);
 }
 
 TEST(Project, AutosavePathSitsBesideTheProject) {

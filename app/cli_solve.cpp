@@ -1,0 +1,247 @@
+#include "app/cli_solve.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <string>
+
+#include <glm/mat3x3.hpp>
+
+#include "reconstruct/hdr_io.h"
+#include "reconstruct/project.h"
+#include "reconstruct/room_mesh.h"
+#include "reconstruct/room_solve.h"
+
+namespace relume::cli {
+
+const char* const kSolveUsage =
+    R"(usage: relume solve PROJECT [--mesh OUT.obj|OUT.ply]... [--report OUT.json]
+
+Re-solves a scene project (docs/project-format.md) headless: the room's axes from the lines, the
+scale from the known distance, and every primitive from its picks, in one least-squares solve.
+Prints the axes, the scale, the room's dimensions with their uncertainty, each primitive's size,
+the worst pick residuals and any warnings.
+
+  --mesh FILE     write the room mesh: Wavefront OBJ (with an .mtl beside it) or binary PLY
+                  with per-face material and primitive ids; may be given more than once
+  --report FILE   write the solve report as JSON (axes, scale, planes, primitives, residuals,
+                  uncertainties; docs/project-format.md, "Solve report")
+
+Exit status: 0 solved, 1 the project does not load or solve or an output cannot be written,
+2 a usage error.
+)";
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kExitFailure = 1;
+
+std::string lowerExtension(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+std::string fixed(double x, int digits = 3) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", digits, x);
+  return text;
+}
+
+std::string withSigma(const Dimension& d) {
+  return fixed(d.metres) + " +- " + fixed(d.sigma_m) + " m";
+}
+
+int fail(const std::string& message) {
+  std::cerr << "relume solve: " << message << "\n";
+  return kExitFailure;
+}
+
+// "corner 1", "top 3", "floor_edge": what pick `index` of primitive `id` looked at.
+std::string pickLabel(const Project& project, int id, int index) {
+  for (const Primitive& p : project.primitives) {
+    if (p.id != id || index < 0 || static_cast<size_t>(index) >= p.picks.size()) continue;
+    const PrimitivePick& pick = p.picks[static_cast<size_t>(index)];
+    std::string label = pickRoleName(pick.role);
+    if (pick.role == PickRole::kCorner || pick.role == PickRole::kTop) {
+      label += " " + std::to_string(pick.corner);
+    }
+    return label;
+  }
+  return "?";
+}
+
+std::string primitiveLabel(const Project& project, int id) {
+  for (const Primitive& p : project.primitives) {
+    if (p.id != id) continue;
+    std::string label = std::string(primitiveKindName(p.kind)) + " " + std::to_string(id);
+    if (!p.name.empty()) label += " '" + p.name + "'";
+    return label;
+  }
+  return "primitive " + std::to_string(id);
+}
+
+void printSummary(const Project& project, const RoomSolution& s) {
+  std::cout << "axes (world axes in the probe frame):\n";
+  for (int k = 0; k < 3; ++k) {
+    // Row k of world_from_probe is world axis k seen from the probe.
+    const glm::dvec3 axis(s.world_from_probe[0][k], s.world_from_probe[1][k],
+                          s.world_from_probe[2][k]);
+    std::cout << "  " << axisName(static_cast<Axis>(k)) << " (" << fixed(axis.x, 4) << ", "
+              << fixed(axis.y, 4) << ", " << fixed(axis.z, 4) << ")";
+    if (const auto& v = s.calibration.axes[k]) {
+      std::cout << "  from " << v->lines_used << " lines, rms " << fixed(v->rms_residual_deg, 3)
+                << " deg";
+    } else {
+      std::cout << "  (no lines: completes the frame)";
+    }
+    std::cout << "\n";
+  }
+  std::cout << "  tilt from the probe's up axis " << fixed(s.calibration.tilt_deg, 2) << " deg\n";
+
+  if (project.scale) {
+    std::cout << "scale: " << scaleKindName(project.scale->kind) << " = "
+              << fixed(project.scale->metres) << " m";
+  } else {
+    std::cout << "scale: none given (model units: the probe 1 unit above the floor)";
+  }
+  std::cout << "; " << fixed(s.metres_per_unit, 4) << " m per unit; probe "
+            << withSigma(s.probe_height) << " above the floor\n";
+
+  const auto dimension = [](const Dimension& d) {
+    return d.metres > 0.0 ? withSigma(d) : std::string("open");
+  };
+  std::cout << "room: width (X) " << dimension(s.room.width) << ", length (Y) "
+            << dimension(s.room.length) << ", height " << dimension(s.room.height) << "\n";
+
+  std::cout << "primitives (" << s.primitives.size() << " of " << project.primitives.size()
+            << " placed):\n";
+  for (const SolvedPrimitive& p : s.primitives) {
+    std::cout << "  " << primitiveLabel(project, p.id) << ": ";
+    switch (p.kind) {
+      case PrimitiveKind::kFloor:
+        std::cout << "z = 0";
+        break;
+      case PrimitiveKind::kCeiling:
+        std::cout << "z = " << withSigma(p.offset);
+        break;
+      case PrimitiveKind::kWall:
+        std::cout << (p.wall_axis == Axis::kX ? "x = " : "y = ") << withSigma(p.offset);
+        break;
+      case PrimitiveKind::kRectangle:
+        std::cout << fixed(p.size[0].metres) << " x " << fixed(p.size[1].metres) << " m (+- "
+                  << fixed(p.size[0].sigma_m) << ", " << fixed(p.size[1].sigma_m) << ")";
+        break;
+      case PrimitiveKind::kBox:
+        std::cout << fixed(p.size[0].metres) << " x " << fixed(p.size[1].metres) << " x "
+                  << fixed(p.size[2].metres) << " m (+- " << fixed(p.size[0].sigma_m) << ", "
+                  << fixed(p.size[1].sigma_m) << ", " << fixed(p.size[2].sigma_m) << ")";
+        break;
+    }
+    std::cout << "\n";
+  }
+
+  std::cout << "residuals: picks rms " << fixed(s.rms_pick_residual_deg, 4) << " deg, lines rms "
+            << fixed(s.rms_line_residual_deg, 4) << " deg (noise taken as " << fixed(s.sigma_deg, 4)
+            << " deg)\n";
+  std::vector<PickResidual> worst = s.picks;
+  std::sort(worst.begin(), worst.end(), [](const PickResidual& a, const PickResidual& b) {
+    return a.residual_deg > b.residual_deg;
+  });
+  worst.resize(std::min<size_t>(worst.size(), 3));
+  for (const PickResidual& r : worst) {
+    std::cout << "  worst: " << primitiveLabel(project, r.primitive_id) << " pick " << r.pick_index
+              << " (" << pickLabel(project, r.primitive_id, r.pick_index)
+              << "): " << fixed(r.residual_deg, 4) << " deg" << (r.outlier ? " (outlier)" : "")
+              << "\n";
+  }
+}
+
+}  // namespace
+
+SolveArgs SolveArgs::parse(ArgCursor& args) {
+  SolveArgs a;
+  std::vector<std::string> positionals;
+  while (!args.done()) {
+    const std::string arg = args.next();
+    if (arg == "--help" || arg == "-h") {
+      a.help = true;
+    } else if (arg == "--mesh") {
+      a.meshes.emplace_back(args.value(arg));
+    } else if (arg == "--report") {
+      a.report = args.value(arg);
+    } else if (looksLikeOption(arg)) {
+      throw UsageError("unknown option '" + arg + "'");
+    } else {
+      positionals.push_back(arg);
+    }
+  }
+  if (a.help) return a;
+  if (positionals.empty()) throw UsageError("missing arguments: expected PROJECT");
+  if (positionals.size() > 1) throw UsageError("unexpected argument '" + positionals[1] + "'");
+  a.project = positionals[0];
+  return a;
+}
+
+std::string SolveArgs::check() const {
+  for (const fs::path& mesh : meshes) {
+    const std::string ext = lowerExtension(mesh);
+    if (ext != ".obj" && ext != ".ply") {
+      return "--mesh '" + mesh.string() + "': unsupported extension '" + ext +
+             "' (use .obj or .ply)";
+    }
+  }
+  if (report && report->empty()) return "--report: empty file name";
+  return {};
+}
+
+int runSolve(const SolveArgs& a) {
+  std::vector<std::string> warnings;
+  Expected<Project> project = loadProject(a.project, &warnings);
+  if (!project) return fail(project.error().message);
+  for (const std::string& w : warnings) std::cerr << "relume solve: warning: " << w << "\n";
+  std::cout << a.project.string() << ": " << project->lines.size() << " lines, "
+            << project->primitives.size() << " primitives\n";
+
+  Expected<RoomSolution> solved = solveRoom(*project);
+  if (!solved) return fail(a.project.string() + ": " + solved.error().message);
+  const RoomSolution& solution = *solved;
+  printSummary(*project, solution);
+
+  std::vector<std::string> all_warnings = solution.warnings;
+  if (!a.meshes.empty()) {
+    Expected<RoomMesh> mesh = buildRoomMesh(solution, project->primitives, project->materials);
+    if (!mesh) return fail(a.project.string() + ": " + mesh.error().message);
+    all_warnings.insert(all_warnings.end(), mesh->warnings.begin(), mesh->warnings.end());
+    const MeshCheck check = checkRoomMesh(*mesh);
+    for (const fs::path& path : a.meshes) {
+      if (Status s = writeRoomMesh(*mesh, path); !s) return fail(s.message());
+      std::cout << "mesh: " << path.string() << ": " << check.faces << " faces, " << check.vertices
+                << " vertices, " << fixed(check.area_m2, 2) << " m^2 (" << mesh->omitted_faces
+                << " hidden faces, " << fixed(mesh->omitted_area_m2, 2) << " m^2, left out; "
+                << check.boundary_edges << " open edges)\n";
+    }
+    if (check.t_junctions > 0 || check.non_manifold_edges > 0 || check.non_manifold_vertices > 0) {
+      all_warnings.push_back(
+          "the mesh has " + std::to_string(check.t_junctions) + " T-junctions and " +
+          std::to_string(check.non_manifold_edges + check.non_manifold_vertices) +
+          " non-manifold edges or vertices");
+    }
+  }
+  if (a.report) {
+    if (Status s = writeFileAtomically(*a.report, roomReportJson(solution, *project)); !s) {
+      return fail(s.message());
+    }
+    std::cout << "report: " << a.report->string() << "\n";
+  }
+  for (const std::string& w : all_warnings) std::cerr << "relume solve: warning: " << w << "\n";
+  std::cout << "solved in " << fixed(solution.solve_ms, 1) << " ms (" << solution.iterations
+            << " iterations), " << all_warnings.size() << " warnings\n";
+  return 0;
+}
+
+}  // namespace relume::cli

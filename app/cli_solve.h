@@ -1,0 +1,33 @@
+#pragma once
+// `relume solve PROJECT [--mesh OUT.obj|.ply]... [--report OUT.json]`: re-solves a saved scene
+// project headless (reconstruct/room_solve.h), writes the room mesh (reconstruct/room_mesh.h)
+// and the solve report, and prints a short summary.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/cli_args.h"
+
+namespace relume::cli {
+
+extern const char* const kSolveUsage;
+
+struct SolveArgs {
+  bool help = false;
+  std::filesystem::path project;
+  std::vector<std::filesystem::path> meshes;  // each .obj or .ply
+  std::optional<std::filesystem::path> report;
+
+  /// Throws UsageError on an unknown option or a missing PROJECT.
+  static SolveArgs parse(ArgCursor& args);
+  /// Empty when the arguments are usable, else the usage problem (a mesh extension that is not
+  /// .obj or .ply, a report that is not .json).
+  std::string check() const;
+};
+
+/// Runs the solve; exit code 0, or 1 for a project that does not load or solve, or an output
+/// that cannot be written (the message names the file and the field, primitive or pick).
+int runSolve(const SolveArgs& args);
+
+}  // namespace relume::cli
