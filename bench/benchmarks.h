@@ -1,5 +1,6 @@
 #pragma once
 #include <filesystem>
+#include <string>
 
 namespace relume::bench {
 
@@ -13,5 +14,8 @@ struct BenchContext {
 std::string benchConvert(const BenchContext& context);
 /// Panorama viewer frames per second at 1280x720 (headless GL) against the CPU reference.
 std::string benchViewer(const BenchContext& context);
+/// Room calibration: rotation (and room dimension) error against pick noise and lines per axis,
+/// and solve time, Relume against fSpy's two-lines-per-vanishing-point method.
+std::string benchCalibration(const BenchContext& context);
 
 }  // namespace relume::bench

@@ -1,4 +1,4 @@
-// relume_bench [--quick] [--only convert|viewer] [--out docs/benchmarks.md]
+// relume_bench [--quick] [--only convert|viewer|calibration] [--out docs/benchmarks.md]
 // Runs the benchmarks and writes their tables into docs/benchmarks.md and plots into
 // docs/images/. Every figure stands beside a peer's run from the same invocation.
 #include <cstdlib>
@@ -22,9 +22,15 @@ int main(int argc, char** argv) {
     } else if (arg == "--out" && i + 1 < argc) {
       out = argv[++i];
     } else {
-      std::cerr << "usage: relume_bench [--quick] [--only convert|viewer] [--out FILE.md]\n";
+      std::cerr
+          << "usage: relume_bench [--quick] [--only convert|viewer|calibration] [--out FILE.md]\n";
       return 2;
     }
+  }
+  if (!only.empty() && only != "convert" && only != "viewer" && only != "calibration") {
+    std::cerr << "relume_bench: unknown benchmark '" << only
+              << "' (choices: convert, viewer, calibration)\n";
+    return 2;
   }
   context.work_dir = std::filesystem::temp_directory_path() / "relume-bench";
   std::filesystem::create_directories(context.work_dir);
@@ -38,6 +44,11 @@ int main(int argc, char** argv) {
       const std::string md = relume::bench::benchViewer(context);
       std::cout << md << "\n";
       relume::bench::updateMarkdownSection(out, "viewer", md);
+    }
+    if (only.empty() || only == "calibration") {
+      const std::string md = relume::bench::benchCalibration(context);
+      std::cout << md << "\n";
+      relume::bench::updateMarkdownSection(out, "calibration", md);
     }
   } catch (const std::exception& e) {
     std::cerr << "relume_bench: " << e.what() << "\n";
