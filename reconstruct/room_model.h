@@ -19,8 +19,9 @@
 //   wall on axis Y (y = d): u = world x, v = world z
 //
 // corner 0 = (u_a, v_a), corner 1 = (u_b, v_b) (the diagonal the user clicked first), corner 2 =
-// (u_a, v_b), corner 3 = (u_b, v_a). Two diagonal picks define a rectangle or a base; picks of
-// corners 2 and 3 over-determine it.
+// (u_a, v_b), corner 3 = (u_b, v_a). Any picks and snaps that fix u_a, v_a, u_b, v_b place it:
+// two diagonal corners; two front corners of a box snapped to the wall behind it; one corner and a
+// top pick above another corner. More picks over-determine it.
 #include <optional>
 #include <string>
 #include <vector>

@@ -400,8 +400,19 @@ class Solver {
   Status placeRectangles();
   Status placeBox(std::size_t i);
   Status placeRectangle(std::size_t i);
-  // Initial corner values of a rectangle or base from its corner picks on the plane.
-  Status cornersOnPlane(std::size_t i, Planar* planar, std::array<double, 4>* uv);
+  // Initial values of a rectangle's or base's u_a, v_a, u_b, v_b from its corner picks on the
+  // plane; known[k] says whether a pick fixes uv[k].
+  Status cornersOnPlane(std::size_t i, Planar* planar, std::array<double, 4>* uv,
+                        std::array<bool, 4>* known, std::vector<int>* corners);
+  // A box's top pick above a corner of which one base coordinate is known fixes the other: the
+  // top corner lies on the vertical face through the known one (the bed's foot seen only at
+  // the top). Fills uv/known where no base pick did.
+  void topEstimates(std::size_t i, const Planar& planar, std::array<double, 4>* uv,
+                    std::array<bool, 4>* known);
+  // Binds planar->uv: a snapped box side is its wall's offset, the rest are new parameters.
+  // Errors, naming what to pick, when a parameter stays undetermined.
+  Status resolveExtents(std::size_t i, Planar* planar, std::array<double, 4>* uv,
+                        const std::array<bool, 4>& known, const std::vector<int>& corners);
   void buildSpecs();
   void refine(RoomSolution* solution);
   void fill(RoomSolution* solution);
@@ -646,11 +657,11 @@ Status Solver::placeCeiling() {
   return Status::success();
 }
 
-Status Solver::cornersOnPlane(std::size_t i, Planar* planar, std::array<double, 4>* uv) {
+Status Solver::cornersOnPlane(std::size_t i, Planar* planar, std::array<double, 4>* uv,
+                              std::array<bool, 4>* known, std::vector<int>* corners) {
   const Primitive& p = prim(i);
   std::array<double, 4> total{};
   std::array<int, 4> count{};
-  std::vector<int> corners;
   const double w = eval(planar->w, model_.x);
   const char* plane_name = "support plane";
   switch (p.support.kind) {
@@ -679,13 +690,123 @@ Status Solver::cornersOnPlane(std::size_t i, Planar* planar, std::array<double, 
     total[vi] += (*hit)[planar->v_axis];
     ++count[ui];
     ++count[vi];
-    corners.push_back(c);
+    corners->push_back(c);
   }
-  if (std::find(count.begin(), count.end(), 0) != count.end()) {
-    return fail(i, "too few corner picks (corners given: " + roleList(corners) +
-                       "); two diagonal corners (0 and 1, or 2 and 3) are needed to place it");
+  for (int k = 0; k < 4; ++k) {
+    (*known)[k] = count[k] > 0;
+    (*uv)[k] = count[k] > 0 ? total[k] / count[k] : 0.0;
   }
-  for (int k = 0; k < 4; ++k) (*uv)[k] = total[k] / count[k];
+  return Status::success();
+}
+
+// The corners whose u (slot 0) or v (slot 1) is parameter `index` (0..3: u_a, v_a, u_b, v_b).
+std::string cornersOf(int index) {
+  switch (index) {
+    case 0:
+      return "corner 0 or 2";
+    case 1:
+      return "corner 0 or 3";
+    case 2:
+      return "corner 1 or 3";
+    default:
+      return "corner 1 or 2";
+  }
+}
+
+std::string namedLabel(const Primitive& p) {
+  return label(p) + (p.name.empty() ? "" : " (" + p.name + ")");
+}
+
+void Solver::topEstimates(std::size_t i, const Planar& planar, std::array<double, 4>* uv,
+                          std::array<bool, 4>* known) {
+  const Primitive& p = prim(i);
+  std::array<double, 4> total{};
+  std::array<int, 4> count{};
+  for (std::size_t k = 0; k < p.picks.size(); ++k) {
+    const PrimitivePick& pick = p.picks[k];
+    if (pick.role != PickRole::kTop) continue;
+    const int c = pick.corner;
+    const int ui = c == 0 || c == 2 ? 0 : 2, vi = c == 0 || c == 3 ? 1 : 3;
+    if ((*known)[ui] == (*known)[vi]) continue;  // both known (no news) or neither (a line)
+    // The top corner lies on the vertical face plane through the known coordinate.
+    const int fixed = (*known)[ui] ? planar.u_axis : planar.v_axis;
+    const int other = (*known)[ui] ? planar.v_axis : planar.u_axis;
+    const int missing = (*known)[ui] ? vi : ui;
+    Expected<Vec3> hit =
+        hitPlane(r0_, pick.dir, fixed, (*uv)[(*known)[ui] ? ui : vi], Vec3(0, 0, 1),
+                 static_cast<int>(k), options_.min_plane_angle_deg, "box face");
+    if (!hit) continue;  // grazing or behind: it fixes nothing; the extent stays undetermined
+    total[missing] += (*hit)[other];
+    ++count[missing];
+  }
+  for (int k = 0; k < 4; ++k) {
+    if ((*known)[k] || count[k] == 0) continue;
+    (*uv)[k] = total[k] / count[k];
+    (*known)[k] = true;
+  }
+}
+
+Status Solver::resolveExtents(std::size_t i, Planar* planar, std::array<double, 4>* uv,
+                              const std::array<bool, 4>& known, const std::vector<int>& corners) {
+  const Primitive& p = prim(i);
+  const bool box = p.kind == PrimitiveKind::kBox;
+  const std::string given = " (corners given: " + roleList(corners) + ")";
+  const auto undetermined = [&](int world_axis, const std::string& what) {
+    const char lower = static_cast<char>('x' + world_axis);
+    return Error{"room solve: " + namedLabel(p) + ": its " + lower + " extent is undetermined" +
+                 given + ": " + what};
+  };
+  std::array<bool, 4> shared{};
+  for (int slot = 0; slot < 2; ++slot) {
+    const int ia = slot, ib = slot + 2;
+    const int world_axis = slot == 0 ? planar->u_axis : planar->v_axis;
+    const char lower = static_cast<char>('x' + world_axis);
+    const char* upper = axisName(static_cast<Axis>(world_axis));
+    std::optional<std::size_t> wall;
+    for (const WallSnap& snap : box ? p.snaps : std::vector<WallSnap>{}) {
+      const std::size_t w = *indexOf(snap.wall_id);
+      if (static_cast<int>(prim(w).wall_axis) == world_axis) wall = w;
+    }
+    if (!wall) {
+      if (known[ia] && known[ib]) continue;
+      const std::string snap_hint =
+          box && world_axis < 2 ? std::string(" or snap it to a wall on the ") + upper + " axis"
+                                : std::string();
+      if (!known[ia] && !known[ib]) {
+        return undetermined(world_axis,
+                            std::string("no corner pick places it; pick two diagonal ") +
+                                (box ? "base " : "") + "corners (0 and 1, or 2 and 3)");
+      }
+      const int missing = known[ia] ? ib : ia;
+      return undetermined(world_axis, std::string("pick a corner with a different ") + lower +
+                                          " (" + cornersOf(missing) + ")" + snap_hint);
+    }
+    if (!model_.wall[*wall]) {
+      return fail(i, "it is snapped to " + label(prim(*wall)) + ", unplaced");
+    }
+    const double d = model_.x[static_cast<std::size_t>(*model_.wall[*wall])];
+    if (!known[ia] && !known[ib]) {
+      return undetermined(world_axis, "its snap to " + label(prim(*wall)) +
+                                          " fixes one side only; pick a base corner");
+    }
+    // The side whose picked coordinate is farther from the wall stays free; a side no pick
+    // fixes is the one on the wall.
+    int side = known[ia] ? ib : ia;
+    if (known[ia] && known[ib]) side = std::abs((*uv)[ia] - d) <= std::abs((*uv)[ib] - d) ? ia : ib;
+    const int other = side == ia ? ib : ia;
+    if (std::abs((*uv)[other] - d) < kMinSizeUnits) {
+      return undetermined(world_axis, "its picked corners lie on " + label(prim(*wall)) +
+                                          ", which it is snapped to; pick a corner with a "
+                                          "different " +
+                                          lower + " (" + cornersOf(side) + ")");
+    }
+    planar->uv[side] = paramExpr(*model_.wall[*wall]);
+    (*uv)[side] = d;
+    shared[side] = true;
+  }
+  for (int k = 0; k < 4; ++k) {
+    if (!shared[k]) planar->uv[k] = paramExpr(model_.add((*uv)[k]));
+  }
   return Status::success();
 }
 
@@ -698,22 +819,11 @@ Status Solver::placeBox(std::size_t i) {
     planar.w = model_.planar[*indexOf(p.support.primitive_id)]->topExpr();
   }
   std::array<double, 4> uv{};
-  if (Status s = cornersOnPlane(i, &planar, &uv); !s) return s;
-  std::array<bool, 4> shared{};
-  for (const WallSnap& snap : p.snaps) {
-    const std::size_t wall = *indexOf(snap.wall_id);
-    if (!model_.wall[wall]) return fail(i, "it is snapped to " + label(prim(wall)) + ", unplaced");
-    const int axis = static_cast<int>(prim(wall).wall_axis);  // X -> u (x), Y -> v (y)
-    const double d = model_.x[static_cast<std::size_t>(*model_.wall[wall])];
-    const int a = axis, b = axis + 2;  // u_a / u_b or v_a / v_b
-    const int side = std::abs(uv[a] - d) <= std::abs(uv[b] - d) ? a : b;
-    planar.uv[side] = paramExpr(*model_.wall[wall]);
-    uv[side] = d;
-    shared[side] = true;
-  }
-  for (int k = 0; k < 4; ++k) {
-    if (!shared[k]) planar.uv[k] = paramExpr(model_.add(uv[k]));
-  }
+  std::array<bool, 4> known{};
+  std::vector<int> corners;
+  if (Status s = cornersOnPlane(i, &planar, &uv, &known, &corners); !s) return s;
+  topEstimates(i, planar, &uv, &known);
+  if (Status s = resolveExtents(i, &planar, &uv, known, corners); !s) return s;
   if (std::abs(uv[2] - uv[0]) < kMinSizeUnits || std::abs(uv[3] - uv[1]) < kMinSizeUnits) {
     return fail(i, "its base corners give a side of " +
                        format("%.3f", message_scale_ * std::min(std::abs(uv[2] - uv[0]),
@@ -727,6 +837,7 @@ Status Solver::placeBox(std::size_t i) {
     const PrimitivePick& pick = p.picks[k];
     if (pick.role != PickRole::kTop) continue;
     const std::string who = "its top pick (pick " + std::to_string(k) + ")";
+    // The base corner below may be unpicked: its u and v are known once the extents are.
     const Vec3 base = eval(planar.corner(pick.corner, false), model_.x);
     const Vec3 ray = (r0_ * toEigen(pick.dir)).normalized();
     Expected<Vec3> top = closestAbove(base, Vec3(0, 0, 1), ray, who);
@@ -804,14 +915,16 @@ Status Solver::placeRectangle(std::size_t i) {
   }
   planeAxes(planar.fixed, &planar.u_axis, &planar.v_axis);
   std::array<double, 4> uv{};
-  if (Status s = cornersOnPlane(i, &planar, &uv); !s) return s;
+  std::array<bool, 4> known{};
+  std::vector<int> corners;
+  if (Status s = cornersOnPlane(i, &planar, &uv, &known, &corners); !s) return s;
+  if (Status s = resolveExtents(i, &planar, &uv, known, corners); !s) return s;
   if (std::abs(uv[2] - uv[0]) < kMinSizeUnits || std::abs(uv[3] - uv[1]) < kMinSizeUnits) {
     return fail(i, "its corners give a side of " +
                        format("%.3f", message_scale_ * std::min(std::abs(uv[2] - uv[0]),
                                                                 std::abs(uv[3] - uv[1]))) +
                        " m; pick two diagonal corners");
   }
-  for (int k = 0; k < 4; ++k) planar.uv[k] = paramExpr(model_.add(uv[k]));
   model_.planar[i] = planar;
   return Status::success();
 }

@@ -6,10 +6,15 @@
 // estimate), the ceiling height, each wall's offset, each rectangle's (u_a, v_a, u_b, v_b) and
 // each box's (u_a, v_a, u_b, v_b, height), shared where a constraint ties them (a snapped box side
 // is its wall's offset, a box on a box stands at its top, a rectangle on a wall lies at the wall's
-// offset). The solve runs in model units with the probe centre 1 unit above the floor, which fixes
-// the gauge: angular residuals do not change when the whole room is scaled about the floor point
-// below the probe. The known distance then gives metres per unit (for two_points, the two floor
-// points are unknowns too, so their picks' noise reaches the scale's uncertainty).
+// offset). A box or rectangle needs no particular corners: each corner pick fixes its corner's u
+// and v (room_model.h), a box's top pick above a corner of which one base coordinate is known
+// fixes the other (the top corner lies on that face), and a box's snap fixes one side on that
+// axis, the one nearer the wall when picks fix both, otherwise the one no pick fixes (so a box
+// against a wall is placed from its front corners, one in a room's corner from one corner and a
+// top pick). The solve runs in model units with the probe centre 1 unit above the floor, which
+// fixes the gauge: angular residuals do not change when the whole room is scaled about the floor
+// point below the probe. The known distance then gives metres per unit (for two_points, the two
+// floor points are unknowns too, so their picks' noise reaches the scale's uncertainty).
 //
 // Residuals, all angles (radians inside, degrees in the report), each in units of one pick
 // direction's noise: a calibration line's great circle against its axis's vanishing direction
@@ -119,8 +124,10 @@ struct RoomSolution {
 
 /// Solves the whole room. Errors (naming the lines, primitives or picks) when the calibration
 /// fails (calibration.h), the scale is missing or not positive, a pick cannot be placed (above
-/// the horizon on the floor, grazing), a box has zero height, or a reference names a missing
-/// primitive. `project.scale` unset solves with the probe 1 m above the floor and warns.
+/// the horizon on the floor, grazing), a box or rectangle has an undetermined extent (naming
+/// the corners to pick or the wall axis to snap to) or a zero side or height, or a reference
+/// names a missing primitive. `project.scale` unset solves with the probe 1 m above the floor and
+/// warns.
 Expected<RoomSolution> solveRoom(const Project& project, const RoomSolveOptions& options = {});
 
 /// The solution as the report JSON `relume solve --report` writes (documented in

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -687,13 +688,17 @@ TEST(RoomSolve, InputErrorsNameThePrimitiveAndPick) {
     Project p = base;
     findPrimitive(p, 11)->picks.erase(findPrimitive(p, 11)->picks.begin() + 1);  // corner 1
     findPrimitive(p, 11)->picks.erase(findPrimitive(p, 11)->picks.begin() + 1);  // corner 3
-    EXPECT_THAT(solveError(p), HasSubstr("box 11: too few corner picks (corners given: 0)"));
+    EXPECT_THAT(solveError(p),
+                HasSubstr("box 11: its x extent is undetermined (corners given: 0): pick a corner "
+                          "with a different x (corner 1 or 3) or snap it to a wall on the X axis"));
   }
   {
     Project p = base;
     Primitive* door = findPrimitive(p, 20);
     door->picks.resize(1);
-    EXPECT_THAT(solveError(p), HasSubstr("rectangle 20: too few corner picks"));
+    EXPECT_THAT(solveError(p),
+                HasSubstr("rectangle 20: its y extent is undetermined (corners given: 0): pick "
+                          "a corner with a different y (corner 1 or 3)"));
   }
   {
     Project p = base;
@@ -888,6 +893,242 @@ TEST(RoomSolve, TwentyPrimitiveRoomSolvesWellUnderAFrame) {
   const RoomSolution q = solveOk(project, quick);
   test::reportMeasured("solve_ms_20_primitives_no_uncertainties", q.solve_ms);
   EXPECT_LT(worstRoomRelative(s, t), 0.01);
+}
+
+// --- Hidden corners: boxes placed from visible corners plus wall snaps ----------------------
+
+// Box `id`'s corner k (0..3, room_model.h) at height z.
+glm::dvec3 boxCorner(const RoomTruth::Box& b, int k, double z) {
+  return {k == 0 || k == 2 ? b.min.x : b.max.x, k == 0 || k == 3 ? b.min.y : b.max.y, z};
+}
+
+const RoomTruth::Box& truthBox(const RoomTruth& truth, int id) {
+  for (const RoomTruth::Box& b : truth.boxes) {
+    if (b.id == id) return b;
+  }
+  throw std::runtime_error("no box " + std::to_string(id));
+}
+
+// Replaces box `id`'s picks by base corners `corners` and top corners `tops`, seen through
+// `room` (so with its noise).
+void repick(test::SyntheticRoom* room, Project* project, const RoomTruth& truth, int id,
+            const std::vector<int>& corners, const std::vector<int>& tops) {
+  const RoomTruth::Box& b = truthBox(truth, id);
+  Primitive* box = findPrimitive(*project, id);
+  box->picks.clear();
+  for (int k : corners)
+    box->picks.push_back(room->pick(boxCorner(b, k, b.min.z), PickRole::kCorner, k));
+  for (int k : tops) box->picks.push_back(room->pick(boxCorner(b, k, b.max.z), PickRole::kTop, k));
+}
+
+void expectBoxNear(const RoomSolution& s, const RoomTruth::Box& b, double tolerance,
+                   const std::string& what) {
+  const SolvedPrimitive* p = findSolved(s, b.id);
+  ASSERT_NE(p, nullptr) << what;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(p->min[k], b.min[k], tolerance) << what << " min " << k;
+    EXPECT_NEAR(p->max[k], b.max[k], tolerance) << what << " max " << k;
+    EXPECT_NEAR(p->size[k].metres, b.max[k] - b.min[k], tolerance) << what << " size " << k;
+  }
+}
+
+double worstBoxError(const RoomSolution& s, const RoomTruth::Box& b) {
+  const SolvedPrimitive* p = findSolved(s, b.id);
+  if (p == nullptr) return 1e9;
+  double worst = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    worst = std::max({worst, std::abs(p->min[k] - b.min[k]), std::abs(p->max[k] - b.max[k])});
+  }
+  return worst;
+}
+
+TEST(RoomSolve, SnappedBoxFromItsTwoFrontCornersOnly) {
+  // The bed against the wall y = y_hi: its back corners 1 and 2 are hidden, so only the front
+  // corners 0 and 3 and one top corner are picked; the snap supplies v_b.
+  const RoomTruth truth;
+  const RoomTruth::Box& bed = truthBox(truth, 10);
+  for (double noise : {0.0, 1.0}) {
+    double worst = 0.0;
+    for (unsigned seed = 1; seed <= (noise == 0.0 ? 1u : 10u); ++seed) {
+      SyntheticOptions o;
+      o.noise_px = noise;
+      o.seed = seed;
+      test::SyntheticRoom room(truth, o);
+      Project p = room.project();
+      repick(&room, &p, truth, 10, {0, 3}, {3});
+      const RoomSolution s = solveOk(p);
+      const SolvedPrimitive* solved = findSolved(s, 10);
+      ASSERT_NE(solved, nullptr);
+      EXPECT_DOUBLE_EQ(solved->max.y, findSolved(s, 5)->offset.metres);  // shared, exactly
+      if (noise == 0.0) {
+        expectBoxNear(s, bed, 1e-6, "noise-free");
+        EXPECT_LT(s.rms_pick_residual_deg, 1e-6);
+      } else {
+        expectBoxNear(s, bed, 0.04, "1 px, seed " + std::to_string(seed));
+      }
+      worst = std::max(worst, worstBoxError(s, bed));
+    }
+    test::reportMeasured(
+        std::string("front_corners_bed_worst_error_m_") + (noise == 0.0 ? "0px" : "1px"), worst);
+  }
+  {
+    // The top above hidden corner 1 works too: its base is known once u and v are.
+    SyntheticOptions o;
+    test::SyntheticRoom room(truth, o);
+    Project p = room.project();
+    repick(&room, &p, truth, 10, {0, 3}, {1});
+    expectBoxNear(solveOk(p), bed, 1e-6, "top above a hidden corner");
+  }
+}
+
+TEST(RoomSolve, SnapFixesTheSideOppositeTheOnlyPickedCoordinate) {
+  // A box snapped to the X wall x = x_hi with picks of corners 0 and 2 only (both at u_a): u_b
+  // is the wall's offset, even though no pick says which side is nearer.
+  RoomTruth truth;
+  truth.boxes.push_back({13, {1.3, -0.9, 0.0}, {1.8, 0.6, 0.9}, -1, 3});  // a desk on x = x_hi
+  SyntheticOptions o;
+  test::SyntheticRoom room(truth, o);
+  Project p = room.project();
+  repick(&room, &p, truth, 13, {0, 2}, {0});
+  const RoomSolution s = solveOk(p);
+  expectBoxNear(s, truth.boxes.back(), 1e-6, "desk");
+  EXPECT_DOUBLE_EQ(findSolved(s, 13)->max.x, findSolved(s, 3)->offset.metres);
+}
+
+TEST(RoomSolve, CornerBoxFromOneVisibleCornerAndATop) {
+  // A wardrobe in the corner x = x_hi, y = y_hi, snapped to both walls: only its front corner 0
+  // is visible, and the top above corner 3 (whose base is not picked).
+  RoomTruth truth;
+  truth.boxes.push_back({13, {1.2, 1.6, 0.0}, {1.8, 2.2, 2.0}, -1, 3});
+  for (double noise : {0.0, 1.0}) {
+    double worst = 0.0;
+    for (unsigned seed = 1; seed <= (noise == 0.0 ? 1u : 10u); ++seed) {
+      SyntheticOptions o;
+      o.noise_px = noise;
+      o.seed = seed;
+      test::SyntheticRoom room(truth, o);
+      Project p = room.project();
+      findPrimitive(p, 13)->snaps.push_back({5});
+      repick(&room, &p, truth, 13, {0}, {3});
+      const RoomSolution s = solveOk(p);
+      const SolvedPrimitive* w = findSolved(s, 13);
+      ASSERT_NE(w, nullptr);
+      EXPECT_DOUBLE_EQ(w->max.x, findSolved(s, 3)->offset.metres);
+      EXPECT_DOUBLE_EQ(w->max.y, findSolved(s, 5)->offset.metres);
+      expectBoxNear(s, truth.boxes.back(), noise == 0.0 ? 1e-6 : 0.04,
+                    "wardrobe, seed " + std::to_string(seed));
+      worst = std::max(worst, worstBoxError(s, truth.boxes.back()));
+    }
+    test::reportMeasured(
+        std::string("corner_wardrobe_worst_error_m_") + (noise == 0.0 ? "0px" : "1px"), worst);
+  }
+}
+
+TEST(RoomSolve, TopPickOnAFaceFixesTheMissingSide) {
+  // A desk snapped to x = x_hi seen at one floor corner (0) and the top corner at its other end
+  // (2, above the unpicked base corner (u_a, v_b)): the top corner lies on the face x = u_a, so
+  // it fixes v_b; the snap fixes u_b. And a wardrobe in the corner x = x_hi, y = y_hi whose one
+  // picked floor corner (3) is on the X wall: the top above corner 0 fixes u_a, so the side on
+  // the wall is u_b, the nearer one.
+  RoomTruth truth;
+  truth.boxes.push_back({13, {1.3, -0.9, 0.0}, {1.8, 0.6, 0.9}, -1, 3});
+  truth.boxes.push_back({14, {1.2, 1.6, 0.0}, {1.8, 2.2, 2.0}, -1, 3});
+  for (double noise : {0.0, 1.0}) {
+    for (unsigned seed = 1; seed <= (noise == 0.0 ? 1u : 5u); ++seed) {
+      SyntheticOptions o;
+      o.noise_px = noise;
+      o.seed = seed;
+      test::SyntheticRoom room(truth, o);
+      Project p = room.project();
+      findPrimitive(p, 14)->snaps.push_back({5});
+      repick(&room, &p, truth, 13, {0}, {2});
+      repick(&room, &p, truth, 14, {3}, {0});
+      const RoomSolution s = solveOk(p);
+      const double tolerance = noise == 0.0 ? 1e-6 : 0.04;
+      const std::string what = std::to_string(noise) + " px, seed " + std::to_string(seed);
+      expectBoxNear(s, truthBox(truth, 13), tolerance, "desk, " + what);
+      expectBoxNear(s, truthBox(truth, 14), tolerance, "wardrobe, " + what);
+      EXPECT_DOUBLE_EQ(findSolved(s, 13)->max.x, findSolved(s, 3)->offset.metres);
+      EXPECT_DOUBLE_EQ(findSolved(s, 14)->max.x, findSolved(s, 3)->offset.metres);
+      EXPECT_DOUBLE_EQ(findSolved(s, 14)->max.y, findSolved(s, 5)->offset.metres);
+    }
+  }
+}
+
+TEST(RoomSolve, StackedBoxOnASnappedBoxFromFrontCorners) {
+  // A chest (13) on the bed (10), both against the wall y = y_hi, both placed from their front
+  // corners only: the chest stands on the bed's top and shares the wall's offset.
+  RoomTruth truth;
+  truth.boxes.push_back({13, {-1.0, 1.8, 0.55}, {-0.4, 2.2, 0.85}, 10, 5});
+  for (double noise : {0.0, 1.0}) {
+    SyntheticOptions o;
+    o.noise_px = noise;
+    o.seed = 23;
+    test::SyntheticRoom room(truth, o);
+    Project p = room.project();
+    repick(&room, &p, truth, 10, {0, 3}, {0});
+    repick(&room, &p, truth, 13, {0, 3}, {3});
+    const RoomSolution s = solveOk(p);
+    const SolvedPrimitive* bed = findSolved(s, 10);
+    const SolvedPrimitive* chest = findSolved(s, 13);
+    ASSERT_NE(bed, nullptr);
+    ASSERT_NE(chest, nullptr);
+    EXPECT_DOUBLE_EQ(chest->min.z, bed->max.z);
+    EXPECT_DOUBLE_EQ(chest->max.y, findSolved(s, 5)->offset.metres);
+    EXPECT_DOUBLE_EQ(bed->max.y, chest->max.y);
+    const double tolerance = noise == 0.0 ? 1e-6 : 0.04;
+    expectBoxNear(s, truthBox(truth, 10), tolerance, "bed");
+    expectBoxNear(s, truth.boxes.back(), tolerance, "chest");
+  }
+}
+
+TEST(RoomSolve, UndeterminedExtentsNameTheBoxAndWhatToPick) {
+  const RoomTruth truth;
+  SyntheticOptions o;
+  test::SyntheticRoom room(truth, o);
+  const Project base = room.project();
+  {
+    Project p = base;
+    findPrimitive(p, 10)->name = "bed";
+    findPrimitive(p, 10)->snaps.clear();
+    repick(&room, &p, truth, 10, {0, 3}, {0});
+    EXPECT_EQ(solveError(p),
+              "room solve: box 10 (bed): its y extent is undetermined (corners given: 0, 3): pick "
+              "a corner with a different y (corner 1 or 2) or snap it to a wall on the Y axis");
+  }
+  {
+    Project p = base;
+    repick(&room, &p, truth, 11, {1, 3}, {1});  // the table: both at u_b, nothing fixes u_a
+    EXPECT_THAT(solveError(p),
+                HasSubstr("box 11: its x extent is undetermined (corners given: 1, 3): pick a "
+                          "corner with a different x (corner 0 or 2) or snap it to a wall on the "
+                          "X axis"));
+  }
+  {
+    // The bed's picked corners are its back ones, on the wall it is snapped to: no pick says
+    // where its front is.
+    Project p = base;
+    repick(&room, &p, truth, 10, {1, 2}, {1});
+    EXPECT_THAT(solveError(p),
+                HasSubstr("box 10: its y extent is undetermined (corners given: 1, 2): its picked "
+                          "corners lie on wall 5, which it is snapped to; pick a corner with a "
+                          "different y (corner 0 or 3)"));
+  }
+  {
+    Project p = base;
+    repick(&room, &p, truth, 10, {}, {0});
+    EXPECT_THAT(solveError(p), HasSubstr("box 10: its x extent is undetermined (corners given: "
+                                         "none): no corner pick places it"));
+  }
+  {
+    Project p = base;
+    findPrimitive(p, 21)->picks.resize(3);  // the picture: corners 0, 1, 2 still fix it
+    solveOk(p);
+    findPrimitive(p, 21)->picks.erase(findPrimitive(p, 21)->picks.begin() + 1);  // 0 and 2
+    EXPECT_THAT(solveError(p), HasSubstr("rectangle 21: its x extent is undetermined (corners "
+                                         "given: 0, 2): pick a corner with a different x "
+                                         "(corner 1 or 3)"));
+  }
 }
 
 }  // namespace
