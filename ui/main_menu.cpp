@@ -2,14 +2,21 @@
 
 #include <imgui.h>
 
+#include "ui/modelling_tools.h"
+
 namespace relume {
 
-MenuActions DrawMainMenu(PanelVisibility& panels, bool can_undo, bool can_redo) {
+MenuActions DrawMainMenu(PanelVisibility& panels, bool can_undo, bool can_redo, int current_tool) {
   MenuActions actions;
   if (!ImGui::BeginMainMenuBar()) return actions;
   if (ImGui::BeginMenu("File")) {
-    actions.open = ImGui::MenuItem("Open...", "Ctrl+O");
-    actions.save_view = ImGui::MenuItem("Save as (view, lat-long map, cube cross)...", "Ctrl+S");
+    actions.new_project = ImGui::MenuItem("New project (from the probe shown)");
+    actions.open_project = ImGui::MenuItem("Open project...");
+    actions.save_project = ImGui::MenuItem("Save project", "Ctrl+S");
+    actions.save_project_as = ImGui::MenuItem("Save project as...", "Ctrl+Shift+S");
+    ImGui::Separator();
+    actions.open = ImGui::MenuItem("Open probe...", "Ctrl+O");
+    actions.save_view = ImGui::MenuItem("Save view as (view, lat-long map, cube cross)...");
     ImGui::Separator();
     actions.quit = ImGui::MenuItem("Quit", "Ctrl+Q");
     ImGui::EndMenu();
@@ -22,8 +29,16 @@ MenuActions DrawMainMenu(PanelVisibility& panels, bool can_undo, bool can_redo) 
   if (ImGui::BeginMenu("View")) {
     ImGui::MenuItem("Open panel", nullptr, &panels.open_panel);
     ImGui::MenuItem("View panel", nullptr, &panels.view_panel);
+    ImGui::MenuItem("Modelling panel", nullptr, &panels.modelling_panel);
     ImGui::Separator();
     actions.reset_view = ImGui::MenuItem("Reset view", "R");
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Tools")) {
+    for (int t = 0; t < kToolCount; ++t) {
+      const Tool tool = static_cast<Tool>(t);
+      if (ImGui::MenuItem(toolName(tool), toolKey(tool), current_tool == t)) actions.tool = t;
+    }
     ImGui::EndMenu();
   }
   // A small toolbar in the bar itself: undo/redo at hand.

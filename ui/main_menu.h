@@ -1,5 +1,6 @@
 #pragma once
-// The main menu bar: File (Open, Save view, Quit), Edit (Undo, Redo), View (panel toggles).
+// The main menu bar: File (projects: New, Open, Save, Save as; probes: Open, Save view; Quit),
+// Edit (Undo, Redo), View (panel toggles), Tools (the modelling tools).
 namespace relume {
 
 /// Which panels are shown; owned by the app (STYLE.md: visibility owned by the app).
@@ -7,6 +8,8 @@ struct PanelVisibility {
   bool open_panel = true;
   bool view_panel = true;
   bool save_view = false;  // the "Save view as" dialog
+  bool modelling_panel = true;
+  bool project_dialog = false;  // "Open project" / "Save project as"
 };
 
 struct MenuActions {
@@ -16,8 +19,14 @@ struct MenuActions {
   bool undo = false;
   bool redo = false;
   bool reset_view = false;
+  bool new_project = false;
+  bool open_project = false;
+  bool save_project = false;
+  bool save_project_as = false;
+  int tool = -1;  // a Tools menu choice (Tool as int), -1: none
 };
 
-MenuActions DrawMainMenu(PanelVisibility& panels, bool can_undo, bool can_redo);
+MenuActions DrawMainMenu(PanelVisibility& panels, bool can_undo, bool can_redo,
+                         int current_tool = -1);
 
 }  // namespace relume

@@ -53,6 +53,10 @@ void DrawStatusBar(const StatusBarInfo& info) {
                               ImGui::CalcTextSize("0000.0 ms (0000 fps)").x);
       ImGui::TableNextRow();
       ImGui::TableSetColumnIndex(0);
+      if (!info.mode.empty()) {
+        ImGui::TextColored(ImVec4(0.6f, 0.85f, 1.0f, 1.0f), "%s |", info.mode.c_str());
+        ImGui::SameLine();
+      }
       if (info.probe) {
         if (info.probe->low_dynamic_range) {
           ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.2f, 1.0f), "LDR source: highlights clipped |");

@@ -22,9 +22,16 @@
 #include "render/panorama_renderer.h"
 #include "render/render_target.h"
 #include "ui/file_browser.h"
+#include "ui/loupe.h"
 #include "ui/main_menu.h"
+#include "ui/modelling_document.h"
+#include "ui/modelling_panel.h"
+#include "ui/modelling_tools.h"
 #include "ui/open_panel.h"
+#include "ui/overlay_draw.h"
 #include "ui/probe_display.h"
+#include "ui/project_panel.h"
+#include "ui/project_session.h"
 #include "ui/save_view_panel.h"
 #include "ui/screenshot.h"
 #include "ui/status_bar.h"
@@ -109,18 +116,68 @@ class FrameTimer {
 // A line on stdout that tests and scripts wait for; flushed at once.
 void announce(const std::string& line) { std::cout << "relume: " << line << std::endl; }
 
-void setTitle(GLFWwindow* window, const LoadedProbe* probe) {
-  std::string title = "Relume";
-  if (probe) title += " - " + std::filesystem::path(probe->selection.path).filename().string();
-  glfwSetWindowTitle(window, title.c_str());
-}
-
 // The panels' state, each kept apart (no god class); the loop below wires them.
 struct Panels {
   PanelVisibility visible;
   OpenPanelState open;
   SaveViewState save;
+  ProjectDialogState project;
 };
+
+// The modelling tools' state outside the undoable document.
+struct Modelling {
+  ToolOptions options;
+  ToolState state;
+  Selection selection;
+  ModelSolver solver;
+  std::string announced_solve;  // the last solve result announced on stdout
+  LoupeSettings loupe;          // the magnifier (G toggles it)
+};
+
+// G (no modifier, outside text fields) toggles the loupe.
+bool loupeKey(const std::vector<InputEvent>& events, const InputCapture& capture) {
+  if (capture.text_input || capture.keyboard_to_ui) return false;
+  bool toggled = false;
+  for (const InputEvent& e : events) {
+    if (e.kind == InputEvent::Kind::kKey && e.action == GLFW_PRESS && e.key == GLFW_KEY_G &&
+        (e.mods & (GLFW_MOD_CONTROL | GLFW_MOD_ALT | GLFW_MOD_SUPER)) == 0) {
+      toggled = !toggled;
+    }
+  }
+  return toggled;
+}
+
+// Ctrl+S / Ctrl+Shift+S pressed this frame (outside text fields' own shortcuts).
+struct SaveKeys {
+  bool save = false, save_as = false;
+};
+SaveKeys saveKeys(const std::vector<InputEvent>& events) {
+  SaveKeys keys;
+  for (const InputEvent& e : events) {
+    if (e.kind != InputEvent::Kind::kKey || e.action != GLFW_PRESS || e.key != GLFW_KEY_S) continue;
+    if ((e.mods & GLFW_MOD_CONTROL) == 0) continue;
+    if ((e.mods & GLFW_MOD_SHIFT) != 0) {
+      keys.save_as = true;
+    } else {
+      keys.save = true;
+    }
+  }
+  return keys;
+}
+
+std::string oneLineSolve(const ModelSolver& solver) {
+  const RoomSolution* s = solver.solution();
+  if (!s) return "solve failed: " + solver.error();
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "solved: %zu primitives, tilt %.2f deg, probe %.3f m, room %.2f x %.2f x %.2f m, "
+                "RMS lines %.3f deg, picks %.3f deg, %zu warnings (%.2f ms)",
+                s->primitives.size(), s->calibration.tilt_deg, s->probe_height.metres,
+                s->room.width.metres, s->room.length.metres, s->room.height.metres,
+                s->rms_line_residual_deg, s->rms_pick_residual_deg, s->warnings.size(),
+                solver.lastMs());
+  return buf;
+}
 
 // The message in the status bar.
 struct StatusMessage {
@@ -167,17 +224,91 @@ Expected<int> runViewer(const ViewerOptions& options) {
   announce("window " + std::to_string(options.width) + "x" + std::to_string(options.height) +
            " on " + window.description());
 
-  ViewerSettings settings;
-  UndoStack<ViewerSettings> undo(settings);
+  // The document: the view settings and the model, one snapshot per undo step.
+  DocumentState doc;
+  UndoStack<DocumentState> undo(doc);
+  ProjectSession session;
+  Modelling modelling;
   Panels panels;
   panels.open.browser.enter(std::filesystem::current_path());
   StatusMessage status;
   ProbeDisplay display;
   ViewDrag drag;
   FrameTimer timer;
-  const LoadedProbe* titled_probe = nullptr;
+  LoupeState loupe;  // owns a texture: lives inside the GL context's lifetime
+  std::string shown_title;
+  const std::filesystem::path autosave_folder = std::filesystem::current_path();
 
-  if (!options.probe_path.empty()) {
+  auto writeAutosaveNow = [&](const char* why) {
+    const Status written = writeAutosave(session, doc, autosave_folder);
+    const std::string file = autosaveFileFor(session, autosave_folder).string();
+    if (written) {
+      announce(std::string("autosaved ") + file + why);
+      status.set("autosaved unsaved work to " +
+                     autosaveFileFor(session, autosave_folder).filename().string(),
+                 false);
+    } else {
+      status.set(written.message(), true);
+      std::cerr << "relume: " << written.message() << std::endl;
+    }
+  };
+  // Opens a project: its probe (with the project's mapping), view and model; a new document.
+  auto openProjectAt = [&](const std::string& path) -> bool {
+    Expected<OpenedProject> opened = openProjectFile(path, doc.settings);
+    if (!opened) {
+      panels.project.message = opened.error().message;
+      panels.project.message_is_error = true;
+      status.set(opened.error().message, true);
+      std::cerr << "relume: " << opened.error().message << std::endl;
+      return false;
+    }
+    if (autosaveDue(session, doc, /*force=*/true)) writeAutosaveNow(" before opening a project");
+    session = opened->session;
+    doc = opened->doc;
+    undo = UndoStack<DocumentState>(doc);
+    modelling.selection = {};
+    modelling.state = ToolState{};
+    panels.open.path = doc.settings.probe.path;
+    panels.open.mapping = doc.settings.probe.mapping;
+    if (!doc.settings.probe.path.empty()) {
+      display.requestLoad(doc.settings.probe, ProbeDisplay::Intent::kInitial);
+    }
+    std::string line = "opened project " + path + " (" + std::to_string(doc.model.lines.size()) +
+                       " lines, " + std::to_string(doc.model.primitives.size()) + " primitives)";
+    announce(line);
+    for (const std::string& note : opened->notes) {
+      announce("project: " + note);
+      line += "; " + note;
+    }
+    panels.project.message = line;
+    panels.project.message_is_error = false;
+    status.set(line, false);
+    return true;
+  };
+  auto saveProjectAt = [&](const std::string& path) -> bool {
+    const Status saved = saveProjectTo(session, doc, path);
+    panels.project.message = saved ? "saved " + path : saved.message();
+    panels.project.message_is_error = !saved;
+    status.set(panels.project.message, !saved);
+    if (saved) {
+      announce("saved project " + path + " (" + std::to_string(doc.model.lines.size()) +
+               " lines, " + std::to_string(doc.model.primitives.size()) + " primitives)");
+    } else {
+      std::cerr << "relume: " << saved.message() << std::endl;
+    }
+    return saved.ok();
+  };
+  auto showProjectDialog = [&](ProjectDialogState::Mode mode) {
+    panels.project.mode = mode;
+    panels.visible.project_dialog = true;
+    panels.project.focus_path = true;
+    panels.project.message.clear();
+    if (!session.path.empty()) panels.project.path = session.path.string();
+  };
+
+  bool opened_project = false;
+  if (!options.project_path.empty()) opened_project = openProjectAt(options.project_path);
+  if (!opened_project && !options.probe_path.empty()) {
     panels.open.path = options.probe_path;
     panels.open.browser.enter(std::filesystem::path(options.probe_path).parent_path());
     display.requestLoad({options.probe_path, panels.open.mapping}, ProbeDisplay::Intent::kInitial);
@@ -187,6 +318,7 @@ Expected<int> runViewer(const ViewerOptions& options) {
   Clock::time_point last_key_edit = last_scroll;
   int frames_since_input = 0;
   int frame_count = 0;
+  Clock::time_point previous_frame = Clock::now();
   bool quit = false;
   int exit_code = 0;
   while (true) {
@@ -198,6 +330,9 @@ Expected<int> runViewer(const ViewerOptions& options) {
       glfwWaitEventsTimeout(0.5);
     }
     const Clock::time_point frame_start = Clock::now();
+    session.seconds_since_autosave +=
+        std::chrono::duration<double>(frame_start - previous_frame).count();
+    previous_frame = frame_start;
     const std::vector<InputEvent> events = input.takeFrameEvents();
     frames_since_input = (!events.empty() || input.pending()) ? 0 : frames_since_input + 1;
     const bool last_frame = quit || window.shouldClose() ||
@@ -216,11 +351,15 @@ Expected<int> runViewer(const ViewerOptions& options) {
       if (done->probe) {
         const std::string name = std::filesystem::path(done->selection.path).filename().string();
         if (done->intent != ProbeDisplay::Intent::kRestore) {
-          settings.probe = done->selection;
+          doc.settings.probe = done->selection;
+          // The project keeps the mapping as resolved, so reopening it detects nothing again.
+          if (session.path.empty() || done->intent == ProbeDisplay::Intent::kOpen) {
+            session.base.probe = projectProbeOf(done->selection, done->probe.get());
+          }
           if (done->intent == ProbeDisplay::Intent::kInitial) {
-            undo = UndoStack<ViewerSettings>(settings);
+            undo = UndoStack<DocumentState>(doc);
           } else {
-            undo.push(settings);
+            undo.push(doc);
             undo.endMerge();
           }
           announce("loaded " + done->selection.path);
@@ -246,31 +385,89 @@ Expected<int> runViewer(const ViewerOptions& options) {
 
     // The view's own input (outside ImGui's windows), then the panels, all on a copy of the
     // settings; a difference becomes an undo step.
-    ViewerSettings edited = settings;
+    DocumentState edited_doc = doc;
+    ViewerSettings& edited = edited_doc.settings;
     const ImGuiIO& io = ImGui::GetIO();
     InputCapture capture;
     capture.mouse_over_ui = io.WantCaptureMouse;
     capture.keyboard_to_ui = io.WantCaptureKeyboard;
     capture.text_input = io.WantTextInput;
-    const ViewCommands commands =
-        handleViewInput(events, capture, win.x, win.y, drag, edited.camera);
+    // The view turns with the left button in Navigate, the right or middle one in every tool.
+    const ViewCommands commands = handleViewInput(viewEvents(events, modelling.options.tool),
+                                                  capture, win.x, win.y, drag, edited.camera);
     if (commands.scrolled) last_scroll = Clock::now();
     if (commands.key_edit) last_key_edit = Clock::now();
+    const ToolFrame tool_frame =
+        handleToolInput(events, capture, win.x, win.y, edited.camera, modelling.solver.solution(),
+                        modelling.options, modelling.state, modelling.selection, edited_doc.model);
+    if (loupeKey(events, capture)) toggleLoupe(modelling.loupe);
+    if (!tool_frame.message.empty()) {
+      status.set(tool_frame.message, tool_frame.message_is_error);
+      announce(std::string(tool_frame.message_is_error ? "tool error: " : "tool: ") +
+               tool_frame.message);
+    }
 
-    const MenuActions menu = DrawMainMenu(panels.visible, undo.canUndo(), undo.canRedo());
+    const MenuActions menu = DrawMainMenu(panels.visible, undo.canUndo(), undo.canRedo(),
+                                          static_cast<int>(modelling.options.tool));
+    if (menu.tool >= 0) modelling.options.tool = static_cast<Tool>(menu.tool);
     if (menu.reset_view) edited.camera = ViewCamera{};
     if (menu.open || commands.focus_open) {
       panels.visible.open_panel = true;
       panels.open.focus_path = true;
     }
-    if (menu.save_view || commands.save_view) {
+    // Ctrl+S saves the project once there is one (a file, or modelling work); before that it
+    // keeps its viewer meaning, "Save view as".
+    const SaveKeys save_keys = saveKeys(events);
+    const bool project_in_use = !session.path.empty() || hasUnsavedChanges(session, doc);
+    const bool key_save_project = save_keys.save && project_in_use && !capture.text_input;
+    if (menu.save_view || (commands.save_view && !key_save_project && !save_keys.save_as)) {
       panels.visible.save_view = true;
       panels.save.focus_path = true;
+    }
+    if (menu.new_project) {
+      if (autosaveDue(session, doc, /*force=*/true)) writeAutosaveNow(" before a new project");
+      session = newProjectSession(doc.settings.probe, display.shown());
+      doc.model = ModelState{};
+      edited_doc = doc;
+      undo = UndoStack<DocumentState>(doc);
+      modelling.selection = {};
+      modelling.state = ToolState{};
+      status.set(
+          "new project for " + std::filesystem::path(doc.settings.probe.path).filename().string(),
+          false);
+      announce("new project");
+    }
+    if (menu.open_project) showProjectDialog(ProjectDialogState::Mode::kOpen);
+    if (menu.save_project_as || (save_keys.save_as && !capture.text_input)) {
+      showProjectDialog(ProjectDialogState::Mode::kSaveAs);
+    } else if (menu.save_project || key_save_project) {
+      if (session.path.empty()) {
+        showProjectDialog(ProjectDialogState::Mode::kSaveAs);
+      } else {
+        saveProjectAt(session.path.string());
+      }
     }
     ViewPanelResult view_result;
     if (panels.visible.view_panel) {
       view_result =
           DrawViewPanel("View", &panels.visible.view_panel, edited, display.sharpenBusy());
+    }
+    ModellingPanelResult modelling_result;
+    if (panels.visible.modelling_panel) {
+      modelling_result =
+          DrawModellingPanel("Modelling", &panels.visible.modelling_panel, edited_doc.model,
+                             modelling.options, modelling.selection, modelling.solver.solution(),
+                             modelling.solver.error(), modelling.solver.lastMs(), &modelling.loupe);
+      if (!modelling_result.message.empty()) status.set(modelling_result.message, false);
+    }
+    if (panels.visible.project_dialog &&
+        DrawProjectDialog(&panels.visible.project_dialog, panels.project)) {
+      const std::string path = panels.project.path;
+      const bool done = panels.project.mode == ProjectDialogState::Mode::kOpen
+                            ? openProjectAt(path)
+                            : saveProjectAt(path);
+      if (done) panels.visible.project_dialog = false;
+      edited_doc = doc;  // an opened project replaced the document
     }
     if (panels.visible.open_panel) {
       const OpenPanelResult open = DrawOpenPanel("Open probe", &panels.visible.open_panel,
@@ -292,38 +489,99 @@ Expected<int> runViewer(const ViewerOptions& options) {
     }
 
     // One gesture (a drag, a held slider, a burst of scroll or key steps) is one undo step.
+    // Every action (a tool's click or drag, a panel edit, a view change) is one undo step.
     std::string merge_key = view_result.merge_key;
+    if (!modelling_result.merge_key.empty()) merge_key = modelling_result.merge_key;
+    if (!tool_frame.merge_key.empty()) merge_key = tool_frame.merge_key;
     if (drag.active || commands.drag_ended) merge_key = "view-drag";
     if (commands.scrolled) merge_key = "zoom";
     if (commands.key_edit) merge_key = "keys";
-    if (!(edited == settings)) {
-      undo.push(edited, merge_key);
-      settings = edited;
+    if (!(edited_doc == doc)) {
+      undo.push(edited_doc, merge_key);
+      doc = edited_doc;
     }
-    const bool gesture_open = drag.active || ImGui::IsAnyItemActive() ||
-                              secondsSince(last_scroll) < 0.5 || secondsSince(last_key_edit) < 0.5;
+    const bool gesture_open = drag.active || tool_frame.gesture_active ||
+                              ImGui::IsAnyItemActive() || secondsSince(last_scroll) < 0.5 ||
+                              secondsSince(last_key_edit) < 0.5;
     if (!gesture_open) undo.endMerge();
     if (commands.undo || menu.undo || commands.redo || menu.redo) {
-      settings = (commands.undo || menu.undo) ? undo.undo() : undo.redo();
+      const bool undoing = commands.undo || menu.undo;
+      doc = undoing ? undo.undo() : undo.redo();
+      announce(std::string(undoing ? "undo" : "redo") + " (" + std::to_string(undo.undoCount()) +
+               " steps to undo, " + std::to_string(undo.redoCount()) + " to redo)");
       drag.active = false;
+      modelling.state.drag = ToolState::Drag::kNone;
+      modelling.state.drawing_line = false;
+      modelling.selection = validSelection(modelling.selection, doc.model);
       // The open panel shows the mapping of the probe that undo went back to.
-      if (!settings.probe.path.empty()) {
-        panels.open.path = settings.probe.path;
-        panels.open.mapping = settings.probe.mapping;
+      if (!doc.settings.probe.path.empty()) {
+        panels.open.path = doc.settings.probe.path;
+        panels.open.mapping = doc.settings.probe.mapping;
       }
     }
 
-    const std::string upload_error = display.sync(settings, *renderer);
-    if (!upload_error.empty()) status.set(upload_error, true);
-    if (display.shown() != titled_probe) {
-      titled_probe = display.shown();
-      setTitle(window.glfw(), titled_probe);
+    // Re-solve when the model changed (well under a frame for a small room).
+    modelling.solver.update(doc.model, session.base.probe);
+    if (!gesture_open) {
+      const std::string solve_line = oneLineSolve(modelling.solver);
+      if (solve_line != modelling.announced_solve && !doc.model.lines.empty()) {
+        announce(solve_line);
+        modelling.announced_solve = solve_line;
+      }
     }
+    if (autosaveDue(session, doc)) writeAutosaveNow("");
+
+    const std::string upload_error = display.sync(doc.settings, *renderer);
+    if (!upload_error.empty()) status.set(upload_error, true);
+    const std::string probe_name =
+        display.shown() ? std::filesystem::path(display.shown()->selection.path).filename().string()
+                        : std::string();
+    const std::string title = windowTitle(session, doc, probe_name);
+    if (title != shown_title) {
+      shown_title = title;
+      glfwSetWindowTitle(window.glfw(), title.c_str());
+    }
+
+    // The overlays go into the background list: over the photograph, under the panels.
+    OverlayInput overlay;
+    overlay.camera = doc.settings.camera;
+    overlay.width = win.x;
+    overlay.height = win.y;
+    overlay.model = &doc.model;
+    overlay.solution = modelling.solver.solution();
+    overlay.selection = modelling.selection;
+    overlay.preview = &tool_frame.preview;
+    overlay.options = &modelling.options;
+    overlay.cursor = modelling.state.cursor;
+    overlay.cursor_known = modelling.state.cursor_known && !io.WantCaptureMouse;
+    DrawModellingOverlay(ImGui::GetBackgroundDrawList(), overlay);
+    // The magnifier beside the cursor while a modelling tool is active, with the same overlays.
+    loupe.shown = false;
+    if (modelling.options.tool != Tool::kNavigate && overlay.cursor_known) {
+      PanoramaView loupe_view;
+      loupe_view.camera = doc.settings.camera;
+      loupe_view.tone = doc.settings.tone;
+      DrawLoupe(*renderer, loupe_view, modelling.state.cursor, {win.x, win.y}, modelling.loupe,
+                loupe, [&](ImDrawList* list, const ViewCamera& camera, glm::ivec2 size) {
+                  OverlayInput in = overlay;
+                  in.camera = camera;
+                  in.width = size.x;
+                  in.height = size.y;
+                  in.cursor_known = false;
+                  DrawModellingOverlay(list, in);
+                });
+    }
+
     StatusBarInfo bar;
     bar.probe = display.shown();
     bar.message = status.text;
     bar.message_is_error = status.error;
     bar.frame_ms = timer.recentMs();
+    bar.mode = std::string(toolName(modelling.options.tool));
+    if (modelling.options.tool == Tool::kLine) {
+      bar.mode += std::string(" ") + axisName(modelling.options.line_axis);
+    }
+    bar.mode += " | " + projectName(session) + (hasUnsavedChanges(session, doc) ? "*" : "");
     DrawStatusBar(bar);
     ImGui::Render();
 
@@ -331,8 +589,8 @@ Expected<int> runViewer(const ViewerOptions& options) {
     beginWindowFrame(fb.x, fb.y, glm::vec3(0.08f, 0.08f, 0.09f));
     if (renderer->hasEnvironment()) {
       PanoramaView view;
-      view.camera = settings.camera;
-      view.tone = settings.tone;
+      view.camera = doc.settings.camera;
+      view.tone = doc.settings.tone;
       renderer->draw(view, fb.x, fb.y);
     }
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
@@ -367,6 +625,8 @@ Expected<int> runViewer(const ViewerOptions& options) {
     if (commands.quit || menu.quit) quit = true;
   }
   display.stop();
+  // Unsaved work survives the quit in the autosave (reopening the project offers it).
+  if (autosaveDue(session, doc, /*force=*/true)) writeAutosaveNow(" on quit");
   announce("frame time: " + timer.summary() + " (" + std::to_string(options.width) + "x" +
            std::to_string(options.height) + ")");
   if (gl_error_count > 0) {

@@ -1,5 +1,6 @@
 #pragma once
-// The panorama viewer window: the loop that wires the panels, the view input, the undo stack and
+// The panorama viewer and modelling window: the loop that wires the panels, the view input, the
+// modelling tools, the undo stack (one document: view settings + model), the project file and
 // the probe display together. Each piece keeps its own state; this owns only their lifetimes.
 #include <string>
 
@@ -9,7 +10,10 @@ namespace relume {
 
 struct ViewerOptions {
   std::string probe_path;  // opened at start (empty: none)
-  int width = 1280;        // window size
+  /// A scene project opened at start (its probe, view and model; a newer autosave is used);
+  /// takes the place of probe_path when it opens.
+  std::string project_path;
+  int width = 1280;  // window size
   int height = 720;
   /// Test hooks: quit after this many frames (0: run until closed); GL errors then make the
   /// exit code non-zero.

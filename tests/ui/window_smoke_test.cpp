@@ -3,12 +3,7 @@
 // the scroll wheel zooms about the centre, redo re-applies it, the run has no GL errors and
 // exits 0. Screenshots are the program's own (F12 and --screenshot), read back from its
 // framebuffer. With RELUME_UPDATE_DOCS=1 the final one is copied to docs/images/viewer.png.
-#include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
+// The X server, child processes and xdotool come from support/ui_harness.h.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -27,6 +22,7 @@
 #include "reconstruct/hdr_io.h"
 #include "reconstruct/tonemap.h"
 #include "support/test_support.h"
+#include "support/ui_harness.h"
 
 namespace relume {
 namespace {
@@ -36,102 +32,10 @@ using namespace std::chrono_literals;
 
 constexpr int kW = 1280, kH = 720;
 
-bool onPath(const std::string& tool) {
-  const char* path = std::getenv("PATH");
-  std::stringstream dirs(path ? path : "/usr/bin:/bin");
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    if (!dir.empty() && ::access((fs::path(dir) / tool).c_str(), X_OK) == 0) return true;
-  }
-  return false;
-}
-
-// A child process, killed (and reaped) when this goes out of scope, so nothing outlives a
-// failing test.
-class Child {
- public:
-  struct Spec {
-    std::vector<std::string> argv;
-    std::string display;  // DISPLAY for the child (empty: leave)
-    fs::path cwd;
-    fs::path out, err;  // redirect stdout/stderr to these files (empty: /dev/null)
-    int keep_fd = -1;   // left open across exec (Xvfb's -displayfd)
-  };
-  explicit Child(const Spec& spec) {
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      if (!spec.cwd.empty() && ::chdir(spec.cwd.c_str()) != 0) _exit(126);
-      if (!spec.display.empty()) ::setenv("DISPLAY", spec.display.c_str(), 1);
-      const int out = ::open(spec.out.empty() ? "/dev/null" : spec.out.c_str(),
-                             O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int err = ::open(spec.err.empty() ? "/dev/null" : spec.err.c_str(),
-                             O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (out < 0 || err < 0) _exit(126);
-      ::dup2(out, 1);
-      ::dup2(err, 2);
-      const int in = ::open("/dev/null", O_RDONLY);
-      if (in >= 0) ::dup2(in, 0);
-      for (int fd = 3; fd < 256; ++fd) {
-        if (fd != spec.keep_fd) ::close(fd);
-      }
-      std::vector<char*> argv;
-      for (const std::string& a : spec.argv) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      ::execvp(argv[0], argv.data());
-      _exit(127);
-    }
-  }
-  ~Child() { kill(); }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-
-  bool started() const { return pid_ > 0; }
-  /// The exit code once it exits within `timeout` (128 + signal when killed by one).
-  std::optional<int> wait(std::chrono::milliseconds timeout) {
-    if (status_) return status_;
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (pid_ > 0) {
-      int status = 0;
-      const pid_t r = ::waitpid(pid_, &status, WNOHANG);
-      if (r == pid_) {
-        status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        pid_ = -1;
-        break;
-      }
-      if (std::chrono::steady_clock::now() > end) break;
-      std::this_thread::sleep_for(20ms);
-    }
-    return status_;
-  }
-  void kill() {
-    if (pid_ <= 0) return;
-    ::kill(pid_, SIGTERM);
-    if (!wait(3000ms)) {
-      ::kill(pid_, SIGKILL);
-      wait(3000ms);
-    }
-  }
-
- private:
-  pid_t pid_ = -1;
-  std::optional<int> status_;
-};
-
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-bool waitUntil(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (done()) return true;
-    std::this_thread::sleep_for(50ms);
-  }
-  return done();
-}
+using test::Child;
+using test::onPath;
+using test::readFile;
+using test::waitUntil;
 
 // Display-space values (0..255, as on screen) of a PNG screenshot.
 struct Screen {
@@ -242,49 +146,15 @@ class WindowSmoke : public ::testing::Test {
       GTEST_SKIP() << "needs Xvfb and xdotool (Debian packages xvfb, xdotool) on PATH";
     }
     dir_ = test::outputDir();
-    // Xvfb picks a free display itself and writes its number to the pipe once it is ready.
-    int fds[2];
-    ASSERT_EQ(::pipe(fds), 0);
-    Child::Spec spec;
-    spec.argv = {"Xvfb",      "-displayfd", std::to_string(fds[1]),
-                 "-screen",   "0",          "1280x800x24",
-                 "-nolisten", "tcp",        "-noreset"};
-    spec.err = dir_ / "xvfb.log";
-    spec.keep_fd = fds[1];
-    xvfb_ = std::make_unique<Child>(spec);
-    ::close(fds[1]);
-    ASSERT_TRUE(xvfb_->started());
-    std::string number;
-    pollfd p{fds[0], POLLIN, 0};
-    const auto end = std::chrono::steady_clock::now() + 20s;
-    while (number.find('\n') == std::string::npos && std::chrono::steady_clock::now() < end) {
-      if (::poll(&p, 1, 200) > 0) {
-        char buf[32];
-        const ssize_t n = ::read(fds[0], buf, sizeof buf);
-        if (n <= 0) break;
-        number.append(buf, static_cast<size_t>(n));
-      }
-    }
-    ::close(fds[0]);
-    ASSERT_NE(number.find('\n'), std::string::npos)
-        << "Xvfb did not start: " << readFile(dir_ / "xvfb.log");
-    display_ = ":" + number.substr(0, number.find('\n'));
+    // Xvfb picks a free display itself and reports its number once it is ready.
+    x_ = std::make_unique<test::XSession>(dir_, "1280x800x24");
+    ASSERT_TRUE(x_->ok()) << "Xvfb did not start: " << x_->log();
   }
 
   // Runs xdotool with `args` on our display; returns its stdout ("" on failure).
   std::string xdotool(const std::vector<std::string>& args,
                       std::chrono::milliseconds timeout = 20s) {
-    Child::Spec spec;
-    spec.argv = {"xdotool"};
-    spec.argv.insert(spec.argv.end(), args.begin(), args.end());
-    spec.display = display_;
-    spec.out = dir_ / "xdotool.out";
-    spec.err = dir_ / "xdotool.err";
-    Child tool(spec);
-    const std::optional<int> rc = tool.wait(timeout);
-    EXPECT_TRUE(rc.has_value() && *rc == 0)
-        << "xdotool " << args.front() << " failed: " << readFile(dir_ / "xdotool.err");
-    return readFile(dir_ / "xdotool.out");
+    return x_->xdotool(args, timeout);
   }
 
   // Presses F12 and waits for screenshot number `index` (the program numbers them from 000).
@@ -309,7 +179,7 @@ class WindowSmoke : public ::testing::Test {
                  "--size",       std::to_string(kW) + "x" + std::to_string(kH),
                  "--frames",     "100000",
                  "--screenshot", (dir_ / "final.png").string()};
-    spec.display = display_;
+    spec.display = x_->display();
     spec.cwd = dir_;  // F12 screenshots land here
     spec.out = dir_ / "relume.out";
     spec.err = dir_ / "relume.err";
@@ -331,8 +201,7 @@ class WindowSmoke : public ::testing::Test {
   std::string log() const { return readFile(dir_ / "relume.out"); }
 
   fs::path dir_;
-  std::string display_;
-  std::unique_ptr<Child> xvfb_;  // killed last (declared first)
+  std::unique_ptr<test::XSession> x_;  // the X server, killed last (declared first)
 };
 
 TEST_F(WindowSmoke, DragUndoZoomRedoWithRealInput) {

@@ -1,0 +1,183 @@
+#pragma once
+// The Xvfb + xdotool harness of the window tests (header-only, as each test executable links
+// only test_support.cpp): a child process killed and reaped when it goes out of scope, a
+// private X server on a free display, and xdotool runs on it.
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace relume::test {
+
+inline bool onPath(const std::string& tool) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "/usr/bin:/bin");
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    if (!dir.empty() && ::access((std::filesystem::path(dir) / tool).c_str(), X_OK) == 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
+inline std::string readFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+inline bool waitUntil(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return done();
+}
+
+// A child process, killed (and reaped) when this goes out of scope, so nothing outlives a
+// failing test.
+class Child {
+ public:
+  struct Spec {
+    std::vector<std::string> argv;
+    std::string display;  // DISPLAY for the child (empty: leave)
+    std::filesystem::path cwd;
+    std::filesystem::path out, err;  // redirect stdout/stderr to these files (empty: /dev/null)
+    int keep_fd = -1;                // left open across exec (Xvfb's -displayfd)
+  };
+  explicit Child(const Spec& spec) {
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      if (!spec.cwd.empty() && ::chdir(spec.cwd.c_str()) != 0) _exit(126);
+      if (!spec.display.empty()) ::setenv("DISPLAY", spec.display.c_str(), 1);
+      const int out = ::open(spec.out.empty() ? "/dev/null" : spec.out.c_str(),
+                             O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int err = ::open(spec.err.empty() ? "/dev/null" : spec.err.c_str(),
+                             O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (out < 0 || err < 0) _exit(126);
+      ::dup2(out, 1);
+      ::dup2(err, 2);
+      const int in = ::open("/dev/null", O_RDONLY);
+      if (in >= 0) ::dup2(in, 0);
+      for (int fd = 3; fd < 256; ++fd) {
+        if (fd != spec.keep_fd) ::close(fd);
+      }
+      std::vector<char*> argv;
+      for (const std::string& a : spec.argv) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      ::execvp(argv[0], argv.data());
+      _exit(127);
+    }
+  }
+  ~Child() { kill(); }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  bool started() const { return pid_ > 0; }
+  /// The exit code once it exits within `timeout` (128 + signal when killed by one).
+  std::optional<int> wait(std::chrono::milliseconds timeout) {
+    if (status_) return status_;
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (pid_ > 0) {
+      int status = 0;
+      const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+      if (r == pid_) {
+        status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        pid_ = -1;
+        break;
+      }
+      if (std::chrono::steady_clock::now() > end) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return status_;
+  }
+  void kill() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGTERM);
+    if (!wait(std::chrono::milliseconds(3000))) {
+      ::kill(pid_, SIGKILL);
+      wait(std::chrono::milliseconds(3000));
+    }
+  }
+
+ private:
+  pid_t pid_ = -1;
+  std::optional<int> status_;
+};
+
+/// A private X server (Xvfb picks a free display and reports it) and xdotool on it.
+class XSession {
+ public:
+  /// Starts Xvfb with a `screen` ("1280x800x24") screen; logs go to `dir`. ok() says whether it
+  /// came up.
+  XSession(const std::filesystem::path& dir, const std::string& screen) : dir_(dir) {
+    int fds[2];
+    if (::pipe(fds) != 0) return;
+    Child::Spec spec;
+    spec.argv = {"Xvfb", "-displayfd", std::to_string(fds[1]), "-screen", "0", screen, "-nolisten",
+                 "tcp",  "-noreset"};
+    spec.err = dir_ / "xvfb.log";
+    spec.keep_fd = fds[1];
+    xvfb_ = std::make_unique<Child>(spec);
+    ::close(fds[1]);
+    std::string number;
+    pollfd p{fds[0], POLLIN, 0};
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (number.find('\n') == std::string::npos && std::chrono::steady_clock::now() < end) {
+      if (::poll(&p, 1, 200) > 0) {
+        char buf[32];
+        const ssize_t n = ::read(fds[0], buf, sizeof buf);
+        if (n <= 0) break;
+        number.append(buf, static_cast<size_t>(n));
+      }
+    }
+    ::close(fds[0]);
+    if (number.find('\n') != std::string::npos) {
+      display_ = ":" + number.substr(0, number.find('\n'));
+    }
+  }
+  bool ok() const { return !display_.empty(); }
+  const std::string& display() const { return display_; }
+  std::string log() const { return readFile(dir_ / "xvfb.log"); }
+
+  /// Runs xdotool with `args`; returns its stdout ("" on failure, which also fails the test).
+  std::string xdotool(const std::vector<std::string>& args,
+                      std::chrono::milliseconds timeout = std::chrono::seconds(20)) {
+    Child::Spec spec;
+    spec.argv = {"xdotool"};
+    spec.argv.insert(spec.argv.end(), args.begin(), args.end());
+    spec.display = display_;
+    spec.out = dir_ / "xdotool.out";
+    spec.err = dir_ / "xdotool.err";
+    Child tool(spec);
+    const std::optional<int> rc = tool.wait(timeout);
+    EXPECT_TRUE(rc.has_value() && *rc == 0)
+        << "xdotool " << args.front() << " failed: " << readFile(dir_ / "xdotool.err");
+    return readFile(dir_ / "xdotool.out");
+  }
+
+ private:
+  std::filesystem::path dir_;
+  std::string display_;
+  std::unique_ptr<Child> xvfb_;
+};
+
+}  // namespace relume::test

@@ -1,0 +1,138 @@
+// The project in the window, headless: the title and its unsaved mark, save and reopen, the
+// autosave schedule and its use when newer, and errors naming the field.
+#include "ui/project_session.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "support/test_support.h"
+
+namespace relume {
+namespace {
+
+namespace fs = std::filesystem;
+
+DocumentState documentWithALine() {
+  DocumentState doc;
+  doc.settings.probe.path = test::samplePath("probes/interior.exr").string();
+  doc.model.lines.push_back({0, Axis::kX, {0.0, 1.0, 0.0}, {0.6, 0.8, 0.0}});
+  return doc;
+}
+
+TEST(ProjectSession, TitleShowsTheNameAndTheUnsavedMark) {
+  ProjectSession session;
+  DocumentState doc;
+  EXPECT_EQ(windowTitle(session, doc, "interior.exr"), "Relume - interior.exr");
+  doc.model.lines.push_back({});
+  EXPECT_EQ(windowTitle(session, doc, "interior.exr"), "Relume - untitled (interior.exr)*");
+  session.path = "/tmp/room.relume.json";
+  EXPECT_EQ(windowTitle(session, doc, "interior.exr"), "Relume - room.relume.json*");
+  session.saved_model = doc.model;
+  EXPECT_EQ(windowTitle(session, doc, "interior.exr"), "Relume - room.relume.json");
+  doc.settings.camera.yaw_deg = 40.0f;
+  EXPECT_FALSE(hasUnsavedChanges(session, doc)) << "turning the view is not unsaved work";
+}
+
+TEST(ProjectSession, MappingOptionsRoundTrip) {
+  ProjectProbe probe;
+  probe.path = "/p/ball.exr";
+  probe.mapping = ProbeMapping::kMirrorBallOrthographic;
+  probe.circle = BallCircle{{100.0f, 120.0f}, 90.0f};
+  probe.yaw_deg = 12.0f;
+  probe.latlong_width = 1024;
+  const MappingOptions options = mappingOptionsOf(probe);
+  EXPECT_FALSE(options.auto_mapping);
+  EXPECT_FALSE(options.auto_circle);
+  EXPECT_EQ(options.output_width, 1024);
+  const ProjectProbe back = projectProbeOf({probe.path.string(), options}, nullptr);
+  EXPECT_EQ(back, probe);
+}
+
+TEST(ProjectSession, SaveThenOpenRestoresTheDocument) {
+  const fs::path dir = test::outputDir();
+  const fs::path file = dir / "room.relume.json";
+  DocumentState doc = documentWithALine();
+  doc.settings.camera.yaw_deg = 25.0f;
+  doc.settings.tone.exposure_stops = 1.5f;
+  ProjectSession session = newProjectSession(doc.settings.probe, nullptr);
+  ASSERT_TRUE(hasUnsavedChanges(session, doc));
+  ASSERT_TRUE(saveProjectTo(session, doc, file).ok());
+  EXPECT_FALSE(hasUnsavedChanges(session, doc));
+  EXPECT_EQ(session.path, file);
+  Expected<OpenedProject> opened = openProjectFile(file, ViewerSettings{});
+  ASSERT_TRUE(opened.ok()) << opened.error().message;
+  EXPECT_FALSE(opened->from_autosave);
+  EXPECT_EQ(opened->doc.model, doc.model);
+  EXPECT_EQ(opened->doc.settings.camera, doc.settings.camera);
+  EXPECT_EQ(opened->doc.settings.tone, doc.settings.tone);
+  EXPECT_EQ(fs::path(opened->doc.settings.probe.path), fs::path(doc.settings.probe.path));
+  EXPECT_FALSE(hasUnsavedChanges(opened->session, opened->doc));
+}
+
+TEST(ProjectSession, AutosaveIsDueOnlyWithNewUnsavedWorkAfterTheInterval) {
+  const fs::path dir = test::outputDir();
+  ProjectSession session;
+  DocumentState doc;
+  EXPECT_FALSE(autosaveDue(session, doc, true)) << "nothing to save";
+  doc = documentWithALine();
+  EXPECT_FALSE(autosaveDue(session, doc));
+  EXPECT_TRUE(autosaveDue(session, doc, /*force=*/true));
+  session.seconds_since_autosave = kAutosaveIntervalS;
+  EXPECT_TRUE(autosaveDue(session, doc));
+  ASSERT_TRUE(writeAutosave(session, doc, dir).ok());
+  EXPECT_TRUE(fs::exists(dir / "untitled.relume.autosave.json"));
+  session.seconds_since_autosave = 2 * kAutosaveIntervalS;
+  EXPECT_FALSE(autosaveDue(session, doc)) << "already autosaved";
+  doc.model.lines[0].axis = Axis::kY;
+  EXPECT_TRUE(autosaveDue(session, doc));
+}
+
+TEST(ProjectSession, OpeningUsesANewerAutosaveAndSaysSo) {
+  const fs::path dir = test::outputDir();
+  const fs::path file = dir / "room.relume.json";
+  DocumentState doc = documentWithALine();
+  ProjectSession session = newProjectSession(doc.settings.probe, nullptr);
+  ASSERT_TRUE(saveProjectTo(session, doc, file).ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  // More work, autosaved but not saved (then the program crashed).
+  doc.model.lines.push_back({1, Axis::kY, {1.0, 0.0, 0.0}, {0.8, 0.6, 0.0}});
+  ASSERT_TRUE(writeAutosave(session, doc, dir).ok());
+  Expected<OpenedProject> opened = openProjectFile(file, ViewerSettings{});
+  ASSERT_TRUE(opened.ok()) << opened.error().message;
+  EXPECT_TRUE(opened->from_autosave);
+  EXPECT_EQ(opened->doc.model.lines.size(), 2u);
+  ASSERT_FALSE(opened->notes.empty());
+  EXPECT_NE(opened->notes[0].find("autosave"), std::string::npos) << opened->notes[0];
+  EXPECT_TRUE(hasUnsavedChanges(opened->session, opened->doc))
+      << "restored work stays unsaved until saved";
+  // Saving removes the autosave; the next open reads the project itself.
+  ProjectSession s = opened->session;
+  ASSERT_TRUE(saveProjectTo(s, opened->doc, file).ok());
+  EXPECT_FALSE(fs::exists(autosavePath(file)));
+}
+
+TEST(ProjectSession, MalformedProjectNamesTheField) {
+  const fs::path dir = test::outputDir();
+  const fs::path file = dir / "bad.relume.json";
+  // A valid project with one field broken.
+  DocumentState doc = documentWithALine();
+  ProjectSession session = newProjectSession(doc.settings.probe, nullptr);
+  ASSERT_TRUE(saveProjectTo(session, doc, file).ok());
+  std::string text = test::readBytes(file);
+  const size_t at = text.find("\"X\"");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, 3, "\"Q\"");
+  test::writeBytes(file, text);
+  Expected<OpenedProject> opened = openProjectFile(file, ViewerSettings{});
+  ASSERT_FALSE(opened.ok());
+  EXPECT_NE(opened.error().message.find("bad.relume.json"), std::string::npos)
+      << opened.error().message;
+  EXPECT_NE(opened.error().message.find("lines[0]"), std::string::npos) << opened.error().message;
+  EXPECT_FALSE(openProjectFile(dir / "missing.relume.json", ViewerSettings{}).ok());
+}
+
+}  // namespace
+}  // namespace relume

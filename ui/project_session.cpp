@@ -1,0 +1,151 @@
+#include "ui/project_session.h"
+
+#include <system_error>
+
+#include "ui/probe_loader.h"
+
+namespace relume {
+
+namespace fs = std::filesystem;
+
+std::string projectName(const ProjectSession& session) {
+  return session.path.empty() ? "untitled" : session.path.filename().string();
+}
+
+bool hasUnsavedChanges(const ProjectSession& session, const DocumentState& doc) {
+  return !(doc.model == session.saved_model);
+}
+
+std::string windowTitle(const ProjectSession& session, const DocumentState& doc,
+                        const std::string& probe_file_name) {
+  const bool dirty = hasUnsavedChanges(session, doc);
+  std::string title = "Relume";
+  if (!session.path.empty()) {
+    title += " - " + projectName(session);
+  } else if (dirty) {
+    title += " - untitled";
+    if (!probe_file_name.empty()) title += " (" + probe_file_name + ")";
+  } else if (!probe_file_name.empty()) {
+    title += " - " + probe_file_name;
+  }
+  if (dirty) title += "*";
+  return title;
+}
+
+MappingOptions mappingOptionsOf(const ProjectProbe& probe) {
+  MappingOptions m;
+  m.auto_mapping = false;
+  m.mapping = probe.mapping;
+  m.auto_circle = !probe.circle.has_value();
+  if (probe.circle) m.circle = *probe.circle;
+  m.camera_fov_y_deg = probe.camera_fov_y_deg;
+  m.blind_spot_deg = probe.blind_spot_deg;
+  m.yaw_deg = probe.yaw_deg;
+  m.pitch_deg = probe.pitch_deg;
+  m.roll_deg = probe.roll_deg;
+  m.output_width = probe.latlong_width;
+  return m;
+}
+
+ProjectProbe projectProbeOf(const ProbeSelection& selection, const LoadedProbe* loaded) {
+  ProjectProbe p;
+  std::error_code ec;
+  p.path = selection.path.empty() ? fs::path() : fs::absolute(selection.path, ec);
+  const MappingOptions& m = selection.mapping;
+  p.mapping = m.mapping;
+  if (!m.auto_circle) p.circle = m.circle;
+  p.camera_fov_y_deg = m.camera_fov_y_deg;
+  p.blind_spot_deg = m.blind_spot_deg;
+  p.yaw_deg = m.yaw_deg;
+  p.pitch_deg = m.pitch_deg;
+  p.roll_deg = m.roll_deg;
+  if (m.output_width > 0) p.latlong_width = m.output_width;
+  if (loaded) {
+    // What the auto options resolved to, so reopening needs no detection and cannot differ.
+    p.mapping = loaded->geometry.mapping;
+    if (loaded->geometry.circle) p.circle = loaded->geometry.circle;
+    if (loaded->env.radiance.width > 0) p.latlong_width = loaded->env.radiance.width;
+  }
+  return p;
+}
+
+Project projectOf(const ProjectSession& session, const DocumentState& doc) {
+  Project project = projectWithModel(session.base, doc.model);
+  project.view.camera = doc.settings.camera;
+  project.view.tone = doc.settings.tone;
+  return project;
+}
+
+ProjectSession newProjectSession(const ProbeSelection& selection, const LoadedProbe* loaded) {
+  ProjectSession session;
+  session.base.probe = projectProbeOf(selection, loaded);
+  session.saved_model = ModelState{};
+  return session;
+}
+
+Expected<OpenedProject> openProjectFile(const fs::path& path, const ViewerSettings& current) {
+  OpenedProject opened;
+  fs::path used;
+  Expected<Project> loaded = loadNewest(path, &used, &opened.notes);
+  if (!loaded) return loaded.error();
+  Project& project = loaded.value();
+  opened.from_autosave = used != path;
+  if (opened.from_autosave) {
+    opened.notes.insert(opened.notes.begin(), "restored the newer autosave " +
+                                                  used.filename().string() + " (unsaved work)");
+  }
+  opened.session.path = path;
+  opened.session.base = project;
+  opened.doc.model = modelOfProject(project);
+  // A restored autosave holds work the project file has not: it stays unsaved until saved.
+  if (opened.from_autosave) {
+    Expected<Project> on_disk = loadProject(path);
+    opened.session.saved_model = on_disk ? modelOfProject(*on_disk) : ModelState{};
+    opened.session.autosaved = opened.doc.model;
+  } else {
+    opened.session.saved_model = opened.doc.model;
+  }
+  opened.doc.settings = current;
+  opened.doc.settings.camera = project.view.camera;
+  opened.doc.settings.tone = project.view.tone;
+  opened.doc.settings.probe.path = project.probe.path.string();
+  opened.doc.settings.probe.mapping = mappingOptionsOf(project.probe);
+  return opened;
+}
+
+Status saveProjectTo(ProjectSession& session, const DocumentState& doc, const fs::path& path) {
+  ProjectSession next = session;
+  next.path = path;
+  next.base.probe.path = projectProbeOf(doc.settings.probe, nullptr).path;
+  const Status saved = saveProject(projectOf(next, doc), path);
+  if (!saved) return saved;
+  std::error_code ec;
+  fs::remove(autosavePath(path), ec);  // older than the project now; nothing to restore
+  next.saved_model = doc.model;
+  next.autosaved.reset();
+  next.seconds_since_autosave = 0.0;
+  session = std::move(next);
+  return Status::success();
+}
+
+fs::path autosaveFileFor(const ProjectSession& session, const fs::path& folder) {
+  return autosavePath(session.path.empty() ? folder / "untitled.relume.json" : session.path);
+}
+
+bool autosaveDue(const ProjectSession& session, const DocumentState& doc, bool force) {
+  if (!hasUnsavedChanges(session, doc)) return false;
+  if (session.autosaved && *session.autosaved == doc.model) return false;
+  return force || session.seconds_since_autosave >= kAutosaveIntervalS;
+}
+
+Status writeAutosave(ProjectSession& session, const DocumentState& doc, const fs::path& folder) {
+  const fs::path file = autosaveFileFor(session, folder);
+  Project project = projectOf(session, doc);
+  project.probe.path = projectProbeOf(doc.settings.probe, nullptr).path;
+  const Status saved = saveProject(project, file);
+  session.seconds_since_autosave = 0.0;
+  if (saved) session.autosaved = doc.model;
+  return saved;
+}
+
+}  // namespace relume
