@@ -34,34 +34,17 @@
 #include "reconstruct/calibration.h"
 #include "reconstruct/project.h"
 #include "reconstruct/room_solve.h"
+#include "reconstruct/synthetic_room.h"
 
 namespace relume::bench {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kPixelDeg = 60.0 / 1000.0;
+using synthetic::kDeg;
+using synthetic::rotationErrorDeg;
+using synthetic::rotationX;
+using synthetic::rotationY;
+using synthetic::rotationZ;
 constexpr int kMaxLinesPerAxis = 8;
-
-glm::dmat3 rotationX(double deg) {
-  const double c = std::cos(deg * kDeg), s = std::sin(deg * kDeg);
-  return glm::dmat3(1, 0, 0, 0, c, s, 0, -s, c);  // columns
-}
-glm::dmat3 rotationY(double deg) {
-  const double c = std::cos(deg * kDeg), s = std::sin(deg * kDeg);
-  return glm::dmat3(c, 0, -s, 0, 1, 0, s, 0, c);
-}
-glm::dmat3 rotationZ(double deg) {
-  const double c = std::cos(deg * kDeg), s = std::sin(deg * kDeg);
-  return glm::dmat3(c, s, 0, -s, c, 0, 0, 0, 1);
-}
-
-/// Angle of the rotation a^T b in degrees (atan2 of the skew part keeps the digits near 0).
-double rotationErrorDeg(const glm::dmat3& a, const glm::dmat3& b) {
-  const glm::dmat3 d = glm::transpose(a) * b;
-  const double cosine = (d[0][0] + d[1][1] + d[2][2] - 1.0) / 2.0;
-  const glm::dvec3 skew(d[1][2] - d[2][1], d[2][0] - d[0][2], d[0][1] - d[1][0]);
-  return std::atan2(glm::length(skew) / 2.0, cosine) / kDeg;
-}
 
 /// A box room in world metres (origin on the floor below the probe) and the probe's pose.
 struct Room {
@@ -88,31 +71,10 @@ Room randomRoom(std::mt19937& rng) {
   return room;
 }
 
-class Picker {
- public:
-  Picker(const Room& room, double noise_px, unsigned seed)
-      : room_(room), noise_rad_(noise_px * kPixelDeg * kDeg), rng_(seed) {}
-
-  glm::dvec3 exact(const glm::dvec3& point_in_world) const {
-    return glm::normalize(glm::transpose(room_.world_from_probe) *
-                          (point_in_world - room_.centre()));
-  }
-  /// The probe-frame direction to a world point, with Gaussian noise on two tangent axes.
-  glm::dvec3 direction(const glm::dvec3& point_in_world) {
-    const glm::dvec3 d = exact(point_in_world);
-    if (noise_rad_ == 0.0) return d;
-    const glm::dvec3 helper = std::abs(d.z) < 0.9 ? glm::dvec3(0, 0, 1) : glm::dvec3(1, 0, 0);
-    const glm::dvec3 t1 = glm::normalize(glm::cross(d, helper));
-    const glm::dvec3 t2 = glm::cross(d, t1);
-    std::normal_distribution<double> gauss(0.0, noise_rad_);
-    return glm::normalize(d + gauss(rng_) * t1 + gauss(rng_) * t2);
-  }
-
- private:
-  Room room_;
-  double noise_rad_;
-  std::mt19937 rng_;
-};
+/// Noisy probe-frame directions from the room's probe centre (one seeded stream per picker).
+synthetic::NoisyProbe makePicker(const Room& room, double noise_px, unsigned seed) {
+  return synthetic::NoisyProbe(room.world_from_probe, room.centre(), noise_px, seed);
+}
 
 /// A 3D segment along one axis (world metres).
 struct Edge3 {
@@ -245,31 +207,46 @@ Timing timeMicros(F&& work, int repeats) {
   return t;
 }
 
+/// Times `solve` (returning Expected<T> with a world_from_probe) over `repeats` runs and records
+/// its time and rotation error in `sample`; a failure counts, and the first failure's message is
+/// kept. The last run's result, or nullopt when it failed.
+template <class T, class F>
+std::optional<T> timedSolve(F&& solve, int repeats, const Room& room, Sample& sample) {
+  std::optional<T> result;
+  const Timing us = timeMicros(
+      [&] {
+        auto r = solve();
+        if (r) {
+          result = std::move(*r);
+        } else {
+          result.reset();
+          if (sample.first_error.empty()) sample.first_error = r.error().message;
+        }
+      },
+      repeats);
+  if (!result) {
+    ++sample.failures;
+    return result;
+  }
+  sample.micros.push_back(us.wall_us);
+  sample.cpu_micros.push_back(us.cpu_us);
+  sample.error_deg.push_back(rotationErrorDeg(result->world_from_probe, room.world_from_probe));
+  return result;
+}
+
 /// The room as a project: n lines per axis, floor, ceiling, four walls (two floor-edge picks
 /// and one ceiling-edge pick each), the probe height as the known distance.
-Project roomProject(const Room& room, const std::vector<LineSegment>& lines, Picker& picker,
-                    std::mt19937& rng) {
+Project roomProject(const Room& room, const std::vector<LineSegment>& lines,
+                    synthetic::NoisyProbe& picker, std::mt19937& rng) {
   Project project;
   int id = 1;
   for (const LineSegment& s : lines) project.lines.push_back({id++, s.axis, s.a, s.b});
-  Primitive floor;
-  floor.id = 1;
-  floor.kind = PrimitiveKind::kFloor;
-  project.primitives.push_back(floor);
-  Primitive ceiling;
-  ceiling.id = 2;
-  ceiling.kind = PrimitiveKind::kCeiling;
-  ceiling.material = 1;
-  project.primitives.push_back(ceiling);
+  synthetic::addFloorAndCeiling(&project, 1);
   std::uniform_real_distribution<double> along(0.15, 0.85);
   int wall_id = 3;
   for (int axis = 0; axis < 2; ++axis) {
     for (int side = 0; side < 2; ++side) {
-      Primitive wall;
-      wall.id = wall_id++;
-      wall.kind = PrimitiveKind::kWall;
-      wall.material = 2;
-      wall.wall_axis = static_cast<Axis>(axis);
+      Primitive wall = synthetic::wallPrimitive(wall_id++, static_cast<Axis>(axis));
       const int other = 1 - axis;
       auto onWall = [&](double z) {
         glm::dvec3 p;
@@ -376,7 +353,8 @@ std::string benchCalibration(const BenchContext& context) {
     const Room room = randomRoom(rng);
     const std::vector<Edge3> edges = drawLines(room, rng);
     for (size_t ni = 0; ni < noise_levels.size(); ++ni) {
-      Picker picker(room, noise_levels[ni], 1000u * r + static_cast<unsigned>(ni));
+      synthetic::NoisyProbe picker =
+          makePicker(room, noise_levels[ni], 1000u * r + static_cast<unsigned>(ni));
       // Every method sees the same noisy lines: per axis, the first n of them.
       std::array<std::vector<LineSegment>, 3> by_axis;
       for (const Edge3& e : edges)
@@ -402,51 +380,18 @@ std::string benchCalibration(const BenchContext& context) {
           sample.cpu_micros.push_back(us.cpu_us);
           sample.error_deg.push_back(rotationErrorDeg(result, room.world_from_probe));
         } else if (method.kind <= 2) {
-          std::optional<Calibration> result;
-          const Timing us = timeMicros(
-              [&] {
-                auto c = calibrate(lines);
-                if (c) {
-                  result = std::move(*c);
-                } else {
-                  result.reset();
-                  if (sample.first_error.empty()) sample.first_error = c.error().message;
-                }
-              },
-              context.quick ? 2 : 5);
-          if (!result) {
-            ++sample.failures;
-            continue;
-          }
-          sample.micros.push_back(us.wall_us);
-          sample.cpu_micros.push_back(us.cpu_us);
-          sample.error_deg.push_back(
-              rotationErrorDeg(result->world_from_probe, room.world_from_probe));
+          const std::optional<Calibration> result = timedSolve<Calibration>(
+              [&] { return calibrate(lines); }, context.quick ? 2 : 5, room, sample);
+          if (!result) continue;
         } else {
           // The same wall picks (places and noise) for every line count.
-          Picker pick_noise(room, noise_levels[ni], 5000u * r + static_cast<unsigned>(ni));
+          synthetic::NoisyProbe pick_noise =
+              makePicker(room, noise_levels[ni], 5000u * r + static_cast<unsigned>(ni));
           std::mt19937 pick_rng(77u * r + static_cast<unsigned>(ni));
           const Project project = roomProject(room, lines, pick_noise, pick_rng);
-          std::optional<RoomSolution> result;
-          const Timing us = timeMicros(
-              [&] {
-                auto s = solveRoom(project);
-                if (s) {
-                  result = std::move(*s);
-                } else {
-                  result.reset();
-                  if (sample.first_error.empty()) sample.first_error = s.error().message;
-                }
-              },
-              1);
-          if (!result) {
-            ++sample.failures;
-            continue;
-          }
-          sample.micros.push_back(us.wall_us);
-          sample.cpu_micros.push_back(us.cpu_us);
-          sample.error_deg.push_back(
-              rotationErrorDeg(result->world_from_probe, room.world_from_probe));
+          const std::optional<RoomSolution> result =
+              timedSolve<RoomSolution>([&] { return solveRoom(project); }, 1, room, sample);
+          if (!result) continue;
           const glm::dvec3 truth = room.hi - room.lo;
           const double dims[3] = {result->room.width.metres, result->room.length.metres,
                                   result->room.height.metres};

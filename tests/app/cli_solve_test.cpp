@@ -17,7 +17,8 @@
 #include "app/cli.h"
 #include "reconstruct/project.h"
 #include "reconstruct/room_mesh.h"
-#include "reconstruct/room_synthetic.h"
+#include "reconstruct/synthetic_room.h"
+#include "support/run_cli.h"
 #include "support/test_support.h"
 
 namespace relume {
@@ -25,20 +26,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int code = -1;
-  std::string out, err;
-};
-
-RunResult run(const std::vector<std::string>& args) {
-  RunResult r;
-  ::testing::internal::CaptureStdout();
-  ::testing::internal::CaptureStderr();
-  r.code = cli::runCommand(args);
-  r.out = ::testing::internal::GetCapturedStdout();
-  r.err = ::testing::internal::GetCapturedStderr();
-  return r;
-}
+using test::runCli;
+using test::RunResult;
 
 // Runs the real executable, its output into files under `dir`.
 RunResult runBinary(const std::vector<std::string>& args, const fs::path& dir) {
@@ -54,13 +43,13 @@ RunResult runBinary(const std::vector<std::string>& args, const fs::path& dir) {
   return r;
 }
 
-// The synthetic room of room_synthetic.h (4.2 x 3.6 x 2.6 m, a bed snapped to a wall, a table
-// with a crate on it, a door and a picture), picked with 0.5 px of noise, saved as a project.
+// The synthetic room of reconstruct/synthetic_room.h (4.2 x 3.6 x 2.6 m, a bed snapped to a wall, a
+// table with a crate on it, a door and a picture), picked with 0.5 px of noise, saved as a project.
 fs::path saveSyntheticProject(const fs::path& dir, double noise_px = 0.5) {
-  test::SyntheticOptions options;
+  synthetic::SyntheticOptions options;
   options.noise_px = noise_px;
   options.seed = 7;
-  Project project = test::syntheticProject(options);
+  Project project = synthetic::syntheticProject(options);
   project.probe.path = dir / "probe.exr";  // not read by the solve
   const fs::path file = dir / "room.relume.json";
   const Status saved = saveProject(project, file);
@@ -74,15 +63,15 @@ TEST(CliSolve, SyntheticRoomSolvesToTheKnownRoomAndWritesMeshesAndReport) {
   const fs::path dir = test::outputDir();
   const fs::path project = saveSyntheticProject(dir);
   const RunResult r =
-      run({"solve", project.string(), "--mesh", (dir / "room.obj").string(), "--mesh",
-           (dir / "room.ply").string(), "--report", (dir / "report.json").string()});
+      runCli({"solve", project.string(), "--mesh", (dir / "room.obj").string(), "--mesh",
+              (dir / "room.ply").string(), "--report", (dir / "report.json").string()});
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("room: width (X) "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("box 10"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("solved in "), std::string::npos) << r.out;
 
   // The report's dimensions against the truth, within 1 %.
-  const test::RoomTruth truth;
+  const synthetic::RoomTruth truth;
   const nlohmann::json report = nlohmann::json::parse(test::readBytes(dir / "report.json"));
   const double width = report["room"]["width"]["metres"].get<double>();
   const double length = report["room"]["length"]["metres"].get<double>();
@@ -96,7 +85,7 @@ TEST(CliSolve, SyntheticRoomSolvesToTheKnownRoomAndWritesMeshesAndReport) {
   int boxes = 0;
   for (const nlohmann::json& p : report["primitives"]) {
     if (p["kind"] != "box") continue;
-    for (const test::RoomTruth::Box& b : truth.boxes) {
+    for (const synthetic::RoomTruth::Box& b : truth.boxes) {
       if (b.id != p["id"].get<int>()) continue;
       ++boxes;
       EXPECT_LT(relativeError(p["size"]["width"]["metres"].get<double>(), b.max.x - b.min.x), 0.01)
@@ -179,7 +168,7 @@ TEST(CliSolve, ErrorsNameTheProblem) {
       {{"solve", project.string(), "--mesh", (dir / "no" / "m.obj").string()}, 1, "m.mtl"},
   };
   for (const Case& c : cases) {
-    const RunResult r = run(c.args);
+    const RunResult r = runCli(c.args);
     std::string joined;
     for (const std::string& a : c.args) joined += a + " ";
     EXPECT_EQ(r.code, c.code) << joined << "\n" << r.err;
@@ -188,10 +177,10 @@ TEST(CliSolve, ErrorsNameTheProblem) {
         << joined << "\nexpected '" << c.message << "' in:\n"
         << r.err;
   }
-  const RunResult help = run({"help", "solve"});
+  const RunResult help = runCli({"help", "solve"});
   EXPECT_EQ(help.code, 0);
   EXPECT_NE(help.out.find("usage: relume solve PROJECT"), std::string::npos);
-  EXPECT_NE(run({"help"}).out.find("solve PROJECT"), std::string::npos);
+  EXPECT_NE(runCli({"help"}).out.find("solve PROJECT"), std::string::npos);
 }
 
 }  // namespace

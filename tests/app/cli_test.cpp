@@ -22,6 +22,7 @@
 #include "reconstruct/latlong.h"
 #include "reconstruct/probe_mapping.h"
 #include "reconstruct/view_camera.h"
+#include "support/run_cli.h"
 #include "support/test_support.h"
 
 namespace relume {
@@ -29,21 +30,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int code = -1;
-  std::string out, err;
-};
-
-// Runs `relume ARGS...` in-process, capturing what it prints.
-RunResult run(const std::vector<std::string>& args) {
-  RunResult r;
-  ::testing::internal::CaptureStdout();
-  ::testing::internal::CaptureStderr();
-  r.code = cli::runCommand(args);
-  r.out = ::testing::internal::GetCapturedStdout();
-  r.err = ::testing::internal::GetCapturedStderr();
-  return r;
-}
+using test::runCli;
+using test::RunResult;
 
 std::string str(const fs::path& p) { return p.string(); }
 
@@ -95,8 +83,8 @@ TEST(CliConvert, EquirectResampledToOtherSizesMatchesTheField) {
   const fs::path in = writeFixture(dir / "in.exr", makeLatLong(128, 64));
   for (const auto& [w, h] : {std::pair{64, 32}, std::pair{256, 128}, std::pair{96, 40}}) {
     const fs::path out = dir / ("out" + std::to_string(w) + ".exr");
-    const RunResult r = run({"convert", str(in), str(out), "--width", std::to_string(w), "--height",
-                             std::to_string(h)});
+    const RunResult r = runCli({"convert", str(in), str(out), "--width", std::to_string(w),
+                                "--height", std::to_string(h)});
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("mapping: equirect (guessed: the image is 2:1)"), std::string::npos)
         << r.out;
@@ -117,8 +105,8 @@ TEST(CliConvert, ConfidenceSeparateAndSharpenedOfAConstantMap) {
   const fs::path dir = test::outputDir();
   const fs::path in = writeFixture(dir / "in.exr", Image(64, 32, glm::vec3(0.25f, 0.5f, 1.0f)));
   const RunResult r =
-      run({"convert", str(in), str(dir / "out.exr"), "--confidence", str(dir / "conf.exr"),
-           "--sharpened", str(dir / "sharp.exr"), "--sharpen", "0.8"});
+      runCli({"convert", str(in), str(dir / "out.exr"), "--confidence", str(dir / "conf.exr"),
+              "--sharpened", str(dir / "sharp.exr"), "--sharpen", "0.8"});
   ASSERT_EQ(r.code, 0) << r.err;
   // With --confidence the main EXR is RGB only; the confidence of an equirect is 1.
   EXPECT_EQ(readBack(dir / "out.exr").details.find("RGBA"), std::string::npos);
@@ -145,8 +133,8 @@ TEST(CliConvert, MirrorBallBackToLatLongOutsideTheBlindSpot) {
   const fs::path out = dir / "latlong.exr";
   const fs::path conf = dir / "conf.exr";
   // No --mapping: a square image is guessed as a mirror ball (circle detected or inscribed).
-  const RunResult r = run({"convert", str(in), str(out), "--width", "128", "--confidence",
-                           str(conf), "--blind-spot", "20"});
+  const RunResult r = runCli({"convert", str(in), str(out), "--width", "128", "--confidence",
+                              str(conf), "--blind-spot", "20"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("mapping: mirrorball (guessed"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("circle:"), std::string::npos) << r.out;
@@ -180,7 +168,7 @@ TEST(CliConvert, RotationTurnsTheMapByYaw) {
   const fs::path dir = test::outputDir();
   const fs::path in = writeFixture(dir / "in.exr", makeLatLong(128, 64));
   const RunResult run_result =
-      run({"convert", str(in), str(dir / "out.exr"), "--rotate", "90,0,0"});
+      runCli({"convert", str(in), str(dir / "out.exr"), "--rotate", "90,0,0"});
   ASSERT_EQ(run_result.code, 0) << run_result.err;
   const LoadedImage out = readBack(dir / "out.exr");
   ASSERT_EQ(out.image.width, 128);  // the default keeps an equirect's width
@@ -200,7 +188,7 @@ TEST(CliConvert, ToCubeCrossHasFaceCentresOfTheField) {
   const fs::path dir = test::outputDir();
   const fs::path in = writeFixture(dir / "in.exr", makeLatLong(128, 64));
   const RunResult r =
-      run({"convert", str(in), str(dir / "cross.exr"), "--to", "cubecross", "--face", "16"});
+      runCli({"convert", str(in), str(dir / "cross.exr"), "--to", "cubecross", "--face", "16"});
   ASSERT_EQ(r.code, 0) << r.err;
   const LoadedImage cross = readBack(dir / "cross.exr");
   ASSERT_EQ(cross.image.width, 64);
@@ -223,14 +211,14 @@ TEST(CliConvert, ToCubeCrossHasFaceCentresOfTheField) {
 TEST(CliConvert, EightBitSourceIsConvertedWithAWarning) {
   const fs::path dir = test::outputDir();
   ASSERT_TRUE(writePng(dir / "in.png", makeLatLong(64, 32)).ok());
-  const RunResult r = run({"convert", str(dir / "in.png"), str(dir / "out.exr")});
+  const RunResult r = runCli({"convert", str(dir / "in.png"), str(dir / "out.exr")});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("warning: 8-bit source: clipped lamps and windows make light estimates "
                        "unreliable"),
             std::string::npos)
       << r.err;
   EXPECT_EQ(readBack(dir / "out.exr").image.width, 64);
-  const RunResult info = run({"info", str(dir / "in.png")});
+  const RunResult info = runCli({"info", str(dir / "in.png")});
   EXPECT_NE(info.out.find("low dynamic range: yes"), std::string::npos) << info.out;
 }
 
@@ -239,8 +227,8 @@ TEST(CliConvert, EightBitSourceIsConvertedWithAWarning) {
 TEST(CliView, ConstantMapGivesAConstantExrAndAPngOfTheRightSize) {
   const fs::path dir = test::outputDir();
   const fs::path in = writeFixture(dir / "in.exr", Image(64, 32, glm::vec3(0.25f, 0.5f, 2.0f)));
-  const RunResult exr = run({"view", str(in), str(dir / "v.exr"), "--size", "40x30", "--yaw", "33",
-                             "--pitch", "-20", "--fov", "100"});
+  const RunResult exr = runCli({"view", str(in), str(dir / "v.exr"), "--size", "40x30", "--yaw",
+                                "33", "--pitch", "-20", "--fov", "100"});
   ASSERT_EQ(exr.code, 0) << exr.err;
   EXPECT_NE(exr.out.find("renderer:"), std::string::npos) << exr.out;
   const LoadedImage v = readBack(dir / "v.exr");
@@ -252,7 +240,7 @@ TEST(CliView, ConstantMapGivesAConstantExrAndAPngOfTheRightSize) {
     ASSERT_NEAR(p.z, 2.0f, 8e-3f);
   }
   const RunResult png =
-      run({"view", str(in), str(dir / "v.png"), "--size", "24x12", "--exposure", "1"});
+      runCli({"view", str(in), str(dir / "v.png"), "--size", "24x12", "--exposure", "1"});
   ASSERT_EQ(png.code, 0) << png.err;
   const LoadedImage p = readBack(dir / "v.png");
   EXPECT_TRUE(p.low_dynamic_range);
@@ -272,7 +260,7 @@ TEST(CliView, GlAndCpuAgree) {
   std::vector<std::string> cpu = {"view", str(in), str(dir / "cpu.exr"), "--cpu"};
   gl.insert(gl.end(), view.begin(), view.end());
   cpu.insert(cpu.end(), view.begin(), view.end());
-  const RunResult g = run(gl), c = run(cpu);
+  const RunResult g = runCli(gl), c = runCli(cpu);
   ASSERT_EQ(g.code, 0) << g.err;
   ASSERT_EQ(c.code, 0) << c.err;
   EXPECT_NE(c.out.find("CPU reference renderer (--cpu)"), std::string::npos) << c.out;
@@ -305,7 +293,7 @@ fs::path writeInfoFixture(const fs::path& dir) {
 
 TEST(CliInfo, TextNamesFormatSizeRangeRepairsAndMapping) {
   const fs::path in = writeInfoFixture(test::outputDir());
-  const RunResult r = run({"info", str(in)});
+  const RunResult r = runCli({"info", str(in)});
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* expected :
        {"format: OpenEXR (float RGB", "size: 8 x 4", "max 8", "(4.0 stops)", "2 black pixels",
@@ -317,7 +305,7 @@ TEST(CliInfo, TextNamesFormatSizeRangeRepairsAndMapping) {
 
 TEST(CliInfo, JsonHasTheFields) {
   const fs::path in = writeInfoFixture(test::outputDir());
-  const RunResult r = run({"info", str(in), "--json"});
+  const RunResult r = runCli({"info", str(in), "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["file"], str(in));
@@ -347,7 +335,7 @@ TEST(CliInfo, SquareImageIsGuessedAMirrorBall) {
   ball.width = ball.height = 128;
   ball.circle = BallCircle{{64.0f, 64.0f}, 60.0f};
   const fs::path in = writeFixture(dir / "ball.exr", latLongToProbe(makeLatLong(256, 128), ball));
-  const RunResult r = run({"info", str(in), "--json"});
+  const RunResult r = runCli({"info", str(in), "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["mapping"]["guess"], "mirrorball");
@@ -361,7 +349,7 @@ TEST(CliInfo, SquareImageIsGuessedAMirrorBall) {
   } else {
     EXPECT_NEAR(j["mapping"]["circle"]["radius"].get<double>(), 64.0, 1e-3);  // inscribed
   }
-  const RunResult text = run({"info", str(in)});
+  const RunResult text = runCli({"info", str(in)});
   EXPECT_NE(text.out.find("guessed mapping: mirrorball ("), std::string::npos) << text.out;
 }
 
@@ -376,7 +364,7 @@ TEST(CliViews, SmallMapWritesTheStandardViews) {
   const fs::path in = writeFixture(dir / "in.exr", makeLatLong(256, 128));
   const fs::path folder = dir / "views" / "nested";  // created
   // The files and sizes through the default renderer (GL when a context can be made).
-  const RunResult r = run({"views", str(folder), str(in), "--size", "32x18"});
+  const RunResult r = runCli({"views", str(folder), str(in), "--size", "32x18"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find(str(folder)), std::string::npos) << r.out;
   for (const std::string& name : kViewFiles) {
@@ -387,7 +375,7 @@ TEST(CliViews, SmallMapWritesTheStandardViews) {
   ASSERT_EQ(up.image.width, 32);
   ASSERT_EQ(up.image.height, 18);
   // The view directions, on the CPU reference renderer (see GlMatchesCpuAtThePoles for GL).
-  const RunResult cpu = run({"views", str(folder), str(in), "--size", "32x18", "--cpu"});
+  const RunResult cpu = runCli({"views", str(folder), str(in), "--size", "32x18", "--cpu"});
   ASSERT_EQ(cpu.code, 0) << cpu.err;
   // The centre of the up view looks at the zenith, of the down view at the nadir, of the right
   // view along +X: the mean of the 4 centre pixels is the field there within 0.03 (a map pixel
@@ -413,10 +401,10 @@ TEST(CliViews, GlMatchesCpuAtThePoles) {
   const fs::path in = writeFixture(dir / "in.exr", makeLatLong(256, 128));
   std::vector<std::pair<Image, Image>> images;  // GL, CPU
   for (const char* pitch : {"90", "-90"}) {
-    const RunResult g = run(
+    const RunResult g = runCli(
         {"view", str(in), str(dir / "gl.exr"), "--size", "32x18", "--fov", "90", "--pitch", pitch});
-    const RunResult c = run({"view", str(in), str(dir / "cpu.exr"), "--size", "32x18", "--fov",
-                             "90", "--pitch", pitch, "--cpu"});
+    const RunResult c = runCli({"view", str(in), str(dir / "cpu.exr"), "--size", "32x18", "--fov",
+                                "90", "--pitch", pitch, "--cpu"});
     ASSERT_EQ(g.code, 0) << g.err;
     ASSERT_EQ(c.code, 0) << c.err;
     images.push_back({readBack(dir / "gl.exr").image, readBack(dir / "cpu.exr").image});
@@ -434,7 +422,7 @@ TEST(CliViews, RenderSampleViewsFindsTheBundledSample) {
   const fs::path folder = test::outputDir() / "sample";
   // Through the command, to keep the views small; IN left out: the sample is searched for from
   // the executable's folder upwards (the test executable lives inside the source tree's build).
-  const RunResult r = run({"views", str(folder), "--size", "48x27"});
+  const RunResult r = runCli({"views", str(folder), "--size", "48x27"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("interior.exr"), std::string::npos) << r.out;
   for (const std::string& name : kViewFiles)
@@ -467,17 +455,17 @@ TEST(CliHelp, EveryCommandHasUsage) {
   for (const char* command : {"convert", "view", "info", "views", "solve"}) {
     for (const std::vector<std::string>& args :
          {std::vector<std::string>{command, "--help"}, {command, "-h"}, {"help", command}}) {
-      const RunResult r = run(args);
+      const RunResult r = runCli(args);
       EXPECT_EQ(r.code, 0);
       EXPECT_NE(r.out.find(std::string("usage: relume ") + command), std::string::npos) << r.out;
     }
   }
   for (const char* help : {"help", "--help", "-h"}) {
-    const RunResult r = run({help});
+    const RunResult r = runCli({help});
     EXPECT_EQ(r.code, 0);
     EXPECT_NE(r.out.find("convert IN OUT"), std::string::npos);
   }
-  const RunResult r = run({"help", "frobnicate"});
+  const RunResult r = runCli({"help", "frobnicate"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("frobnicate"), std::string::npos);
 }
@@ -543,7 +531,7 @@ TEST(CliErrors, ExitCodesAndMessagesNameTheProblem) {
     for (std::string& arg : c.args) {
       if (arg == "IN") arg = str(in);
     }
-    const RunResult r = run(c.args);
+    const RunResult r = runCli(c.args);
     std::string joined;
     for (const std::string& arg : c.args) joined += arg + " ";
     EXPECT_EQ(r.code, c.code) << joined << "\n" << r.err;
@@ -556,7 +544,7 @@ TEST(CliErrors, ExitCodesAndMessagesNameTheProblem) {
 }
 
 TEST(CliErrors, NoArgumentsIsAUsageError) {
-  const RunResult r = run({});
+  const RunResult r = runCli({});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("usage: relume"), std::string::npos);
 }

@@ -16,33 +16,17 @@
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 
+#include "reconstruct/synthetic_room.h"
+
 namespace relume {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kPixelDeg = 60.0 / 1000.0;
-
-glm::dmat3 rotationX(double deg) {
-  const double c = std::cos(deg * kDeg), s = std::sin(deg * kDeg);
-  return glm::dmat3(1, 0, 0, 0, c, s, 0, -s, c);  // columns
-}
-glm::dmat3 rotationY(double deg) {
-  const double c = std::cos(deg * kDeg), s = std::sin(deg * kDeg);
-  return glm::dmat3(c, 0, -s, 0, 1, 0, s, 0, c);
-}
-glm::dmat3 rotationZ(double deg) {
-  const double c = std::cos(deg * kDeg), s = std::sin(deg * kDeg);
-  return glm::dmat3(c, s, 0, -s, c, 0, 0, 0, 1);
-}
-
-// Angle of the rotation a^T b, in degrees; from the skew part too, since acos alone loses half
-// the digits near 0.
-double rotationErrorDeg(const glm::dmat3& a, const glm::dmat3& b) {
-  const glm::dmat3 d = glm::transpose(a) * b;
-  const double cosine = (d[0][0] + d[1][1] + d[2][2] - 1.0) / 2.0;
-  const glm::dvec3 skew(d[1][2] - d[2][1], d[2][0] - d[0][2], d[0][1] - d[1][0]);
-  return std::atan2(glm::length(skew) / 2.0, cosine) / kDeg;
-}
+using synthetic::kDeg;
+using synthetic::kPixelDeg;
+using synthetic::rotationErrorDeg;
+using synthetic::rotationX;
+using synthetic::rotationY;
+using synthetic::rotationZ;
 
 // A room (box, metres, world frame with the probe centre at the origin) and the probe's pose.
 struct Scene {
@@ -54,19 +38,11 @@ struct Scene {
 class Picker {
  public:
   Picker(const Scene& scene, double noise_px, unsigned seed)
-      : scene_(scene), noise_rad_(noise_px * kPixelDeg * kDeg), rng_(seed) {}
+      : scene_(scene), probe_(scene.world_from_probe, glm::dvec3(0.0), noise_px, seed) {}
 
   // The probe-frame direction to a world point (relative to the probe centre), with noise.
   glm::dvec3 direction(const glm::dvec3& point_in_world) {
-    const glm::dvec3 d =
-        glm::normalize(glm::transpose(scene_.world_from_probe) * glm::normalize(point_in_world));
-    if (noise_rad_ == 0.0) return d;
-    // Two tangent axes, each with Gaussian angular noise.
-    const glm::dvec3 helper = std::abs(d.z) < 0.9 ? glm::dvec3(0, 0, 1) : glm::dvec3(1, 0, 0);
-    const glm::dvec3 t1 = glm::normalize(glm::cross(d, helper));
-    const glm::dvec3 t2 = glm::cross(d, t1);
-    std::normal_distribution<double> gauss(0.0, noise_rad_);
-    return glm::normalize(d + gauss(rng_) * t1 + gauss(rng_) * t2);
+    return probe_.direction(glm::normalize(point_in_world));
   }
 
   // A segment over the part [f0, f1] of the edge p -> q.
@@ -93,8 +69,7 @@ class Picker {
 
  private:
   Scene scene_;
-  double noise_rad_;
-  std::mt19937 rng_;
+  synthetic::NoisyProbe probe_;
 };
 
 Scene randomScene(std::mt19937& rng) {

@@ -17,7 +17,7 @@
 
 #include <gtest/gtest.h>
 
-#include "reconstruct/room_synthetic.h"
+#include "reconstruct/synthetic_room.h"
 #include "support/test_support.h"
 
 namespace relume {
@@ -348,9 +348,9 @@ TEST(RoomMesh, CheckReportsBoxesTouchingAlongAnEdgeOnly) {
 }
 
 TEST(RoomMesh, SolvedSyntheticRoomIsClosedWithItsAnalyticArea) {
-  // The solve's synthetic room (room_synthetic.h), solved from exact picks: 4.2 x 3.6 x 2.6 m, a
-  // bed against the wall y = 2.2, a table with a crate on it, a door and a picture.
-  const Project project = test::syntheticProject({});
+  // The solve's synthetic room (reconstruct/synthetic_room.h), solved from exact picks: 4.2 x 3.6
+  // x 2.6 m, a bed against the wall y = 2.2, a table with a crate on it, a door and a picture.
+  const Project project = synthetic::syntheticProject({});
   Expected<RoomSolution> solution = solveRoom(project);
   ASSERT_TRUE(solution) << solution.error().message;
   Expected<RoomMesh> built = buildRoomMesh(*solution, project.primitives, project.materials);

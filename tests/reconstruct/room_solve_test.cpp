@@ -1,9 +1,9 @@
-// The global room solve (reconstruct/room_solve.h) on synthetic ground truth (room_synthetic.h):
-// a known room with walls, a ceiling, a snapped box, a stacked box, a door and a picture, seen
-// from a probe with a known rotation; directions with seeded angular noise of 0 to 2 pixels of a
-// 1000-pixel 60-degree view. Rotation, planes and box dimensions are compared with the truth,
-// the reported sigmas with the actual errors over many seeds, and the hard cases and input errors
-// each have a test.
+// The global room solve (reconstruct/room_solve.h) on synthetic ground truth
+// (reconstruct/synthetic_room.h): a known room with walls, a ceiling, a snapped box, a stacked box,
+// a door and a picture, seen from a probe with a known rotation; directions with seeded angular
+// noise of 0 to 2 pixels of a 1000-pixel 60-degree view. Rotation, planes and box dimensions are
+// compared with the truth, the reported sigmas with the actual errors over many seeds, and the hard
+// cases and input errors each have a test.
 #include "reconstruct/room_solve.h"
 
 #include <algorithm>
@@ -17,17 +17,17 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "reconstruct/room_synthetic.h"
+#include "reconstruct/synthetic_room.h"
 #include "support/test_support.h"
 
 namespace relume {
 namespace {
 
-using test::kDeg;
-using test::RoomTruth;
-using test::rotationErrorDeg;
-using test::SyntheticOptions;
-using test::syntheticProject;
+using synthetic::kDeg;
+using synthetic::RoomTruth;
+using synthetic::rotationErrorDeg;
+using synthetic::SyntheticOptions;
+using synthetic::syntheticProject;
 using ::testing::HasSubstr;
 
 const SolvedPrimitive* findSolved(const RoomSolution& solution, int id) {
@@ -247,7 +247,7 @@ TEST(RoomSolve, AccuracyAgainstNoiseAndLineCount) {
     if (px == 2.0) {
       // Above the 1 px floor the residuals estimate the noise they were made with.
       test::reportMeasured("estimated_sigma_deg_2px", f.mean_sigma_deg);
-      EXPECT_NEAR(f.mean_sigma_deg, 2.0 * test::kPixelDeg, 0.2 * 2.0 * test::kPixelDeg);
+      EXPECT_NEAR(f.mean_sigma_deg, 2.0 * synthetic::kPixelDeg, 0.2 * 2.0 * synthetic::kPixelDeg);
     }
   }
   for (int lines : {2, 8}) {
@@ -355,7 +355,7 @@ TEST(RoomSolve, NearlyParallelGreatCirclesAreAnError) {
   Project project = syntheticProject({});
   // Replace the X lines by two pieces of one edge: the same great circle.
   const RoomTruth t;
-  test::SyntheticRoom room(t, {});
+  synthetic::SyntheticRoom room(t, {});
   int kept = 0;
   for (ProjectLine& line : project.lines) {
     if (line.axis != Axis::kX) continue;
@@ -376,7 +376,7 @@ TEST(RoomSolve, MisassignedLineIsFlaggedAndTheSolveStaysAccurate) {
   Project project = syntheticProject(o);
   // A vertical edge labelled Y.
   const RoomTruth t;
-  test::SyntheticRoom room(t, o);
+  synthetic::SyntheticRoom room(t, o);
   ProjectLine wrong;
   wrong.id = 99;
   wrong.axis = Axis::kY;
@@ -425,7 +425,7 @@ TEST(RoomSolve, PicksAtTheSeamAndThePoles) {
   t.world_from_probe = glm::dmat3(1.0);
   SyntheticOptions o;
   o.noise_px = 0.0;
-  test::SyntheticRoom room(t, o);
+  synthetic::SyntheticRoom room(t, o);
   Project project = room.project();
   Primitive rug;
   rug.id = 30;
@@ -460,7 +460,7 @@ TEST(RoomSolve, PicksAtTheSeamAndThePoles) {
   // With noise the poles stay well behaved.
   o.noise_px = 1.0;
   o.seed = 13;
-  test::SyntheticRoom noisy_room(t, o);
+  synthetic::SyntheticRoom noisy_room(t, o);
   Project noisy = noisy_room.project();
   rug.picks = {noisy_room.pick({0.0, 0.0, 0.0}, PickRole::kCorner, 0),
                noisy_room.pick({0.9, 0.7, 0.0}, PickRole::kCorner, 1)};
@@ -475,7 +475,7 @@ TEST(RoomSolve, PicksAtTheSeamAndThePoles) {
 TEST(RoomSolve, FloorPickNearTheHorizonIsAnError) {
   const RoomTruth t;
   Project project = syntheticProject({});
-  test::SyntheticRoom room(t, {});
+  synthetic::SyntheticRoom room(t, {});
   // A point on the floor 300 m away: 0.25 deg below the horizon.
   Primitive* wall = findPrimitive(project, 3);
   ASSERT_NE(wall, nullptr);
@@ -562,7 +562,7 @@ TEST(RoomSolve, MisclickedPickIsFlaggedAsAnOutlier) {
   o.noise_px = 1.0;
   o.seed = 23;
   const RoomTruth t;
-  test::SyntheticRoom room(t, o);
+  synthetic::SyntheticRoom room(t, o);
   Project project = room.project();
   Primitive* wall = findPrimitive(project, 3);
   ASSERT_NE(wall, nullptr);
@@ -624,7 +624,7 @@ TEST(RoomSolve, WithoutUncertaintiesTheSigmasAreZero) {
 
 TEST(RoomSolve, RectanglesOnEverySupport) {
   const RoomTruth t;
-  test::SyntheticRoom room(t, {});
+  synthetic::SyntheticRoom room(t, {});
   Project project = room.project();
   const auto rectangle = [&](int id, SupportRef support, glm::dvec3 a, glm::dvec3 b) {
     Primitive r;
@@ -656,7 +656,7 @@ TEST(RoomSolve, RectanglesOnEverySupport) {
 
 TEST(RoomSolve, WallSeenOnlyAlongItsHead) {
   const RoomTruth t;
-  test::SyntheticRoom room(t, {});
+  synthetic::SyntheticRoom room(t, {});
   Project project = room.project();
   Primitive* wall = findPrimitive(project, 3);
   ASSERT_NE(wall, nullptr);
@@ -795,7 +795,7 @@ TEST(RoomSolve, OptionsOutOfRangeArePreconditionErrors) {
 
 TEST(RoomSolve, PreviewHelpersUseTheSolvedRoom) {
   const RoomTruth t;
-  test::SyntheticRoom room(t, {});
+  synthetic::SyntheticRoom room(t, {});
   const RoomSolution s = solveOk(room.project());
   EXPECT_EQ(probeCentre(s), glm::dvec3(0.0, 0.0, s.probe_height.metres));
   const glm::dvec3 floor_point(0.7, -0.3, 0.0);
@@ -911,7 +911,7 @@ const RoomTruth::Box& truthBox(const RoomTruth& truth, int id) {
 
 // Replaces box `id`'s picks by base corners `corners` and top corners `tops`, seen through
 // `room` (so with its noise).
-void repick(test::SyntheticRoom* room, Project* project, const RoomTruth& truth, int id,
+void repick(synthetic::SyntheticRoom* room, Project* project, const RoomTruth& truth, int id,
             const std::vector<int>& corners, const std::vector<int>& tops) {
   const RoomTruth::Box& b = truthBox(truth, id);
   Primitive* box = findPrimitive(*project, id);
@@ -953,7 +953,7 @@ TEST(RoomSolve, SnappedBoxFromItsTwoFrontCornersOnly) {
       SyntheticOptions o;
       o.noise_px = noise;
       o.seed = seed;
-      test::SyntheticRoom room(truth, o);
+      synthetic::SyntheticRoom room(truth, o);
       Project p = room.project();
       repick(&room, &p, truth, 10, {0, 3}, {3});
       const RoomSolution s = solveOk(p);
@@ -974,7 +974,7 @@ TEST(RoomSolve, SnappedBoxFromItsTwoFrontCornersOnly) {
   {
     // The top above hidden corner 1 works too: its base is known once u and v are.
     SyntheticOptions o;
-    test::SyntheticRoom room(truth, o);
+    synthetic::SyntheticRoom room(truth, o);
     Project p = room.project();
     repick(&room, &p, truth, 10, {0, 3}, {1});
     expectBoxNear(solveOk(p), bed, 1e-6, "top above a hidden corner");
@@ -987,7 +987,7 @@ TEST(RoomSolve, SnapFixesTheSideOppositeTheOnlyPickedCoordinate) {
   RoomTruth truth;
   truth.boxes.push_back({13, {1.3, -0.9, 0.0}, {1.8, 0.6, 0.9}, -1, 3});  // a desk on x = x_hi
   SyntheticOptions o;
-  test::SyntheticRoom room(truth, o);
+  synthetic::SyntheticRoom room(truth, o);
   Project p = room.project();
   repick(&room, &p, truth, 13, {0, 2}, {0});
   const RoomSolution s = solveOk(p);
@@ -1006,7 +1006,7 @@ TEST(RoomSolve, CornerBoxFromOneVisibleCornerAndATop) {
       SyntheticOptions o;
       o.noise_px = noise;
       o.seed = seed;
-      test::SyntheticRoom room(truth, o);
+      synthetic::SyntheticRoom room(truth, o);
       Project p = room.project();
       findPrimitive(p, 13)->snaps.push_back({5});
       repick(&room, &p, truth, 13, {0}, {3});
@@ -1038,7 +1038,7 @@ TEST(RoomSolve, TopPickOnAFaceFixesTheMissingSide) {
       SyntheticOptions o;
       o.noise_px = noise;
       o.seed = seed;
-      test::SyntheticRoom room(truth, o);
+      synthetic::SyntheticRoom room(truth, o);
       Project p = room.project();
       findPrimitive(p, 14)->snaps.push_back({5});
       repick(&room, &p, truth, 13, {0}, {2});
@@ -1064,7 +1064,7 @@ TEST(RoomSolve, StackedBoxOnASnappedBoxFromFrontCorners) {
     SyntheticOptions o;
     o.noise_px = noise;
     o.seed = 23;
-    test::SyntheticRoom room(truth, o);
+    synthetic::SyntheticRoom room(truth, o);
     Project p = room.project();
     repick(&room, &p, truth, 10, {0, 3}, {0});
     repick(&room, &p, truth, 13, {0, 3}, {3});
@@ -1085,7 +1085,7 @@ TEST(RoomSolve, StackedBoxOnASnappedBoxFromFrontCorners) {
 TEST(RoomSolve, UndeterminedExtentsNameTheBoxAndWhatToPick) {
   const RoomTruth truth;
   SyntheticOptions o;
-  test::SyntheticRoom room(truth, o);
+  synthetic::SyntheticRoom room(truth, o);
   const Project base = room.project();
   {
     Project p = base;

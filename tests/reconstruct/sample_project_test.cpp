@@ -136,14 +136,19 @@ TEST_F(SampleProjectTest, RoomDimensionsArePlausible) {
   }
 }
 
+// Reports the primitive's size along its axis k as `name` and checks it is plausible: strictly
+// between lo and hi metres.
+void expectSizeBetween(const SolvedPrimitive& p, int k, const std::string& name, double lo,
+                       double hi) {
+  test::reportMeasured(name, p.size[k].metres);
+  EXPECT_GT(p.size[k].metres, lo) << name;
+  EXPECT_LT(p.size[k].metres, hi) << name;
+}
+
 TEST_F(SampleProjectTest, FurnitureAndDoorArePlausible) {
   const SolvedPrimitive& door = solved("bathroom-door");
-  test::reportMeasured("door_width_m", door.size[0].metres);
-  test::reportMeasured("door_height_m", door.size[1].metres);
-  EXPECT_GT(door.size[0].metres, 0.6);
-  EXPECT_LT(door.size[0].metres, 0.95);
-  EXPECT_GT(door.size[1].metres, 1.9);
-  EXPECT_LT(door.size[1].metres, 2.2);
+  expectSizeBetween(door, 0, "door_width_m", 0.6, 0.95);
+  expectSizeBetween(door, 1, "door_height_m", 1.9, 2.2);
 
   // The TV's frame is a sharp rectangle: a 16:9 screen checks the calibration's angles and the
   // scale together (the assumed ceiling height makes it a usual 42-inch set).
@@ -155,24 +160,14 @@ TEST_F(SampleProjectTest, FurnitureAndDoorArePlausible) {
   EXPECT_LT(tv.size[0].metres, 1.3);
 
   const SolvedPrimitive& bed = solved("bed");
-  test::reportMeasured("bed_length_m", bed.size[0].metres);
-  test::reportMeasured("bed_width_m", bed.size[1].metres);
-  test::reportMeasured("bed_height_m", bed.size[2].metres);
+  expectSizeBetween(bed, 0, "bed_length_m", 1.9, 2.3);
+  expectSizeBetween(bed, 1, "bed_width_m", 1.4, 2.0);
+  expectSizeBetween(bed, 2, "bed_height_m", 0.4, 0.8);
   test::reportMeasured("bed_height_sigma_m", bed.size[2].sigma_m);
-  EXPECT_GT(bed.size[0].metres, 1.9);
-  EXPECT_LT(bed.size[0].metres, 2.3);
-  EXPECT_GT(bed.size[1].metres, 1.4);
-  EXPECT_LT(bed.size[1].metres, 2.0);
-  EXPECT_GT(bed.size[2].metres, 0.4);
-  EXPECT_LT(bed.size[2].metres, 0.8);
 
   const SolvedPrimitive& desk = solved("desk");
-  test::reportMeasured("desk_depth_m", desk.size[0].metres);
-  test::reportMeasured("desk_height_m", desk.size[2].metres);
-  EXPECT_GT(desk.size[0].metres, 0.4);
-  EXPECT_LT(desk.size[0].metres, 0.7);
-  EXPECT_GT(desk.size[2].metres, 0.6);
-  EXPECT_LT(desk.size[2].metres, 0.85);
+  expectSizeBetween(desk, 0, "desk_depth_m", 0.4, 0.7);
+  expectSizeBetween(desk, 2, "desk_height_m", 0.6, 0.85);
 
   const SolvedPrimitive& cabinet = solved("cabinet");
   test::reportMeasured("cabinet_height_m", cabinet.size[2].metres);

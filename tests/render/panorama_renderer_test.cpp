@@ -15,6 +15,7 @@
 #include "reconstruct/latlong.h"
 #include "render/gl_context.h"
 #include "render/render_target.h"
+#include "support/renderer_fixture.h"
 #include "support/test_support.h"
 
 namespace relume {
@@ -56,19 +57,8 @@ Image makeMap(int width, int height, F radiance) {
   return map;
 }
 
-class PanoramaRendererTest : public ::testing::Test {
+class PanoramaRendererTest : public test::PanoramaRendererFixture {
  protected:
-  void SetUp() override {
-    auto context = createHeadlessContext();
-    ASSERT_TRUE(context.ok()) << context.error().message;
-    context_ = std::move(context).value();
-    renderer_ = std::make_unique<PanoramaRenderer>();
-  }
-  void TearDown() override {
-    renderer_.reset();
-    context_.reset();
-  }
-
   Image render(const PanoramaView& view, int width = kWidth, int height = kHeight,
                ColorFormat format = ColorFormat::kRgba32F) {
     RenderTarget target(width, height, format);
@@ -77,9 +67,6 @@ class PanoramaRendererTest : public ::testing::Test {
     EXPECT_EQ(takeGlErrors("draw"), "");
     return target.readback();
   }
-
-  std::unique_ptr<GlContext> context_;
-  std::unique_ptr<PanoramaRenderer> renderer_;
 };
 
 double maxError(const Image& a, const Image& b, int x0, int y0, int x1, int y1) {

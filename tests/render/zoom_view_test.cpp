@@ -20,6 +20,7 @@
 
 #include "reconstruct/latlong.h"
 #include "render/gl_context.h"
+#include "support/renderer_fixture.h"
 #include "support/test_support.h"
 
 namespace relume {
@@ -247,21 +248,7 @@ glm::dvec2 spotCentroid(const Image& image, glm::vec2 guess, double radius) {
   return c;
 }
 
-class ZoomViewTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    auto context = createHeadlessContext();
-    ASSERT_TRUE(context.ok()) << context.error().message;
-    context_ = std::move(context).value();
-    renderer_ = std::make_unique<PanoramaRenderer>();
-  }
-  void TearDown() override {
-    renderer_.reset();
-    context_.reset();
-  }
-  std::unique_ptr<GlContext> context_;
-  std::unique_ptr<PanoramaRenderer> renderer_;
-};
+class ZoomViewTest : public test::PanoramaRendererFixture {};
 
 struct SpotCase {
   const char* name;

@@ -189,18 +189,38 @@ TEST(Loupe, MagnifiedImageCoversThePicture) {
   }
 }
 
+// A headless GL context, a PanoramaRenderer on it and an ImGui context (display `size`, 60 Hz
+// frames, no ini file) for one test; released in reverse order when it goes out of scope.
+struct ImGuiOnGl {
+  std::unique_ptr<GlContext> context;
+  std::unique_ptr<PanoramaRenderer> renderer;
+  bool imgui = false;
+
+  void start(glm::ivec2 size) {
+    auto gl = createHeadlessContext();
+    ASSERT_TRUE(gl.ok()) << gl.error().message;
+    context = std::move(gl).value();
+    renderer = std::make_unique<PanoramaRenderer>();
+    ImGui::CreateContext();
+    imgui = true;
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr;
+    io.DisplaySize = ImVec2(size.x, size.y);
+    io.DeltaTime = 1.0f / 60.0f;
+  }
+  ~ImGuiOnGl() {
+    if (imgui) ImGui::DestroyContext();
+    renderer.reset();
+  }
+};
+
 // One frame of DrawLoupe on a headless context: it renders, draws a textured picture into the
 // foreground list, and reports where; disabled or without a panorama it draws nothing.
 TEST(Loupe, DrawsIntoTheForegroundList) {
-  auto gl = createHeadlessContext();
-  ASSERT_TRUE(gl.ok()) << gl.error().message;
-  std::unique_ptr<GlContext> context = std::move(gl).value();
-  auto renderer = std::make_unique<PanoramaRenderer>();
-  ImGui::CreateContext();
+  ImGuiOnGl gui;
+  ASSERT_NO_FATAL_FAILURE(gui.start(kViewport));
+  PanoramaRenderer* renderer = gui.renderer.get();
   ImGuiIO& io = ImGui::GetIO();
-  io.IniFilename = nullptr;
-  io.DisplaySize = ImVec2(kViewport.x, kViewport.y);
-  io.DeltaTime = 1.0f / 60.0f;
   unsigned char* pixels = nullptr;
   int w = 0, h = 0;
   io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);  // builds the font atlas NewFrame needs
@@ -262,8 +282,6 @@ TEST(Loupe, DrawsIntoTheForegroundList) {
     EXPECT_GT(state.layout.picture_min.x, 300.0f);
     EXPECT_GT(state.layout.picture_min.y, 200.0f);
   }
-  ImGui::DestroyContext();
-  renderer.reset();
 }
 
 // What the user sees: the main view with the loupe drawn over it by ImGui's OpenGL3 back-end, as
@@ -273,16 +291,10 @@ TEST(Loupe, DrawsIntoTheForegroundList) {
 // pitch clamp puts the pick 0.1 degree off the magnified camera's centre. Writes the composites
 // to the test's output folder.
 TEST(Loupe, CompositeShowsThePickUnderTheCrosshair) {
-  auto gl = createHeadlessContext();
-  ASSERT_TRUE(gl.ok()) << gl.error().message;
-  std::unique_ptr<GlContext> context = std::move(gl).value();
-  auto renderer = std::make_unique<PanoramaRenderer>();
-  ImGui::CreateContext();
-  ImGuiIO& io = ImGui::GetIO();
-  io.IniFilename = nullptr;
   constexpr glm::ivec2 kView(640, 360);
-  io.DisplaySize = ImVec2(kView.x, kView.y);
-  io.DeltaTime = 1.0f / 60.0f;
+  ImGuiOnGl gui;
+  ASSERT_NO_FATAL_FAILURE(gui.start(kView));
+  PanoramaRenderer* renderer = gui.renderer.get();
   ASSERT_TRUE(ImGui_ImplOpenGL3_Init("#version 450"));
 
   struct Case {
@@ -362,7 +374,6 @@ TEST(Loupe, CompositeShowsThePickUnderTheCrosshair) {
     EXPECT_LT(at(x + glm::vec2(above, 0)).y, 0.5f) << c.name;  // not turned a quarter
   }
   ImGui_ImplOpenGL3_Shutdown();
-  ImGui::DestroyContext();
 }
 
 }  // namespace

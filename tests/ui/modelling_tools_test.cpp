@@ -12,6 +12,7 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
+#include "support/input_events.h"
 #include "ui/modelling_document.h"
 #include "ui/modelling_geometry.h"
 #include "ui/modelling_tools.h"
@@ -52,28 +53,9 @@ ModelState calibratedRoom() {
   return m;
 }
 
-InputEvent button(int action, glm::vec2 at, int which = GLFW_MOUSE_BUTTON_LEFT) {
-  InputEvent e;
-  e.kind = InputEvent::Kind::kMouseButton;
-  e.button = which;
-  e.action = action;
-  e.cursor = at;
-  return e;
-}
-InputEvent cursor(glm::vec2 at) {
-  InputEvent e;
-  e.kind = InputEvent::Kind::kCursor;
-  e.cursor = at;
-  return e;
-}
-InputEvent key(int k, int mods = 0) {
-  InputEvent e;
-  e.kind = InputEvent::Kind::kKey;
-  e.key = k;
-  e.action = GLFW_PRESS;
-  e.mods = mods;
-  return e;
-}
+using test::button;
+using test::cursor;
+using test::key;
 
 // The viewer's loop in miniature: a document on an undo stack, the solver, the tools.
 struct Session {
@@ -269,13 +251,28 @@ Session roomWithWalls() {
   return s;
 }
 
+// Looking down at the floor beside the probe with the box tool: where the box tests draw.
+void lookDownWithBoxTool(Session& s) {
+  s.camera.pitch_deg = -45.0f;
+  s.camera.fov_y_deg = 90.0f;
+  s.options.tool = Tool::kBox;
+}
+
+// A 0.9 x 1.0 x 0.8 m box on the floor from three clicks (two base corners, then the height);
+// its id.
+int drawBox(Session& s) {
+  lookDownWithBoxTool(s);
+  s.click({0.5, 1.0, 0.0});
+  s.click({1.4, 2.0, 0.0});
+  s.click({0.5, 1.0, 0.8});
+  return s.doc.model.primitives.back().id;
+}
+
 TEST(ModellingTools, BoxFromThreeClicksWithLivePreview) {
   Session s = roomWithWalls();
   ASSERT_EQ(s.doc.model.primitives.size(), 2u);
   const size_t steps = s.undo.undoCount();
-  s.camera.pitch_deg = -45.0f;
-  s.camera.fov_y_deg = 90.0f;
-  s.options.tool = Tool::kBox;
+  lookDownWithBoxTool(s);
   s.options.snap_to_walls = true;
   s.click({0.5, 1.0, 0.0});
   s.frame({cursor(s.pixelOf({1.4, 2.0, 0.0}))});
@@ -311,9 +308,7 @@ TEST(ModellingTools, BoxFromThreeClicksWithLivePreview) {
 
 TEST(ModellingTools, BoxNearAWallSnapsOntoIt) {
   Session s = roomWithWalls();
-  s.camera.pitch_deg = -45.0f;
-  s.camera.fov_y_deg = 90.0f;
-  s.options.tool = Tool::kBox;
+  lookDownWithBoxTool(s);
   s.click({1.3, 1.0, 0.0});
   s.click({1.95, 2.0, 0.0});
   s.click({1.3, 1.0, 0.6});
@@ -347,9 +342,7 @@ TEST(ModellingTools, BoxNearAWallSnapsOntoIt) {
 TEST(ModellingTools, EscapeCancelsAPlacement) {
   Session s = roomWithWalls();
   const ModelState before = s.doc.model;
-  s.camera.pitch_deg = -45.0f;
-  s.camera.fov_y_deg = 90.0f;
-  s.options.tool = Tool::kBox;
+  lookDownWithBoxTool(s);
   s.click({0.5, 1.0, 0.0});
   s.click({1.4, 2.0, 0.0});
   s.frame({key(GLFW_KEY_ESCAPE)});
@@ -408,13 +401,7 @@ TEST(ModellingTools, CeilingClickAddsAPickAndTheCeiling) {
 
 TEST(ModellingTools, SelectClickAndPickDrag) {
   Session s = roomWithWalls();
-  s.camera.pitch_deg = -45.0f;
-  s.camera.fov_y_deg = 90.0f;
-  s.options.tool = Tool::kBox;
-  s.click({0.5, 1.0, 0.0});
-  s.click({1.4, 2.0, 0.0});
-  s.click({0.5, 1.0, 0.8});
-  const int box_id = s.doc.model.primitives.back().id;
+  const int box_id = drawBox(s);
   s.options.tool = Tool::kSelect;
   s.selection = {};
   s.click({0.95, 1.5, 0.8});  // the middle of the box's top face
@@ -481,9 +468,7 @@ TEST(ModellingTools, ToolKeysAndPressesOverThePanelsAreIgnored) {
 TEST(ModellingTools, AZeroHeightBoxIsRefusedAndThePlacementStaysOpen) {
   Session s = roomWithWalls();
   const ModelState before = s.doc.model;
-  s.camera.pitch_deg = -45.0f;
-  s.camera.fov_y_deg = 90.0f;
-  s.options.tool = Tool::kBox;
+  lookDownWithBoxTool(s);
   s.click({0.5, 1.0, 0.0});
   s.click({1.4, 2.0, 0.0});
   s.click({0.5, 1.0, 0.0});  // the height click on the base corner itself: zero height
@@ -506,13 +491,7 @@ TEST(ModellingTools, BoxBaseMustBeOnTheFloorOrABoxTop) {
 
 TEST(ModellingTools, ABoxOnABoxStandsOnItsTop) {
   Session s = roomWithWalls();
-  s.camera.pitch_deg = -45.0f;
-  s.camera.fov_y_deg = 90.0f;
-  s.options.tool = Tool::kBox;
-  s.click({0.5, 1.0, 0.0});
-  s.click({1.4, 2.0, 0.0});
-  s.click({0.5, 1.0, 0.8});
-  const int lower = s.doc.model.primitives.back().id;
+  const int lower = drawBox(s);
   s.click({0.7, 1.3, 0.8});  // on the lower box's top
   s.click({1.1, 1.8, 0.8});
   s.click({0.7, 1.3, 1.1});

@@ -5,6 +5,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include "support/input_events.h"
 #include "ui/view_controls.h"
 
 namespace relume {
@@ -12,34 +13,10 @@ namespace {
 
 constexpr int kW = 1280, kH = 720;
 
-InputEvent key(int k, int mods = 0, int action = GLFW_PRESS) {
-  InputEvent e;
-  e.kind = InputEvent::Kind::kKey;
-  e.key = k;
-  e.mods = mods;
-  e.action = action;
-  return e;
-}
-InputEvent button(int action, glm::vec2 at) {
-  InputEvent e;
-  e.kind = InputEvent::Kind::kMouseButton;
-  e.button = GLFW_MOUSE_BUTTON_LEFT;
-  e.action = action;
-  e.cursor = at;
-  return e;
-}
-InputEvent cursor(glm::vec2 at) {
-  InputEvent e;
-  e.kind = InputEvent::Kind::kCursor;
-  e.cursor = at;
-  return e;
-}
-InputEvent wheel(float y) {
-  InputEvent e;
-  e.kind = InputEvent::Kind::kScroll;
-  e.scroll = {0.0f, y};
-  return e;
-}
+using test::button;
+using test::cursor;
+using test::key;
+using test::wheel;
 
 // A press and release of the same key (or button) never share a frame, so ImGui 1.86, which
 // only sees key state, sees every press.

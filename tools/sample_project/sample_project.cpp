@@ -23,9 +23,9 @@
 #include "picks_file.h"
 #include "reconstruct/hdr_io.h"
 #include "reconstruct/project.h"
+#include "reconstruct/room_solve.h"
 #include "reconstruct/tonemap.h"
 #include "reconstruct/view_camera.h"
-#include "reconstruct/room_solve.h"
 
 namespace relume::sample {
 namespace {
@@ -103,14 +103,20 @@ void drawMarks(cv::Mat& img, const PicksFile& file, const std::string& view) {
   }
 }
 
-int commandView(const std::vector<std::string>& a) {
-  if (a.size() < 7) return 2;
+// The view of a command's arguments YAW PITCH FOV WIDTH HEIGHT (a[1] to a[5]).
+PickView viewFromArgs(const std::vector<std::string>& a) {
   PickView v;
   v.camera.yaw_deg = std::stof(a[1]);
   v.camera.pitch_deg = std::stof(a[2]);
   v.camera.fov_y_deg = std::stof(a[3]);
   v.width = std::stoi(a[4]);
   v.height = std::stoi(a[5]);
+  return v;
+}
+
+int commandView(const std::vector<std::string>& a) {
+  if (a.size() < 7) return 2;
+  const PickView v = viewFromArgs(a);
   const float exposure = a.size() > 7 ? std::stof(a[7]) : 0.0f;
   cv::Mat img = renderView(loadProbe(), v, exposure);
   drawGrid(img);
@@ -138,12 +144,7 @@ int commandViews(const std::vector<std::string>& a) {
 
 int commandLsd(const std::vector<std::string>& a) {
   if (a.size() < 6) return 2;
-  PickView v;
-  v.camera.yaw_deg = std::stof(a[1]);
-  v.camera.pitch_deg = std::stof(a[2]);
-  v.camera.fov_y_deg = std::stof(a[3]);
-  v.width = std::stoi(a[4]);
-  v.height = std::stoi(a[5]);
+  const PickView v = viewFromArgs(a);
   const double min_length = a.size() > 6 ? std::stod(a[6]) : 40.0;
   const float exposure = a.size() > 7 ? std::stof(a[7]) : 0.0f;
   cv::Mat img = renderView(loadProbe(), v, exposure), grey;
@@ -169,12 +170,8 @@ int commandLsd(const std::vector<std::string>& a) {
 // Yaw and pitch of a pixel of a view, to centre a zoomed view on it.
 int commandAim(const std::vector<std::string>& a) {
   if (a.size() < 8) return 2;
-  ViewCamera camera;
-  camera.yaw_deg = std::stof(a[1]);
-  camera.pitch_deg = std::stof(a[2]);
-  camera.fov_y_deg = std::stof(a[3]);
-  const glm::vec3 d =
-      camera.rayDirection({std::stof(a[6]), std::stof(a[7])}, std::stoi(a[4]), std::stoi(a[5]));
+  const PickView v = viewFromArgs(a);
+  const glm::vec3 d = v.camera.rayDirection({std::stof(a[6]), std::stof(a[7])}, v.width, v.height);
   std::printf("%.2f %.2f\n", glm::degrees(std::atan2(d.x, d.y)),
               glm::degrees(std::asin(std::clamp(d.z, -1.0f, 1.0f))));
   return 0;
