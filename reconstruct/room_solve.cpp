@@ -1426,8 +1426,10 @@ Expected<RoomSolution> Solver::run() {
   }
   for (const LineReport& line : calibration_.lines) {
     if (line.likely_misassigned) {
-      warnings_.push_back("calibration: line " + std::to_string(line.index) + " (axis " +
-                          axisName(line.axis) + ", residual " + format("%.2f", line.residual_deg) +
+      // Named by its id, as the UI's line list and the project file name it.
+      warnings_.push_back("calibration: line " + std::to_string(project_.lines[line.index].id) +
+                          " (axis " + axisName(line.axis) + ", residual " +
+                          format("%.2f", line.residual_deg) +
                           " deg) is likely assigned to the wrong axis; it is left out");
     }
   }

@@ -170,6 +170,20 @@ std::optional<glm::dvec3> floorPoint(const Context& c, const glm::dvec3& dir) {
 
 // ---- placements -----------------------------------------------------------------------------
 
+// The floor (z = 0 by the world frame's definition) has no picks, so no tool places it: it comes
+// with the first primitive that stands on it or meets it, in the same undo step, so a room
+// modelled in the window has a floor face in its mesh. It goes first in the list, as in a
+// project written by hand. Returns " and the floor" when it added it.
+std::string ensureFloor(Context& c) {
+  if (findPrimitiveOfKind(c.model, PrimitiveKind::kFloor) >= 0) return "";
+  Primitive floor;
+  floor.id = nextPrimitiveId(c.model);
+  floor.kind = PrimitiveKind::kFloor;
+  floor.material = defaultMaterialFor(c.model, floor.kind, floor.support);
+  c.model.primitives.insert(c.model.primitives.begin(), floor);
+  return " and the floor";
+}
+
 void clickWall(Context& c, const glm::dvec3& dir) {
   if (!c.needSolution()) return;
   const std::optional<glm::dvec3> p = floorPoint(c, dir);
@@ -199,10 +213,11 @@ void clickWall(Context& c, const glm::dvec3& dir) {
     wall.picks.push_back({pick, PickRole::kFloorEdge, 0});
   }
   c.model.primitives.push_back(wall);
+  const std::string floor = ensureFloor(c);
   c.selection = {-1, wall.id};
   c.out.edited = true;
   c.say("added wall " + std::to_string(wall.id) + " (plane " + axisName(wall.wall_axis) +
-        " = const)");
+        " = const)" + floor);
   c.resetPlacement();
 }
 
@@ -271,9 +286,11 @@ void clickRectangle(Context& c, const glm::dvec3& dir) {
   r.material = defaultMaterialFor(c.model, r.kind, r.support);
   r.picks = {{c.state.clicks[0], PickRole::kCorner, 0}, {dir, PickRole::kCorner, 1}};
   c.model.primitives.push_back(r);
+  const std::string floor = r.support.kind == SupportRef::Kind::kFloor ? ensureFloor(c) : "";
   c.selection = {-1, r.id};
   c.out.edited = true;
-  c.say("added rectangle " + std::to_string(r.id) + " on the " + supportKindName(r.support.kind));
+  c.say("added rectangle " + std::to_string(r.id) + " on the " + supportKindName(r.support.kind) +
+        floor);
   c.resetPlacement();
 }
 
@@ -362,11 +379,12 @@ void clickBox(Context& c, const glm::dvec3& dir) {
                {dir, PickRole::kTop, base->nearest}};
   box.snaps = snapsFor(c, *base);
   c.model.primitives.push_back(box);
+  const std::string floor = box.support.kind == SupportRef::Kind::kFloor ? ensureFloor(c) : "";
   c.selection = {-1, box.id};
   c.out.edited = true;
-  char text[160];
-  std::snprintf(text, sizeof text, "added box %d (height %.2f m%s)", box.id, *height,
-                box.snaps.empty() ? "" : ", snapped to walls");
+  char text[200];
+  std::snprintf(text, sizeof text, "added box %d (height %.2f m%s)%s", box.id, *height,
+                box.snaps.empty() ? "" : ", snapped to walls", floor.c_str());
   c.say(text);
   c.resetPlacement();
 }

@@ -390,7 +390,8 @@ TEST(RoomSolve, MisassignedLineIsFlaggedAndTheSolveStaysAccurate) {
   EXPECT_LT(rotationErrorDeg(s.world_from_probe, t.world_from_probe), 0.1);
   EXPECT_LT(worstRoomRelative(s, t), 0.01);
   bool warned = false;
-  for (const std::string& w : s.warnings) warned |= w.find("line 18") != std::string::npos;
+  // The warning names the line by its id (99), as the window's line list does.
+  for (const std::string& w : s.warnings) warned |= w.find("line 99 ") != std::string::npos;
   EXPECT_TRUE(warned);
 }
 

@@ -224,7 +224,8 @@ TEST_F(ModellingE2E, DrawLinesPlaceABoxSaveAndReopen) {
   x_->xdotool({"mousemove", "--window", window, "500", "300", "sleep", "0.3"});
   click(window, pixel(camera, {kBoxMax.x, kBoxMin.y, kBoxMax.z}));
   ASSERT_TRUE(waitLog("tool: added box"));
-  ASSERT_TRUE(waitLog("solved: 1 primitives"));
+  ASSERT_TRUE(waitLog("solved: 2 primitives"));
+  // (the box and the floor it brought, in one step)
   // Undo takes the box away (one step for three clicks), redo brings it back.
   keys({"ctrl+z"});
   ASSERT_TRUE(waitLog("steps to undo, 1 to redo)"));
@@ -239,7 +240,7 @@ TEST_F(ModellingE2E, DrawLinesPlaceABoxSaveAndReopen) {
   click(window, pixel(camera, {1.0, 6.0, 0.0}));
   click(window, pixel(camera, {-2.0, 3.6, 0.0}));
   click(window, pixel(camera, {-2.0, 5.0, 0.0}));
-  ASSERT_TRUE(waitLog("solved: 3 primitives"));
+  ASSERT_TRUE(waitLog("solved: 4 primitives"));
   keys({"m"});
   click(window, pixel(camera, {-0.5, 2.5, 0.0}));
   click(window, pixel(camera, {0.5, 2.5, 0.0}));
@@ -320,8 +321,9 @@ TEST_F(ModellingE2E, DrawLinesPlaceABoxSaveAndReopen) {
   };
   EXPECT_LT(angleTo(project->lines[0].a, {-1.5, 6, 0}), 0.3);
   EXPECT_LT(angleTo(project->lines[5].b, {2, 6, 2.2}), 0.3);
-  ASSERT_EQ(project->primitives.size(), 3u);
-  const Primitive& box = project->primitives[0];
+  ASSERT_EQ(project->primitives.size(), 4u);
+  const Primitive& box = project->primitives[1];
+  EXPECT_EQ(project->primitives[0].kind, PrimitiveKind::kFloor) << "the box brought the floor";
   EXPECT_EQ(box.kind, PrimitiveKind::kBox);
   EXPECT_EQ(box.support.kind, SupportRef::Kind::kFloor);
   ASSERT_EQ(box.picks.size(), 3u);
@@ -330,27 +332,27 @@ TEST_F(ModellingE2E, DrawLinesPlaceABoxSaveAndReopen) {
   EXPECT_EQ(box.picks[2].role, PickRole::kTop);
   EXPECT_EQ(box.picks[2].corner, 3);
   EXPECT_LT(angleTo(box.picks[2].dir, {kBoxMax.x, kBoxMin.y, kBoxMax.z}), 0.3);
-  EXPECT_EQ(project->primitives[1].kind, PrimitiveKind::kWall);
-  EXPECT_EQ(project->primitives[1].wall_axis, Axis::kY);
-  EXPECT_EQ(project->primitives[2].wall_axis, Axis::kX);
+  EXPECT_EQ(project->primitives[2].kind, PrimitiveKind::kWall);
+  EXPECT_EQ(project->primitives[2].wall_axis, Axis::kY);
+  EXPECT_EQ(project->primitives[3].wall_axis, Axis::kX);
   ASSERT_TRUE(project->scale.has_value());
   EXPECT_EQ(project->scale->kind, ScaleKind::kTwoPoints);
   // Solved as saved, the room comes out its true size (within 3 cm).
   Expected<RoomSolution> solved = solveRoom(*project);
   ASSERT_TRUE(solved.ok()) << solved.error().message;
-  ASSERT_EQ(solved->primitives.size(), 3u);
-  const glm::dvec3 size = solved->primitives[0].max - solved->primitives[0].min;
+  ASSERT_EQ(solved->primitives.size(), 4u);
+  const glm::dvec3 size = solved->primitives[1].max - solved->primitives[1].min;
   std::cout << "box " << size.x << " x " << size.y << " x " << size.z << " m, probe "
             << solved->probe_height.metres
-            << " m, walls at y = " << solved->primitives[1].offset.metres
-            << ", x = " << solved->primitives[2].offset.metres << ", tilt "
+            << " m, walls at y = " << solved->primitives[2].offset.metres
+            << ", x = " << solved->primitives[3].offset.metres << ", tilt "
             << solved->calibration.tilt_deg << " deg\n";
   EXPECT_NEAR(solved->probe_height.metres, kProbeHeight, 0.03);
   EXPECT_NEAR(size.x, 1.0, 0.03);
   EXPECT_NEAR(size.y, 1.0, 0.03);
   EXPECT_NEAR(size.z, 0.9, 0.03);
-  EXPECT_NEAR(solved->primitives[1].offset.metres, kRoomMax.y, 0.06);
-  EXPECT_NEAR(solved->primitives[2].offset.metres, kRoomMin.x, 0.06);
+  EXPECT_NEAR(solved->primitives[2].offset.metres, kRoomMax.y, 0.06);
+  EXPECT_NEAR(solved->primitives[3].offset.metres, kRoomMin.x, 0.06);
   EXPECT_LT(solved->calibration.tilt_deg, 0.3);
 
   // Reopen it: the project, its probe (with the project's mapping) and its model.
@@ -359,10 +361,10 @@ TEST_F(ModellingE2E, DrawLinesPlaceABoxSaveAndReopen) {
       start(again, {"--project", saved.string(), "--frames", "100000"}, "second");
   ASSERT_FALSE(window2.empty()) << readFile(err_);
   // The newer autosave is used, and said so.
-  EXPECT_TRUE(waitLog("opened project " + saved.string() + " (6 lines, 3 primitives)"));
+  EXPECT_TRUE(waitLog("opened project " + saved.string() + " (6 lines, 4 primitives)"));
   EXPECT_TRUE(waitLog("project: restored the newer autosave"));
   EXPECT_TRUE(waitLog("relume: loaded " + probe_.string()));
-  EXPECT_TRUE(waitLog("solved: 3 primitives"));
+  EXPECT_TRUE(waitLog("solved: 4 primitives"));
   // The view it was saved with (pitched up again to draw the last line), the wireframe on it.
   x_->xdotool({"mousemove", "--window", window2, "560", "520", "sleep", "0.5", "key", "F12"});
   EXPECT_TRUE(waitUntil([&] { return fs::exists(dir_ / "relume-screenshot-001.png"); }, 30s));

@@ -211,9 +211,11 @@ TEST(ModellingTools, WallFromTwoFloorEdgeClicks) {
   s.frame({cursor(s.pixelOf({0.5, 3.0, 0.0}))});
   EXPECT_EQ(s.last.preview.edges.size(), 1u);
   s.click({1.0, 3.0, 0.0});
-  ASSERT_EQ(s.doc.model.primitives.size(), 1u);
-  const Primitive& wall = s.doc.model.primitives[0];
+  ASSERT_EQ(s.doc.model.primitives.size(), 2u);
+  const Primitive& wall = s.doc.model.primitives[1];
   EXPECT_EQ(wall.kind, PrimitiveKind::kWall);
+  EXPECT_EQ(s.doc.model.primitives[0].kind, PrimitiveKind::kFloor)
+      << "the floor comes with the first wall";
   EXPECT_EQ(wall.wall_axis, Axis::kY) << "an edge along X bounds the plane y = const";
   ASSERT_EQ(wall.picks.size(), 2u);
   EXPECT_EQ(wall.picks[0].role, PickRole::kFloorEdge);
@@ -270,7 +272,7 @@ int drawBox(Session& s) {
 
 TEST(ModellingTools, BoxFromThreeClicksWithLivePreview) {
   Session s = roomWithWalls();
-  ASSERT_EQ(s.doc.model.primitives.size(), 2u);
+  ASSERT_EQ(s.doc.model.primitives.size(), 3u);
   const size_t steps = s.undo.undoCount();
   lookDownWithBoxTool(s);
   s.options.snap_to_walls = true;
@@ -282,7 +284,7 @@ TEST(ModellingTools, BoxFromThreeClicksWithLivePreview) {
   EXPECT_EQ(s.last.preview.edges.size(), 12u) << "the whole box while choosing the height";
   EXPECT_EQ(s.undo.undoCount(), steps) << "nothing is committed before the third click";
   s.click({0.5, 1.0, 0.8});
-  ASSERT_EQ(s.doc.model.primitives.size(), 3u);
+  ASSERT_EQ(s.doc.model.primitives.size(), 4u);
   EXPECT_EQ(s.undo.undoCount(), steps + 1);
   const Primitive& box = s.doc.model.primitives.back();
   EXPECT_EQ(box.kind, PrimitiveKind::kBox);
@@ -312,10 +314,10 @@ TEST(ModellingTools, BoxNearAWallSnapsOntoIt) {
   s.click({1.3, 1.0, 0.0});
   s.click({1.95, 2.0, 0.0});
   s.click({1.3, 1.0, 0.6});
-  ASSERT_EQ(s.doc.model.primitives.size(), 3u);
+  ASSERT_EQ(s.doc.model.primitives.size(), 4u);
   const Primitive& box = s.doc.model.primitives.back();
-  const int wall_x = s.doc.model.primitives[1].id;  // the wall x = 2
-  ASSERT_EQ(s.doc.model.primitives[1].wall_axis, Axis::kX);
+  const int wall_x = s.doc.model.primitives[2].id;  // the wall x = 2
+  ASSERT_EQ(s.doc.model.primitives[2].wall_axis, Axis::kX);
   ASSERT_EQ(box.snaps.size(), 1u);
   EXPECT_EQ(box.snaps[0].wall_id, wall_x);
   const RoomSolution* sol = s.solution();
@@ -360,11 +362,11 @@ TEST(ModellingTools, RectangleOnTheWallUnderTheCursor) {
   s.options.tool = Tool::kRectangle;
   s.click({-0.8, 3.0, 0.0 + 0.1});
   s.click({0.1, 3.0, 2.0});
-  ASSERT_EQ(s.doc.model.primitives.size(), 3u);
+  ASSERT_EQ(s.doc.model.primitives.size(), 4u);
   const Primitive& door = s.doc.model.primitives.back();
   EXPECT_EQ(door.kind, PrimitiveKind::kRectangle);
   EXPECT_EQ(door.support.kind, SupportRef::Kind::kWall);
-  EXPECT_EQ(door.support.primitive_id, s.doc.model.primitives[0].id);
+  EXPECT_EQ(door.support.primitive_id, s.doc.model.primitives[1].id);
   EXPECT_EQ(door.material, materialNamed(s.doc.model, "openings"));
   const RoomSolution* sol = s.solution();
   ASSERT_NE(sol, nullptr) << s.solver.error();
@@ -383,7 +385,7 @@ TEST(ModellingTools, CeilingClickAddsAPickAndTheCeiling) {
   s.click({0.3, 3.0, 2.5});
   const int ceiling = findPrimitiveOfKind(s.doc.model, PrimitiveKind::kCeiling);
   ASSERT_GE(ceiling, 0);
-  const Primitive& wall = s.doc.model.primitives[0];
+  const Primitive& wall = s.doc.model.primitives[1];
   ASSERT_EQ(wall.picks.size(), 3u);
   EXPECT_EQ(wall.picks[2].role, PickRole::kCeilingEdge);
   EXPECT_EQ(s.undo.undoCount(), 3u) << "two walls (one step each) and this click";
@@ -495,7 +497,7 @@ TEST(ModellingTools, ABoxOnABoxStandsOnItsTop) {
   s.click({0.7, 1.3, 0.8});  // on the lower box's top
   s.click({1.1, 1.8, 0.8});
   s.click({0.7, 1.3, 1.1});
-  ASSERT_EQ(s.doc.model.primitives.size(), 4u);
+  ASSERT_EQ(s.doc.model.primitives.size(), 5u);
   const Primitive& upper = s.doc.model.primitives.back();
   EXPECT_EQ(upper.support.kind, SupportRef::Kind::kBoxTop);
   EXPECT_EQ(upper.support.primitive_id, lower);
@@ -509,7 +511,7 @@ TEST(ModellingTools, ABoxOnABoxStandsOnItsTop) {
   const ModelState both = s.doc.model;
   s.selection = {-1, lower};
   s.frame({key(GLFW_KEY_DELETE)});
-  EXPECT_EQ(s.doc.model.primitives.size(), 2u);
+  EXPECT_EQ(s.doc.model.primitives.size(), 3u);
   s.doc = s.undo.undo();
   EXPECT_EQ(s.doc.model, both);
 }
@@ -538,13 +540,13 @@ TEST(ModellingTools, SelectOnNothingClearsTheSelection) {
   Session s = roomWithWalls();
   s.options.tool = Tool::kSelect;
   s.camera.pitch_deg = 60.0f;  // the open ceiling: no primitive there
-  s.selection = {-1, s.doc.model.primitives[0].id};
+  s.selection = {-1, s.doc.model.primitives[1].id};
   s.click({0.0, 0.5, 2.5});
   EXPECT_EQ(s.selection.primitive_id, -1);
   // A click on the far wall selects it.
   s.camera = ViewCamera{};
   s.click({0.5, 3.0, 1.0});
-  EXPECT_EQ(s.selection.primitive_id, s.doc.model.primitives[0].id);
+  EXPECT_EQ(s.selection.primitive_id, s.doc.model.primitives[1].id);
 }
 
 TEST(ModellingTools, TurningTheCameraKeepsThePicksInPlace) {
