@@ -387,17 +387,18 @@ TEST_F(ModellingE2E, MalformedProjectIsAnErrorNotACrash) {
   text.replace(at, 3, "\"Q\"");
   test::writeBytes(bad, text);
   std::unique_ptr<Child> relume;
-  const std::string window =
-      start(relume, {"--project", bad.string(), probe_.string(), "--frames", "40"}, "bad");
+  const std::string window = start(relume, {"--project", bad.string(), probe_.string()}, "bad");
   ASSERT_FALSE(window.empty()) << readFile(err_);
+  // The probe given beside it still opens (loading runs in the background: wait for it, a fixed
+  // frame count races the load on a fast machine).
+  EXPECT_TRUE(waitLog("relume: loaded " + probe_.string()));
+  x_->xdotool({"mousemove", "--window", window, "600", "400", "sleep", "0.3", "key", "ctrl+q"});
   const std::optional<int> rc = relume->wait(60s);
-  ASSERT_TRUE(rc.has_value());
+  ASSERT_TRUE(rc.has_value()) << "relume did not quit on Ctrl+Q";
   EXPECT_EQ(*rc, 0);
   const std::string err = readFile(err_);
   EXPECT_NE(err.find("bad.relume.json"), std::string::npos) << err;
   EXPECT_NE(err.find("lines[0]"), std::string::npos) << err;
-  // The probe given beside it still opens.
-  EXPECT_NE(log().find("relume: loaded " + probe_.string()), std::string::npos) << log();
 }
 
 }  // namespace
