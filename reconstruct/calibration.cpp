@@ -38,6 +38,11 @@ std::string joinIndices(const std::vector<int>& indices) {
   return out;
 }
 
+// The number a message gives a line: its id when the caller set one, else its position.
+int lineName(const LineSegment& line, std::size_t index) {
+  return line.id >= 0 ? line.id : static_cast<int>(index);
+}
+
 std::string linesOf(Axis axis, const std::vector<int>& indices) {
   return std::string("axis ") + axisName(axis) + " (line" + (indices.size() == 1 ? " " : "s ") +
          joinIndices(indices) + ")";
@@ -288,7 +293,8 @@ Expected<Calibration> calibrate(const std::vector<LineSegment>& lines,
     }
     if (!problem.empty()) {
       if (!degenerate.empty()) degenerate += "; ";
-      degenerate += "line " + std::to_string(i) + " (axis " + axisName(line.axis) + "): " + problem;
+      degenerate += "line " + std::to_string(lineName(line, i)) + " (axis " + axisName(line.axis) +
+                    "): " + problem;
     }
   }
   if (!degenerate.empty()) return Error{"calibration: " + degenerate};
@@ -297,15 +303,18 @@ Expected<Calibration> calibrate(const std::vector<LineSegment>& lines,
   Calibration result;
   result.lines.resize(lines.size());
   std::array<std::vector<int>, 3> axis_lines;
+  // axis_names: the same lines as messages name them (LineSegment::id, else the position).
+  std::array<std::vector<int>, 3> axis_names;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     axis_lines[static_cast<int>(lines[i].axis)].push_back(static_cast<int>(i));
+    axis_names[static_cast<int>(lines[i].axis)].push_back(lineName(lines[i], i));
   }
   std::array<bool, 3> given{};
   std::vector<std::string> given_names;
   for (int k = 0; k < 3; ++k) {
     if (axis_lines[k].empty()) continue;
     given[k] = true;
-    given_names.push_back(linesOf(static_cast<Axis>(k), axis_lines[k]));
+    given_names.push_back(linesOf(static_cast<Axis>(k), axis_names[k]));
   }
   if (given_names.size() < 2) {
     return Error{"calibration: lines on at least two axes are needed; got " +
@@ -317,7 +326,7 @@ Expected<Calibration> calibrate(const std::vector<LineSegment>& lines,
     if (!given[k]) continue;
     std::vector<AxisLine> lines_of_axis;
     for (int i : axis_lines[k]) lines_of_axis.push_back(axis_lines_all[i]);
-    Expected<AxisFit> fit = fitAxis(static_cast<Axis>(k), axis_lines[k], lines_of_axis, options);
+    Expected<AxisFit> fit = fitAxis(static_cast<Axis>(k), axis_names[k], lines_of_axis, options);
     if (!fit) return fit.error();
     for (std::size_t j = 0; j < axis_lines[k].size(); ++j) {
       LineReport& report = result.lines[axis_lines[k][j]];
@@ -361,8 +370,8 @@ Expected<Calibration> calibrate(const std::vector<LineSegment>& lines,
     if (folded < options.min_axis_separation_deg) {
       const int first = std::min(k, l), second = std::max(k, l);
       return Error{"calibration: the vanishing directions of " +
-                   linesOf(static_cast<Axis>(first), axis_lines[first]) + " and " +
-                   linesOf(static_cast<Axis>(second), axis_lines[second]) + " are only " +
+                   linesOf(static_cast<Axis>(first), axis_names[first]) + " and " +
+                   linesOf(static_cast<Axis>(second), axis_names[second]) + " are only " +
                    formatDeg(folded) +
                    " deg apart; some lines are probably assigned to the "
                    "wrong axis"};

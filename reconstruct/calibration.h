@@ -37,6 +37,9 @@ struct LineSegment {
   glm::dvec3 a{0.0, 1.0, 0.0};
   glm::dvec3 b{0.0, 1.0, 0.0};
   Axis axis = Axis::kX;
+  /// How error messages name the line: the caller's id (a project line's id, as the window's
+  /// line list shows it), or its position in the input when negative.
+  int id = -1;
 };
 
 /// Tuning of calibrate(). Angles in degrees.

@@ -56,7 +56,7 @@ struct ProjectLine {
   glm::dvec3 b{0.0, 1.0, 0.0};
 
   bool operator==(const ProjectLine&) const = default;
-  LineSegment segment() const { return {a, b, axis}; }
+  LineSegment segment() const { return {a, b, axis, id}; }
 };
 
 /// What a known distance measures.

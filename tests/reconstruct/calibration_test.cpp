@@ -382,6 +382,13 @@ TEST(Calibration, TooFewLinesOrAxesAreErrorsNamingTheLines) {
   EXPECT_TRUE(contains(result.error().message, "axis X (lines 0, 1, 2, 3)"))
       << result.error().message;
   EXPECT_FALSE(calibrate({}).ok());
+
+  // Lines with ids (a project's) are named by their ids, as the window's line list shows them.
+  for (int i = 0; i < 4; ++i) lines[i].id = 10 + i;
+  result = calibrate(lines);
+  ASSERT_FALSE(result.ok());
+  EXPECT_TRUE(contains(result.error().message, "axis X (lines 10, 11, 12, 13)"))
+      << result.error().message;
 }
 
 // X edges also assigned, by mistake, to Y: the two axes' vanishing directions coincide.
