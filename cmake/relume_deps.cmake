@@ -10,6 +10,9 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2 REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(embree 3 REQUIRED)
+# Wavefront OBJ reading for imported room meshes (libtinyobjloader-dev's CMake config; the
+# _double target, so coordinates written with 17 digits read back exactly).
+find_package(tinyobjloader REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)

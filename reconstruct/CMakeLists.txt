@@ -6,5 +6,5 @@ target_include_directories(relume_reconstruct PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(relume_reconstruct
   PUBLIC glm::glm relume_policy OpenMeshCore
   PRIVATE ${OpenCV_LIBS} OpenEXR::OpenEXR TBB::tbb nlohmann_json::nlohmann_json Threads::Threads
-          Eigen3::Eigen Ceres::ceres embree)
+          Eigen3::Eigen Ceres::ceres embree tinyobjloader::tinyobjloader_double)
 target_include_directories(relume_reconstruct SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -131,7 +131,8 @@ class Reader {
   Project read(const Json& root, const fs::path& folder) {
     Project project;
     object(root, "",
-           {"format_version", "probe", "lines", "scale", "view", "materials", "primitives"});
+           {"format_version", "probe", "lines", "scale", "view", "materials", "primitives",
+            "room_mesh", "radiometry"});
     // The version first: a file from the future may have fields this build cannot read.
     const int version = integer(required(root, "", "format_version"), "format_version");
     if (version > kProjectFormatVersion) {
@@ -153,6 +154,11 @@ class Reader {
     }
     if (const Json* primitives = optional(root, "primitives")) {
       project.primitives = readPrimitives(*primitives, project.materials.size());
+    }
+    if (const Json* mesh = optional(root, "room_mesh"))
+      project.room_mesh = readRoomMesh(*mesh, folder);
+    if (const Json* radiometry = optional(root, "radiometry")) {
+      project.radiometry = readRadiometry(*radiometry);
     }
     return project;
   }
@@ -222,6 +228,77 @@ class Reader {
             "expected a width in [1, 65536]");
     }
     return probe;
+  }
+
+  ProjectRoomMesh readRoomMesh(const Json& value, const fs::path& folder) {
+    const std::string f = "room_mesh";
+    object(value, f,
+           {"path", "metres_per_unit", "flip_faces", "probe_centre", "probe_yaw_deg",
+            "probe_pitch_deg", "probe_roll_deg"});
+    ProjectRoomMesh mesh;
+    const std::string path = string(required(value, f, "path"), "room_mesh.path");
+    range(!path.empty(), "room_mesh.path", "empty path");
+    const fs::path stored(path);
+    mesh.path = (stored.is_absolute() ? stored : folder / stored).lexically_normal();
+    if (const Json* x = optional(value, "metres_per_unit")) {
+      mesh.metres_per_unit = number(*x, "room_mesh.metres_per_unit");
+      range(mesh.metres_per_unit > 0.0, "room_mesh.metres_per_unit", "must be > 0");
+    }
+    if (const Json* x = optional(value, "flip_faces")) {
+      mesh.flip_faces = boolean(*x, "room_mesh.flip_faces");
+    }
+    if (const Json* x = optional(value, "probe_centre")) {
+      const std::string c = "room_mesh.probe_centre";
+      if (!x->is_array() || x->size() != 3 ||
+          !std::all_of(x->begin(), x->end(), [](const Json& e) { return e.is_number(); })) {
+        fail(c, "expected an array of 3 numbers");
+      }
+      mesh.probe_centre_m = {number((*x)[0], c), number((*x)[1], c), number((*x)[2], c)};
+    }
+    if (const Json* x = optional(value, "probe_yaw_deg")) {
+      mesh.probe_yaw_deg = number(*x, "room_mesh.probe_yaw_deg");
+    }
+    if (const Json* x = optional(value, "probe_pitch_deg")) {
+      mesh.probe_pitch_deg = number(*x, "room_mesh.probe_pitch_deg");
+    }
+    if (const Json* x = optional(value, "probe_roll_deg")) {
+      mesh.probe_roll_deg = number(*x, "room_mesh.probe_roll_deg");
+    }
+    return mesh;
+  }
+
+  RadiometrySettings readRadiometry(const Json& value) {
+    const std::string f = "radiometry";
+    object(value, f,
+           {"patch_area_m2", "min_patch_area_m2", "rays_per_patch", "max_iterations", "light_count",
+            "light_flux_fraction", "volume_resolution", "volume_rays"});
+    RadiometrySettings s;
+    const auto real = [&](const char* key, double* out) {
+      if (const Json* x = optional(value, key)) *out = number(*x, member(f, key));
+    };
+    const auto whole = [&](const char* key, int* out) {
+      if (const Json* x = optional(value, key)) *out = integer(*x, member(f, key));
+    };
+    real("patch_area_m2", &s.patch_area_m2);
+    real("min_patch_area_m2", &s.min_patch_area_m2);
+    whole("rays_per_patch", &s.rays_per_patch);
+    whole("max_iterations", &s.max_iterations);
+    whole("light_count", &s.light_count);
+    real("light_flux_fraction", &s.light_flux_fraction);
+    whole("volume_resolution", &s.volume_resolution);
+    whole("volume_rays", &s.volume_rays);
+    range(s.patch_area_m2 > 0.0, member(f, "patch_area_m2"), "must be > 0");
+    range(s.min_patch_area_m2 > 0.0, member(f, "min_patch_area_m2"), "must be > 0");
+    range(s.min_patch_area_m2 <= s.patch_area_m2, member(f, "min_patch_area_m2"),
+          "must be <= patch_area_m2");
+    range(s.rays_per_patch >= 1, member(f, "rays_per_patch"), "must be >= 1");
+    range(s.max_iterations >= 1, member(f, "max_iterations"), "must be >= 1");
+    range(s.light_count >= 0, member(f, "light_count"), "must be >= 0");
+    range(s.light_flux_fraction > 0.0 && s.light_flux_fraction <= 1.0,
+          member(f, "light_flux_fraction"), "must be in (0, 1]");
+    range(s.volume_resolution >= 2, member(f, "volume_resolution"), "must be >= 2");
+    range(s.volume_rays >= 16, member(f, "volume_rays"), "must be >= 16");
+    return s;
   }
 
   std::vector<ProjectLine> readLines(const Json& value) {
@@ -591,7 +668,31 @@ Json primitiveJson(const Primitive& p) {
   return j;
 }
 
+// `path` relative to `folder` when it can be, as a generic string.
+std::string relativeTo(const fs::path& path, const fs::path& folder) {
+  const fs::path absolute = fs::absolute(path).lexically_normal();
+  const fs::path relative = absolute.lexically_relative(folder);
+  return relative.empty() ? absolute.generic_string() : relative.generic_string();
+}
+
 }  // namespace
+
+glm::dmat3 ProjectRoomMesh::worldFromProbe() const {
+  constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
+  const double cy = std::cos(probe_yaw_deg * kRadiansPerDegree);
+  // Negative about +Z: a positive yaw turns forward right, as the probe's orientation and the
+  // view camera's yaw do.
+  const double sy = -std::sin(probe_yaw_deg * kRadiansPerDegree);
+  const double cp = std::cos(probe_pitch_deg * kRadiansPerDegree);
+  const double sp = std::sin(probe_pitch_deg * kRadiansPerDegree);
+  const double cr = std::cos(probe_roll_deg * kRadiansPerDegree);
+  const double sr = std::sin(probe_roll_deg * kRadiansPerDegree);
+  // glm matrices are column-major: each glm::dvec3 below is a column.
+  const glm::dmat3 rz(glm::dvec3(cy, sy, 0.0), glm::dvec3(-sy, cy, 0.0), glm::dvec3(0.0, 0.0, 1.0));
+  const glm::dmat3 rx(glm::dvec3(1.0, 0.0, 0.0), glm::dvec3(0.0, cp, sp), glm::dvec3(0.0, -sp, cp));
+  const glm::dmat3 ry(glm::dvec3(cr, 0.0, -sr), glm::dvec3(0.0, 1.0, 0.0), glm::dvec3(sr, 0.0, cr));
+  return rz * rx * ry;
+}
 
 ProbeGeometry ProjectProbe::geometry(int width, int height) const {
   ProbeGeometry geometry;
@@ -729,6 +830,29 @@ Status saveProject(const Project& project, const fs::path& path) {
   Json& primitives = root["primitives"] = Json::array();
   for (const Primitive& primitive : project.primitives)
     primitives.push_back(primitiveJson(primitive));
+
+  if (project.room_mesh) {
+    const ProjectRoomMesh& mesh = *project.room_mesh;
+    if (mesh.path.empty()) return Error{"cannot write '" + file + "': room_mesh.path is empty"};
+    Json& m = root["room_mesh"];
+    m["path"] = relativeTo(mesh.path, folder);
+    m["metres_per_unit"] = mesh.metres_per_unit;
+    m["flip_faces"] = mesh.flip_faces;
+    m["probe_centre"] = vec3(mesh.probe_centre_m);
+    m["probe_yaw_deg"] = mesh.probe_yaw_deg;
+    m["probe_pitch_deg"] = mesh.probe_pitch_deg;
+    m["probe_roll_deg"] = mesh.probe_roll_deg;
+  }
+  // Always written, so a saved file shows every setting a run used.
+  const RadiometrySettings& r = project.radiometry;
+  root["radiometry"] = {{"patch_area_m2", r.patch_area_m2},
+                        {"min_patch_area_m2", r.min_patch_area_m2},
+                        {"rays_per_patch", r.rays_per_patch},
+                        {"max_iterations", r.max_iterations},
+                        {"light_count", r.light_count},
+                        {"light_flux_fraction", r.light_flux_fraction},
+                        {"volume_resolution", r.volume_resolution},
+                        {"volume_rays", r.volume_rays}};
 
   // Check what is about to be written with the reader itself, so a project that would not load
   // back (a zero or non-finite direction, a duplicate line id, a negative distance) is refused

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
 #include "reconstruct/calibration.h"
@@ -82,6 +83,42 @@ struct ProjectView {
   bool operator==(const ProjectView&) const = default;
 };
 
+/// An imported room mesh (reconstruct/mesh_import.h), used for radiometry instead of the modelled
+/// primitives: a room that was scanned or drawn in CAD, or radiometry tested apart from modelling.
+struct ProjectRoomMesh {
+  /// The OBJ or PLY file. Absolute after loadProject(); written relative to the project file's
+  /// folder (like the probe path).
+  std::filesystem::path path;
+  double metres_per_unit = 1.0;  // file units to metres, > 0 (0.01 for centimetres)
+  bool flip_faces = false;       // files whose faces point out of the room
+  /// Where the probe centre is in the mesh's world frame (after scaling), metres, and how the
+  /// probe is turned in it, degrees (worldFromProbe).
+  glm::dvec3 probe_centre_m{0.0, 0.0, 1.0};
+  double probe_yaw_deg = 0.0, probe_pitch_deg = 0.0, probe_roll_deg = 0.0;
+
+  /// world_from_probe = Rz(-yaw) Rx(pitch) Ry(roll), the convention of the probe's own
+  /// orientation (probeFromMappingAngles) and of the view camera: a positive yaw turns the
+  /// probe's forward +Y right, towards +X (clockwise seen from above), a positive pitch turns +Y
+  /// up towards +Z, a positive roll turns +Z towards +X.
+  glm::dmat3 worldFromProbe() const;
+  bool operator==(const ProjectRoomMesh&) const = default;
+};
+
+/// The radiometry settings of a project (the user's; reconstruct/radiometry.h turns them into
+/// options).
+struct RadiometrySettings {
+  double patch_area_m2 = 0.05;       // target patch area, > 0
+  double min_patch_area_m2 = 0.003;  // > 0, <= patch_area_m2
+  int rays_per_patch = 256;          // >= 1
+  int max_iterations = 20;           // >= 1
+  int light_count = 0;               // >= 0; 0: automatic
+  double light_flux_fraction = 0.9;  // (0, 1]
+  int volume_resolution = 16;        // >= 2
+  int volume_rays = 1024;            // >= 16
+
+  bool operator==(const RadiometrySettings&) const = default;
+};
+
 struct Project {
   int format_version = kProjectFormatVersion;
   ProjectProbe probe;
@@ -92,6 +129,9 @@ struct Project {
   std::vector<Primitive> primitives;
   /// Material groups; Primitive::material indexes this.
   std::vector<MaterialGroup> materials = defaultMaterialGroups();
+  /// An imported room mesh, used for radiometry instead of the primitives; unset: none.
+  std::optional<ProjectRoomMesh> room_mesh;
+  RadiometrySettings radiometry;
 
   bool operator==(const Project&) const = default;
 };

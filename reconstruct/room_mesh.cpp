@@ -567,7 +567,7 @@ Status writeObj(const RoomMesh& room, const std::filesystem::path& path) {
     if (m < room.materials.size()) {
       obj << "g " << names[m] << "\nusemtl " << names[m] << "\n";
     } else {
-      obj << "g unassigned\n";
+      obj << "g unassigned\nusemtl unassigned\n";
     }
     for (const auto f : by_material[m]) {
       obj << "f";

@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
 
 #include "support/test_support.h"
 
@@ -712,6 +713,139 @@ TEST(Project, LoadNewestPrefersANewerParsingAutosave) {
   loaded = loadNewest(file, &used);
   ASSERT_TRUE(loaded) << loaded.error().message;
   EXPECT_EQ(used, autosave);
+}
+
+// The imported room mesh and the radiometry settings: an exact round trip, the mesh path written
+// relative to the project's folder, and a bad value named by its JSON path.
+TEST(Project, RoomMeshAndRadiometryRoundTripWithARelativeMeshPath) {
+  const fs::path dir = test::outputDir();
+  Project project;
+  project.probe.path = dir / "probe.exr";
+  ProjectRoomMesh mesh;
+  mesh.path = dir / "scans" / "room.obj";
+  mesh.metres_per_unit = 0.01;
+  mesh.flip_faces = true;
+  mesh.probe_centre_m = {0.1, -0.2, 1.3333333333333333};
+  mesh.probe_yaw_deg = 12.5;
+  mesh.probe_pitch_deg = -3.0;
+  mesh.probe_roll_deg = 0.1;
+  project.room_mesh = mesh;
+  project.radiometry.patch_area_m2 = 0.02;
+  project.radiometry.min_patch_area_m2 = 0.001;
+  project.radiometry.rays_per_patch = 64;
+  project.radiometry.max_iterations = 7;
+  project.radiometry.light_count = 3;
+  project.radiometry.light_flux_fraction = 0.75;
+  project.radiometry.volume_resolution = 8;
+  project.radiometry.volume_rays = 32;
+  const fs::path file = dir / "room.relume.json";
+  ASSERT_TRUE(saveProject(project, file)) << saveProject(project, file).message();
+  EXPECT_NE(readText(file).find("\"path\": \"scans/room.obj\""), std::string::npos)
+      << readText(file);
+  Expected<Project> loaded = loadProject(file);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  ASSERT_TRUE(loaded->room_mesh.has_value());
+  EXPECT_EQ(loaded->room_mesh->path, fs::absolute(mesh.path).lexically_normal());
+  EXPECT_TRUE(*loaded->room_mesh == mesh);
+  EXPECT_TRUE(loaded->radiometry == project.radiometry);
+  EXPECT_TRUE(*loaded == project);
+
+  // Without a mesh: none is written and none comes back; the defaults round trip too.
+  project.room_mesh.reset();
+  project.radiometry = {};
+  ASSERT_TRUE(saveProject(project, file));
+  EXPECT_EQ(readText(file).find("room_mesh"), std::string::npos);
+  loaded = loadProject(file);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  EXPECT_FALSE(loaded->room_mesh.has_value());
+  EXPECT_TRUE(loaded->radiometry == RadiometrySettings{});
+}
+
+TEST(Project, WorldFromProbeIsTheRightHandedYawPitchRoll) {
+  ProjectRoomMesh mesh;
+  const auto near = [](const glm::dvec3& a, const glm::dvec3& b) {
+    return glm::length(a - b) < 1e-12;
+  };
+  EXPECT_TRUE(near(mesh.worldFromProbe() * glm::dvec3(0, 1, 0), {0, 1, 0}));
+  mesh.probe_yaw_deg = 90.0;  // forward +Y turns right, towards +X
+  EXPECT_TRUE(near(mesh.worldFromProbe() * glm::dvec3(0, 1, 0), {1, 0, 0}));
+  mesh.probe_yaw_deg = 0.0;
+  mesh.probe_pitch_deg = 90.0;  // forward turns up
+  EXPECT_TRUE(near(mesh.worldFromProbe() * glm::dvec3(0, 1, 0), {0, 0, 1}));
+  mesh.probe_pitch_deg = 0.0;
+  mesh.probe_roll_deg = 90.0;  // up turns towards +X
+  EXPECT_TRUE(near(mesh.worldFromProbe() * glm::dvec3(0, 0, 1), {1, 0, 0}));
+  // The order: roll first, then pitch, then yaw.
+  mesh = {};
+  mesh.probe_yaw_deg = 90.0;
+  mesh.probe_pitch_deg = 90.0;
+  EXPECT_TRUE(near(mesh.worldFromProbe() * glm::dvec3(0, 1, 0), {0, 0, 1}));
+  EXPECT_TRUE(near(mesh.worldFromProbe() * glm::dvec3(1, 0, 0), {0, -1, 0}));
+  mesh.probe_roll_deg = 33.0;
+  const glm::dmat3 r = mesh.worldFromProbe();
+  const glm::dmat3 should_be_identity = glm::transpose(r) * r;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(should_be_identity[i][j], i == j ? 1.0 : 0.0, 1e-12);
+  }
+}
+
+TEST(Project, BadRoomMeshAndRadiometryValuesNameTheField) {
+  const fs::path file = test::outputDir() / "bad.relume.json";
+  const std::string head = "\"format_version\": 1,";
+  const struct {
+    std::string insert, expected;
+  } cases[] = {
+      {R"("radiometry": {"rays_per_patch": 0},)", "radiometry.rays_per_patch: must be >= 1"},
+      {R"("radiometry": {"patch_area_m2": -1},)", "radiometry.patch_area_m2: must be > 0"},
+      {R"("radiometry": {"patch_area_m2": 0.01, "min_patch_area_m2": 0.02},)",
+       "radiometry.min_patch_area_m2: must be <= patch_area_m2"},
+      {R"("radiometry": {"max_iterations": 0},)", "radiometry.max_iterations: must be >= 1"},
+      {R"("radiometry": {"light_count": -2},)", "radiometry.light_count: must be >= 0"},
+      {R"("radiometry": {"light_flux_fraction": 1.5},)",
+       "radiometry.light_flux_fraction: must be in (0, 1]"},
+      {R"("radiometry": {"volume_resolution": 1},)", "radiometry.volume_resolution: must be >= 2"},
+      {R"("radiometry": {"volume_rays": 8},)", "radiometry.volume_rays: must be >= 16"},
+      {R"("radiometry": {"rays_per_patch": 1.5},)",
+       "radiometry.rays_per_patch: expected an integer"},
+      {R"("radiometry": [],)", "radiometry: expected an object"},
+      {R"("room_mesh": {"path": "r.obj", "metres_per_unit": 0},)",
+       "room_mesh.metres_per_unit: must be > 0"},
+      {R"("room_mesh": {"metres_per_unit": 1},)", "room_mesh.path: missing (required)"},
+      {R"("room_mesh": {"path": ""},)", "room_mesh.path: empty path"},
+      {R"("room_mesh": {"path": "r.obj", "flip_faces": 1},)",
+       "room_mesh.flip_faces: expected true or false"},
+      {R"("room_mesh": {"path": "r.obj", "probe_centre": [0, 1]},)",
+       "room_mesh.probe_centre: expected an array of 3 numbers"},
+      {R"("room_mesh": {"path": "r.obj", "probe_yaw_deg": "north"},)",
+       "room_mesh.probe_yaw_deg: expected a number"},
+  };
+  for (const auto& c : cases) {
+    writeText(file, replaced(kValid, head, head + c.insert));
+    Expected<Project> loaded = loadProject(file);
+    ASSERT_FALSE(loaded) << c.insert;
+    EXPECT_NE(loaded.error().message.find(c.expected), std::string::npos)
+        << c.insert << " -> " << loaded.error().message;
+    EXPECT_NE(loaded.error().message.find(file.string()), std::string::npos);
+  }
+
+  // saveProject refuses what would not load back.
+  Project project;
+  project.probe.path = file.parent_path() / "probe.exr";
+  project.radiometry.volume_rays = 3;
+  Status saved = saveProject(project, file);
+  ASSERT_FALSE(saved);
+  EXPECT_NE(saved.message().find("radiometry.volume_rays"), std::string::npos) << saved.message();
+  project.radiometry = {};
+  project.room_mesh = ProjectRoomMesh{};
+  saved = saveProject(project, file);
+  ASSERT_FALSE(saved);
+  EXPECT_NE(saved.message().find("room_mesh.path"), std::string::npos) << saved.message();
+  project.room_mesh->path = "r.obj";
+  project.room_mesh->metres_per_unit = std::nan("");
+  saved = saveProject(project, file);
+  ASSERT_FALSE(saved);
+  EXPECT_NE(saved.message().find("room_mesh.metres_per_unit"), std::string::npos)
+      << saved.message();
 }
 
 }  // namespace
