@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "reconstruct/form_factors.h"
 
 namespace relume {
@@ -29,7 +32,13 @@ glm::dvec3 SparseRows::rowDot(int row, const std::vector<glm::dvec3>& x) const {
 void SparseRows::multiply(const std::vector<glm::dvec3>& x, std::vector<glm::dvec3>& y) const {
   RELUME_REQUIRE(static_cast<int>(x.size()) == columns, "SparseRows::multiply: size mismatch");
   y.assign(static_cast<size_t>(rows), glm::dvec3(0.0));
-  for (int r = 0; r < rows; ++r) y[static_cast<size_t>(r)] = rowDot(r, x);
+  // Rows are independent: each thread writes its own rows, so the result does not depend on
+  // the split.
+  tbb::parallel_for(tbb::blocked_range<int>(0, rows, 256),
+                    [&](const tbb::blocked_range<int>& range) {
+                      for (int r = range.begin(); r < range.end(); ++r)
+                        y[static_cast<size_t>(r)] = rowDot(r, x);
+                    });
 }
 
 std::vector<glm::dvec3> gatherIrradiance(const FormFactors& form_factors,
