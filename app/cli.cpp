@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_args.h"
+#include "app/cli_estimate.h"
 #include "app/cli_probe.h"
 #include "app/cli_solve.h"
 #include "reconstruct/hdr_io.h"
@@ -45,6 +46,7 @@ With no command, relume opens the window. Commands (all headless, no display nee
   info IN           describe an image: format, size, dynamic range, repairs, likely mapping
   views OUTDIR [IN] render the standard views of a probe (default: the bundled sample)
   solve PROJECT     re-solve a scene project: room dimensions, mesh (OBJ/PLY), report (JSON)
+  estimate PROJECT  estimate a project's radiometry: reflectances, lights, irradiance volume
   help [COMMAND]    this text, or a command's usage ('relume COMMAND --help' too)
 )";
 
@@ -131,6 +133,7 @@ const char* usageOf(const std::string& command) {
   if (command == "info") return kInfoUsage;
   if (command == "views") return kViewsUsage;
   if (command == "solve") return kSolveUsage;
+  if (command == "estimate") return kEstimateUsage;
   return nullptr;
 }
 
@@ -677,7 +680,7 @@ int runHelp(const std::vector<std::string>& rest) {
   if (rest.size() > 1) throw UsageError("unexpected argument '" + rest[1] + "'");
   if (!usageOf(rest[0])) {
     throw UsageError("unknown command '" + rest[0] +
-                     "' (commands: convert, view, info, views, solve)");
+                     "' (commands: convert, view, info, views, solve, estimate)");
   }
   printUsage(std::cout, rest[0]);
   return 0;
@@ -704,15 +707,16 @@ int dispatch(const std::string& command, const std::vector<std::string>& rest) {
   if (command == "info") return parseAndRun<InfoArgs>(command, rest, runInfo);
   if (command == "views") return parseAndRun<ViewsArgs>(command, rest, runViews);
   if (command == "solve") return parseAndRun<SolveArgs>(command, rest, runSolve);
+  if (command == "estimate") return parseAndRun<EstimateArgs>(command, rest, runEstimate);
   throw UsageError("unknown command '" + command +
-                   "' (commands: convert, view, info, views, solve)");
+                   "' (commands: convert, view, info, views, solve, estimate)");
 }
 
 }  // namespace
 
 bool isCommand(const std::string& name) {
   return name == "convert" || name == "view" || name == "info" || name == "views" ||
-         name == "solve" || name == "help" || isHelpFlag(name);
+         name == "solve" || name == "estimate" || name == "help" || isHelpFlag(name);
 }
 
 int runCommand(const std::vector<std::string>& args) {

@@ -87,4 +87,8 @@ Expected<ProjectRoom> buildProjectRoom(const Project& project);
 std::string radiometryReportJson(const Radiometry& radiometry,
                                  const std::vector<MaterialGroup>& materials);
 
+/// The project's probe as a lat-long map of project.probe.latlong_width (an equirect probe of
+/// that width with no rotation is used as it is). Errors name the probe file.
+Expected<EnvironmentMap> loadProjectMap(const Project& project, const ProgressFn& progress = {});
+
 }  // namespace relume

@@ -502,11 +502,17 @@ void Estimator::finish() {
         "no emitter was seen: the light comes from a source the probe did not see or that is not "
         "in the model, so the reflectances may be too high");
   }
-  for (int i : demoted_) {
-    result_.notes.push_back(format(
-        "patch %d looked like an emitter before hole filling but is a reflector once the hidden "
-        "regions light it",
-        i));
+  if (!demoted_.empty()) {
+    // One note for all of them (a lit wall next to a hidden region can hold hundreds).
+    std::string which;
+    for (size_t k = 0; k < demoted_.size() && k < 5; ++k) {
+      which += (k ? ", " : "") + std::to_string(demoted_[k]);
+    }
+    if (demoted_.size() > 5) which += ", ...";
+    result_.notes.push_back(
+        format("%zu %s (%s) looked like emitters before hole filling but are reflectors once the "
+               "hidden regions light them",
+               demoted_.size(), demoted_.size() == 1 ? "patch" : "patches", which.c_str()));
   }
   double hidden_area = 0.0;
   int dark_count = 0;

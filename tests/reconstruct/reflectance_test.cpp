@@ -536,7 +536,7 @@ TEST(Reflectance, FalseEmitterIsDemotedOnceHolesFill) {
   EXPECT_EQ(r.emitters, std::vector<int>{0});
   EXPECT_EQ(r.patches[2].role, PatchRole::kSeen);
   EXPECT_TRUE(r.patches[2].voted);
-  EXPECT_TRUE(hasNote(r, "patch 2 looked like an emitter before hole filling"));
+  EXPECT_TRUE(hasNote(r, "1 patch (2) looked like emitters before hole filling"));
   EXPECT_TRUE(r.converged);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(r.materials[0].reflectance[c], 0.5, 1e-12);
   EXPECT_EQ(r.materials[0].voters, 2);

@@ -1,0 +1,226 @@
+#include "app/cli_estimate.h"
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "reconstruct/hdr_io.h"
+#include "reconstruct/project.h"
+#include "reconstruct/radiometry.h"
+#include "reconstruct/radiometry_cache.h"
+
+namespace relume::cli {
+
+const char* const kEstimateUsage =
+    R"(usage: relume estimate PROJECT [--report OUT.json] [options]
+
+Estimates the radiometry of a scene project (docs/project-format.md) headless: splits the room
+into patches, measures what the probe saw of each, gathers form factors with visibility, and
+from them the diffuse reflectance of every material group (paper sections 3.2, 3.3, 4.1). Fills
+the parts the probe never saw, finds the emitters and the important lights, and computes the
+irradiance volume. The room is the project's imported mesh ("room_mesh") or else its modelled
+primitives, solved. Prints the material table with every hole-filling iteration, the lights,
+the timings and any notes.
+
+  --report FILE        write the estimate report as JSON (docs/project-format.md,
+                       "Estimate report")
+  --patch-area M2      the patches' area threshold, m^2 (project default 0.05)
+  --rays N             hemisphere rays per patch for the form factors (default 256)
+  --iterations N       at most N hole-filling iterations (default 20; 1: no filling)
+  --lights N           the number of important lights (default 0: automatic)
+  --light-fraction F   automatic lights carry this fraction of the direct light (default 0.9)
+  --volume N           irradiance volume points per axis (default 16)
+  --no-volume          skip the irradiance volume
+  --no-cache           neither read nor write the cache beside the project
+                       (<name>.cache/radiometry-<key>.bin, keyed by every input)
+  --quiet              no progress on stderr
+
+Exit status: 0 estimated, 1 the project, its probe or its room fails, 2 a usage error.
+)";
+
+namespace {
+
+constexpr int kExitFailure = 1;
+
+std::string fixed(double x, int digits = 3) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", digits, x);
+  return text;
+}
+
+std::string rgbText(const glm::dvec3& c, int digits = 3) {
+  return fixed(c.r, digits) + " " + fixed(c.g, digits) + " " + fixed(c.b, digits);
+}
+
+int fail(const std::string& message) {
+  std::cerr << "relume estimate: " << message << "\n";
+  return kExitFailure;
+}
+
+std::string padded(std::string s, size_t width) {
+  if (s.size() < width) s.append(width - s.size(), ' ');
+  return s;
+}
+
+void printSummary(const Radiometry& r, const std::vector<MaterialGroup>& materials) {
+  const PatchSet& patches = r.observed.patches;
+  int hidden = 0;
+  for (const PatchRadiometry& p : r.reflectance.patches) hidden += p.role == PatchRole::kHidden;
+  std::cout << "patches: " << patches.size() << " (" << patches.refined << " refined), " << hidden
+            << " never seen; " << r.form_factors.rays_per_patch << " rays per patch, "
+            << r.form_factors.matrix.nonZeros() << " form factors\n";
+
+  std::cout << "reflectance (r g b, +- standard error; every iteration):\n";
+  for (size_t m = 0; m < r.reflectance.materials.size(); ++m) {
+    const MaterialReflectance& mr = r.reflectance.materials[m];
+    const std::string name = m < materials.size() ? materials[m].name : std::to_string(m);
+    std::cout << "  " << padded(name, 14) << rgbText(mr.reflectance) << "  +- "
+              << rgbText(mr.standard_error) << "  (" << mr.voters << " patches, "
+              << fixed(mr.voting_area_m2, 2) << " of " << fixed(mr.total_area_m2, 2) << " m^2"
+              << (mr.estimated ? "" : ", not estimated") << ")\n";
+    std::cout << "  " << padded("", 14) << "iterations:";
+    for (const HoleFillIteration& it : r.reflectance.iterations) {
+      if (m < it.reflectance.size()) std::cout << "  " << rgbText(it.reflectance[m], 2);
+    }
+    std::cout << "\n";
+  }
+  std::cout << "hole filling: " << r.reflectance.iterations.size() << " iterations, "
+            << (r.reflectance.converged ? "converged" : "not converged") << ", final change "
+            << fixed(r.reflectance.final_change, 5) << "\n";
+  std::cout << "emitters: " << r.reflectance.emitters.size() << " patches\n";
+  std::cout << "important lights: " << r.lights.lights.size() << " of " << r.lights.candidates
+            << " candidates carry " << fixed(100.0 * r.lights.carried_share, 1)
+            << "% of the direct light\n";
+  for (size_t i = 0; i < r.lights.lights.size(); ++i) {
+    const ImportantLight& l = r.lights.lights[i];
+    std::cout << "  " << i + 1 << ": " << l.patches.size() << " patches, " << fixed(l.area_m2, 3)
+              << " m^2 at (" << rgbText(l.centroid, 2) << "), flux " << rgbText(l.flux, 2)
+              << ", share " << fixed(100.0 * l.share, 1) << "%\n";
+  }
+  if (r.volume) {
+    std::cout << "irradiance volume: " << r.volume->nx << " x " << r.volume->ny << " x "
+              << r.volume->nz << " points\n";
+  }
+  const RadiometryTimings& t = r.timings;
+  std::cout << "timings: patches " << fixed(t.patches_ms, 0) << " ms, form factors "
+            << fixed(t.form_factors_ms, 0) << " ms, reflectance " << fixed(t.reflectance_ms, 0)
+            << " ms, lights " << fixed(t.lights_ms, 0) << " ms, volume " << fixed(t.volume_ms, 0)
+            << " ms, total " << fixed(t.total_ms, 0) << " ms\n";
+}
+
+}  // namespace
+
+EstimateArgs EstimateArgs::parse(ArgCursor& args) {
+  EstimateArgs a;
+  std::vector<std::string> positionals;
+  while (!args.done()) {
+    const std::string arg = args.next();
+    if (arg == "--help" || arg == "-h") {
+      a.help = true;
+    } else if (arg == "--report") {
+      a.report = args.value(arg);
+    } else if (arg == "--patch-area") {
+      a.patch_area_m2 = parsePositiveFloat(arg, args.value(arg));
+    } else if (arg == "--rays") {
+      a.rays_per_patch = parsePositiveInt(arg, args.value(arg));
+    } else if (arg == "--iterations") {
+      a.iterations = parsePositiveInt(arg, args.value(arg));
+    } else if (arg == "--lights") {
+      const std::string text = args.value(arg);
+      a.lights = text == "0" ? 0 : parsePositiveInt(arg, text);
+    } else if (arg == "--light-fraction") {
+      a.light_fraction = parsePositiveFloat(arg, args.value(arg));
+    } else if (arg == "--volume") {
+      a.volume_resolution = parsePositiveInt(arg, args.value(arg));
+    } else if (arg == "--no-volume") {
+      args.noValue(arg);
+      a.no_volume = true;
+    } else if (arg == "--no-cache") {
+      args.noValue(arg);
+      a.no_cache = true;
+    } else if (arg == "--quiet") {
+      args.noValue(arg);
+      a.quiet = true;
+    } else if (looksLikeOption(arg)) {
+      throw UsageError("unknown option '" + arg + "'");
+    } else {
+      positionals.push_back(arg);
+    }
+  }
+  if (a.help) return a;
+  if (positionals.empty()) throw UsageError("missing arguments: expected PROJECT");
+  if (positionals.size() > 1) throw UsageError("unexpected argument '" + positionals[1] + "'");
+  a.project = positionals[0];
+  return a;
+}
+
+std::string EstimateArgs::check() const {
+  if (report && report->empty()) return "--report: empty file name";
+  if (light_fraction && *light_fraction > 1.0) {
+    return "--light-fraction: expected a fraction in (0, 1], got " + fixed(*light_fraction);
+  }
+  if (volume_resolution && *volume_resolution < 2) return "--volume: expected at least 2 points";
+  if (volume_resolution && no_volume) return "--volume and --no-volume contradict each other";
+  return {};
+}
+
+int runEstimate(const EstimateArgs& a) {
+  std::vector<std::string> warnings;
+  Expected<Project> project = loadProject(a.project, &warnings);
+  if (!project) return fail(project.error().message);
+  for (const std::string& w : warnings) std::cerr << "relume estimate: warning: " << w << "\n";
+
+  RadiometrySettings settings = project->radiometry;
+  if (a.patch_area_m2) settings.patch_area_m2 = *a.patch_area_m2;
+  if (a.rays_per_patch) settings.rays_per_patch = *a.rays_per_patch;
+  if (a.iterations) settings.max_iterations = *a.iterations;
+  if (a.lights) settings.light_count = *a.lights;
+  if (a.light_fraction) settings.light_flux_fraction = *a.light_fraction;
+  if (a.volume_resolution) settings.volume_resolution = *a.volume_resolution;
+  RadiometryOptions options = radiometryOptions(settings);
+  options.compute_volume = !a.no_volume;
+  if (!options.check()) return fail("the radiometry settings are out of range");
+
+  Expected<ProjectRoom> room = buildProjectRoom(*project);
+  if (!room) return fail(a.project.string() + ": " + room.error().message);
+  for (const std::string& n : room->notes) std::cerr << "relume estimate: note: " << n << "\n";
+  Expected<EnvironmentMap> map = loadProjectMap(*project);
+  if (!map) return fail(map.error().message);
+
+  std::string last_stage;
+  const ProgressFn progress = [&](double fraction, std::string_view stage) {
+    if (!a.quiet && stage != last_stage) {
+      last_stage = std::string(stage);
+      std::cerr << "  " << fixed(100.0 * fraction, 0) << "% " << last_stage << "\n";
+    }
+    return true;
+  };
+  bool from_cache = false;
+  std::string cache_note;
+  Expected<Radiometry> result =
+      a.no_cache ? estimateRadiometry(room->mesh, *map, room->pose, room->bounds_min,
+                                      room->bounds_max, options, progress)
+                 : estimateRadiometryCached(room->mesh, *map, room->pose, room->bounds_min,
+                                            room->bounds_max, options, a.project, progress,
+                                            &from_cache, &cache_note);
+  if (!result) return fail(a.project.string() + ": " + result.error().message);
+  if (!cache_note.empty()) std::cerr << "relume estimate: note: cache: " << cache_note << "\n";
+  std::cout << a.project.string() << ": " << room->mesh.mesh.n_faces() << " faces, "
+            << room->mesh.materials.size() << " material groups"
+            << (project->room_mesh ? " (imported mesh)" : " (modelled)")
+            << (from_cache ? "; read from the cache (the timings are the original run's)" : "")
+            << "\n";
+  printSummary(*result, room->mesh.materials);
+  if (a.report) {
+    if (Status s =
+            writeFileAtomically(*a.report, radiometryReportJson(*result, room->mesh.materials));
+        !s) {
+      return fail(s.message());
+    }
+    std::cout << "report: " << a.report->string() << "\n";
+  }
+  for (const std::string& n : result->notes) std::cerr << "relume estimate: note: " << n << "\n";
+  return 0;
+}
+
+}  // namespace relume::cli
