@@ -1,7 +1,7 @@
 # relume_bench: speed against error, each figure beside a peer's run in the same run, written
 # into docs/benchmarks.md (tables) and docs/images/bench_*.png (plots). Run: build/bench/relume_bench
 add_executable(relume_bench relume_bench.cpp bench_report.cpp bench_convert.cpp bench_viewer.cpp
-  bench_calibration.cpp)
+  bench_calibration.cpp bench_radiometry.cpp)
 target_link_libraries(relume_bench PRIVATE relume_render relume_reconstruct relume_policy
   ${OpenCV_LIBS} TBB::tbb)
 target_include_directories(relume_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

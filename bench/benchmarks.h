@@ -17,5 +17,9 @@ std::string benchViewer(const BenchContext& context);
 /// Room calibration: rotation (and room dimension) error against pick noise and lines per axis,
 /// and solve time, Relume against fSpy's two-lines-per-vanishing-point method.
 std::string benchCalibration(const BenchContext& context);
+/// Radiometry of the Blender test room: reflectance error and time against patch size, rays per
+/// patch and hole-filling iterations, Relume against the paper's method; the irradiance volume's
+/// time against its error; the paper's Table 1 beside ours.
+std::string benchRadiometry(const BenchContext& context);
 
 }  // namespace relume::bench
