@@ -84,9 +84,36 @@ struct PointResult {
   int escape = 0;  // rays that left the scene
 };
 
+/// The important lights integrated over their area (see the header): each patch's samples are
+/// stratified points with their share of its area, each visible one adding L dA cos_s / r^2.
+struct ExplicitLights {
+  std::vector<const Patch*> patches;  // the important patches
+  std::vector<int> ids;               // their indices (for the radiosity)
+  int samples_per_axis = 0;           // samples per patch = samples_per_axis^2
+  float epsilon = 1e-4f;
+  bool enabled() const { return samples_per_axis > 0 && !patches.empty(); }
+};
+
+/// A point of a patch for (u, v) in [0,1)^2 and the area it stands for per unit (u, v) square:
+/// triangles by the square-root warp (uniform, weight = area), quads bilinearly with the
+/// bilinear map's Jacobian as weight (exact for any planar quad).
+glm::dvec3 patchPoint(const Patch& patch, double u, double v, double* area_weight) {
+  const auto& c = patch.corners;
+  if (patch.corner_count == 3) {
+    const double su = std::sqrt(u);
+    *area_weight = patch.area_m2;
+    return c[0] * (1.0 - su) + c[1] * (su * (1.0 - v)) + c[2] * (su * v);
+  }
+  const glm::dvec3 du = (c[1] - c[0]) * (1.0 - v) + (c[2] - c[3]) * v;
+  const glm::dvec3 dv = (c[3] - c[0]) * (1.0 - u) + (c[2] - c[1]) * u;
+  *area_weight = glm::length(glm::cross(du, dv));
+  return c[0] * ((1.0 - u) * (1.0 - v)) + c[1] * (u * (1.0 - v)) + c[2] * (u * v) +
+         c[3] * ((1.0 - u) * v);
+}
+
 PointResult gatherPoint(const RayScene& scene, const std::vector<glm::dvec3>& radiosity,
                         const std::vector<uint8_t>& important, const glm::dvec3& point, int strata,
-                        SplitMix64 rng) {
+                        SplitMix64 rng, const ExplicitLights& lights) {
   std::array<glm::dvec3, 9> sum_all{}, sum_unimportant{};
   for (auto& c : sum_all) c = glm::dvec3(0.0);
   for (auto& c : sum_unimportant) c = glm::dvec3(0.0);
@@ -106,9 +133,11 @@ PointResult gatherPoint(const RayScene& scene, const std::vector<glm::dvec3>& ra
     const glm::dvec3 radiance = radiosity[s] / kPi;  // L = B / pi (diffuse patches)
     const std::array<double, 9> y = shBasis(dir);
     const bool skip = !important.empty() && important[s] != 0;
+    // With explicit lights, the important patches' directions belong to their area estimate.
+    const bool in_all = !(skip && lights.enabled());
     for (size_t k = 0; k < 9; ++k) {
       const glm::dvec3 term = radiance * y[k];
-      sum_all[k] += term;
+      if (in_all) sum_all[k] += term;
       if (!skip) sum_unimportant[k] += term;
     }
   };
@@ -135,8 +164,37 @@ PointResult gatherPoint(const RayScene& scene, const std::vector<glm::dvec3>& ra
     for (int j = 0; j < strata; ++j) cast(direction(strata / 2, j));
   }
   const double weight = 4.0 * kPi / (static_cast<double>(strata) * strata);
+  std::array<glm::dvec3, 9> sum_direct{};
+  for (auto& c : sum_direct) c = glm::dvec3(0.0);
+  if (lights.enabled()) {
+    const int m = lights.samples_per_axis;
+    const double cell = 1.0 / m;
+    for (size_t l = 0; l < lights.patches.size(); ++l) {
+      const Patch& patch = *lights.patches[l];
+      const glm::dvec3 radiance = radiosity[static_cast<size_t>(lights.ids[l])] / kPi;
+      for (int i = 0; i < m; ++i) {
+        for (int j = 0; j < m; ++j) {
+          double area_weight = 0.0;
+          const glm::dvec3 q = patchPoint(patch, (i + rng.uniform()) * cell,
+                                          (j + rng.uniform()) * cell, &area_weight);
+          const glm::dvec3 d = q - point;
+          const double r2 = glm::dot(d, d);
+          if (!(r2 > 1e-12)) continue;
+          const double r = std::sqrt(r2);
+          const double cos_light = -glm::dot(patch.normal, d) / r;
+          if (cos_light <= 0.0) continue;  // the point is behind the lamp
+          // A shadow ray up to just short of the lamp (t in units of d).
+          const float slack = lights.epsilon / static_cast<float>(r);
+          if (scene.occluded(origin, glm::vec3(d), slack, 1.0f - slack)) continue;
+          const double solid_angle = area_weight * cell * cell * cos_light / r2;
+          const std::array<double, 9> y = shBasis(d / r);
+          for (size_t k = 0; k < 9; ++k) sum_direct[k] += radiance * (solid_angle * y[k]);
+        }
+      }
+    }
+  }
   for (size_t k = 0; k < 9; ++k) {
-    out.all[k] = glm::vec3(sum_all[k] * (weight * kCosineBand[k]));
+    out.all[k] = glm::vec3((sum_all[k] * weight + sum_direct[k]) * kCosineBand[k]);
     out.unimportant[k] = glm::vec3(sum_unimportant[k] * (weight * kCosineBand[k]));
   }
   return out;
@@ -219,7 +277,8 @@ bool IrradianceVolumeOptions::check() const {
   const auto resolution_ok = [](int n) { return n >= 2 && n <= kMaxResolution; };
   return resolution_ok(resolution_x) && resolution_ok(resolution_y) &&
          resolution_ok(resolution_z) && rays_per_point >= 1 && rays_per_point <= kMaxRaysPerPoint &&
-         std::isfinite(inset_m) && inset_m >= 0.0;
+         std::isfinite(inset_m) && inset_m >= 0.0 && important_samples >= 0 &&
+         important_samples <= 1024;
 }
 
 glm::vec3 IrradianceVolume::irradiance(const glm::dvec3& point_in_world, const glm::dvec3& normal,
@@ -268,13 +327,11 @@ glm::vec3 IrradianceVolume::irradiance(const glm::dvec3& point_in_world, const g
   return glm::max(evaluateIrradianceSH(sh, normal), glm::vec3(0.0f));
 }
 
-Expected<IrradianceVolume> computeIrradianceVolume(const RayScene& scene,
-                                                   const std::vector<glm::dvec3>& radiosity,
-                                                   const std::vector<uint8_t>& important,
-                                                   const glm::dvec3& bounds_min,
-                                                   const glm::dvec3& bounds_max,
-                                                   const IrradianceVolumeOptions& options,
-                                                   const ProgressFn& progress) {
+Expected<IrradianceVolume> computeIrradianceVolume(
+    const RayScene& scene, const std::vector<glm::dvec3>& radiosity,
+    const std::vector<uint8_t>& important, const glm::dvec3& bounds_min,
+    const glm::dvec3& bounds_max, const IrradianceVolumeOptions& options,
+    const ProgressFn& progress, const std::vector<Patch>* patches) {
   const auto start = std::chrono::steady_clock::now();
   const char* kStage = "irradiance volume";
   // 1. Check the inputs.
@@ -328,6 +385,30 @@ Expected<IrradianceVolume> computeIrradianceVolume(const RayScene& scene,
       static_cast<int>(std::ceil(std::sqrt(static_cast<double>(options.rays_per_point)) - 1e-9));
   const int rays = strata * strata;
 
+  // The important lights by area, when their geometry is given.
+  ExplicitLights lights;
+  if (patches && !important.empty() && options.important_samples > 0) {
+    if (patches->size() != radiosity.size()) {
+      return Error{"irradiance volume: " + std::to_string(patches->size()) + " patches for " +
+                   std::to_string(radiosity.size()) + " radiosities"};
+    }
+    for (size_t s = 0; s < important.size(); ++s) {
+      if (important[s]) {
+        lights.patches.push_back(&(*patches)[s]);
+        lights.ids.push_back(static_cast<int>(s));
+      }
+    }
+    // Samples per patch: the option, fewer when the lights have many patches (at least one).
+    int per_axis =
+        static_cast<int>(std::ceil(std::sqrt(static_cast<double>(options.important_samples))));
+    while (per_axis > 1 && static_cast<double>(per_axis) * per_axis * lights.patches.size() >
+                               2.0 * options.rays_per_point) {
+      --per_axis;
+    }
+    lights.samples_per_axis = per_axis;
+    lights.epsilon = rayEpsilon(static_cast<float>(glm::length(bounds_max - bounds_min)));
+  }
+
   // 3. Gather, one z-slice at a time in parallel, reporting (and checking for cancel) between
   // slices from this thread.
   const int slice = volume.nx * volume.ny;
@@ -340,7 +421,7 @@ Expected<IrradianceVolume> computeIrradianceVolume(const RayScene& scene,
         const int x = k % volume.nx, y = k / volume.nx;
         const int p = volume.index(x, y, z);
         const PointResult result = gatherPoint(scene, radiosity, important, volume.point(x, y, z),
-                                               strata, pointRng(options.seed, p));
+                                               strata, pointRng(options.seed, p), lights);
         const size_t i = static_cast<size_t>(p);
         volume.all[i] = result.all;
         volume.unimportant[i] = result.unimportant;
@@ -350,7 +431,9 @@ Expected<IrradianceVolume> computeIrradianceVolume(const RayScene& scene,
       }
     });
   }
-  volume.rays_cast = static_cast<int64_t>(count) * rays;
+  volume.rays_cast =
+      static_cast<int64_t>(count) * (rays + static_cast<int64_t>(lights.patches.size()) *
+                                                lights.samples_per_axis * lights.samples_per_axis);
 
   // 4. Points inside furniture or outside the room take their neighbours' values.
   int64_t inside = 0, outside = 0, valid_escaped_rays = 0, valid_with_escapes = 0;

@@ -10,9 +10,13 @@
 // its error against the exact irradiance is at most a few percent for smooth lighting and is
 // reported by the tests for a lamp). The radiance arriving at a point is gathered by
 // rays_per_point stratified rays over the sphere into the patches' scene; a ray that hits patch
-// s brings L_s = B_s / pi. A grid point inside furniture (its rays hit back faces) or outside the
-// room is marked and takes its values from its valid neighbours, so a lookup near a box never
-// reads the dark inside.
+// s brings L_s = B_s / pi. Small bright lamps catch only a few of those rays, so when the
+// patches' geometry is given, the important lights' part of the first set is instead integrated
+// over their area (important_samples stratified points per important patch, each with a shadow
+// ray, weighted by its solid angle dA cos / r^2) and the sphere rays that hit them are dropped:
+// each direction is counted by exactly one of the two estimators, as in the form factors. A grid
+// point inside furniture (its rays hit back faces) or outside the room is marked and takes its
+// values from its valid neighbours, so a lookup near a box never reads the dark inside.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -42,6 +46,9 @@ struct IrradianceVolumeOptions {
   /// The grid spans the room's bounds shrunk by this much on every side, metres, so no point
   /// sits on a wall.
   double inset_m = 0.05;
+  /// Area samples per important patch and grid point for the first set, when the patches are
+  /// given (0: sphere rays only). Reduced to keep them under 2 * rays_per_point per point.
+  int important_samples = 4;
   uint64_t seed = 1;
 
   bool check() const;
@@ -69,13 +76,13 @@ struct IrradianceVolume {
 
 /// Computes the volume over [bounds_min, bounds_max] (the room, world metres). `radiosity` is B
 /// per patch (index = the scene's triangle id); `important` marks the important lights' patches
-/// (empty: none). Errors on sizes that do not match, an empty box, or when cancelled.
-Expected<IrradianceVolume> computeIrradianceVolume(const RayScene& scene,
-                                                   const std::vector<glm::dvec3>& radiosity,
-                                                   const std::vector<uint8_t>& important,
-                                                   const glm::dvec3& bounds_min,
-                                                   const glm::dvec3& bounds_max,
-                                                   const IrradianceVolumeOptions& options,
-                                                   const ProgressFn& progress = {});
+/// (empty: none). `patches` (optional, indexed like `radiosity`) gives the important patches'
+/// geometry for their area sampling. Errors on sizes that do not match, an empty box, or when
+/// cancelled.
+Expected<IrradianceVolume> computeIrradianceVolume(
+    const RayScene& scene, const std::vector<glm::dvec3>& radiosity,
+    const std::vector<uint8_t>& important, const glm::dvec3& bounds_min,
+    const glm::dvec3& bounds_max, const IrradianceVolumeOptions& options,
+    const ProgressFn& progress = {}, const std::vector<Patch>* patches = nullptr);
 
 }  // namespace relume

@@ -176,7 +176,7 @@ Expected<Radiometry> estimateRadiometry(const RoomMesh& mesh, const EnvironmentM
     }
     Expected<IrradianceVolume> volume = computeIrradianceVolume(
         out.observed.scene, radiosity, out.lights.patch_is_important, bounds_min, bounds_max,
-        options.volume, slice(progress, ff_end, 1.0));
+        options.volume, slice(progress, ff_end, 1.0), &out.observed.patches.patches);
     if (!volume) return stepError("irradiance volume", volume.error());
     out.volume = std::move(volume.value());
     out.timings.volume_ms = msSince(t0);

@@ -652,3 +652,62 @@ TEST(IrradianceVolume, SameSeedSameVolume) {
 
 }  // namespace
 }  // namespace relume
+
+namespace relume {
+namespace {
+
+// With the patches' geometry given, the important lamp's part of the first set is integrated
+// over its area: at 1024 rays per point it then matches the exact SH9 projection far better
+// than sphere rays alone (which catch only ~6 rays of a 0.07-0.25 sr lamp).
+TEST(IrradianceVolume, ImportantLampsByAreaSamplingBeatSphereRays) {
+  const LampCase lamp;
+  std::vector<glm::dvec3> radiosity(7, glm::dvec3(0.0));
+  radiosity[kLampId] = glm::dvec3(lamp.b_lamp);
+  std::vector<uint8_t> important(7, 0);
+  important[kLampId] = 1;
+  std::vector<Patch> patches(7);
+  Patch& p = patches[kLampId];
+  const auto corners = lampCorners();
+  for (int k = 0; k < 4; ++k) p.corners[static_cast<size_t>(k)] = corners[static_cast<size_t>(k)];
+  p.corner_count = 4;
+  p.normal = {0.0, 0.0, -1.0};
+  p.area_m2 = 4.0 * kLampHalf * kLampHalf;
+  p.centre = kLampCentre;
+  IrradianceVolumeOptions o = lamp.options();
+  o.rays_per_point = 1024;
+  o.important_samples = 64;
+  const Expected<IrradianceVolume> area = computeIrradianceVolume(
+      lamp.scene, radiosity, important, lamp.bounds_min, lamp.bounds_max, o, {}, &patches);
+  const Expected<IrradianceVolume> sphere = computeIrradianceVolume(
+      lamp.scene, radiosity, important, lamp.bounds_min, lamp.bounds_max, o);
+  ASSERT_TRUE(area.ok()) << area.error().message;
+  ASSERT_TRUE(sphere.ok()) << sphere.error().message;
+  const double radiance = lamp.b_lamp / kPi;
+  double worst_area = 0.0, worst_sphere = 0.0;
+  for (int z = 0; z < area->nz; ++z) {
+    for (int y = 0; y < area->ny; ++y) {
+      for (int x = 0; x < area->nx; ++x) {
+        const glm::dvec3 q = area->point(x, y, z);
+        const std::array<double, 9> exact_sh = lampSH(q, radiance);
+        const double scale = polygonIrradiance(q, glm::normalize(kLampCentre - q), radiance);
+        for (const glm::dvec3& n : testNormals()) {
+          const double e_sh = std::max(0.0, evalSH(exact_sh, n));
+          worst_area = std::max(worst_area, std::abs(area->irradiance(q, n).x - e_sh) / scale);
+          worst_sphere =
+              std::max(worst_sphere, std::abs(sphere->irradiance(q, n).x - e_sh) / scale);
+          // The second set leaves the lamp out either way.
+          EXPECT_NEAR(area->irradiance(q, n, true).x, 0.0, 1e-6);
+        }
+      }
+    }
+  }
+  test::reportMeasured("lamp_area_sampled_worst_relative_to_facing_E_1024_rays", worst_area);
+  test::reportMeasured("lamp_sphere_rays_worst_relative_to_facing_E_1024_rays", worst_sphere);
+  // Measured 0.5% with 64 samples on the lamp (3.2% with 16: it converges, so no bias) against
+  // 61% for the sphere rays alone.
+  EXPECT_LT(worst_area, 0.015);
+  EXPECT_LT(worst_area, 0.1 * worst_sphere);
+}
+
+}  // namespace
+}  // namespace relume
