@@ -104,6 +104,13 @@ class Reader {
     pos_ += sizeof(T);
     return value;
   }
+  /// A bool is stored as one byte, 0 or 1; any other value is malformed (and loading it as a bool
+  /// would be undefined behaviour).
+  bool boolean() {
+    const uint8_t b = pod<uint8_t>();
+    if (b > 1) failed = true;
+    return b == 1;
+  }
   template <class T>
   std::vector<T> vec() {
     const uint64_t n = pod<uint64_t>();
@@ -273,7 +280,7 @@ bool readRadiometry(Reader& in, Radiometry& r) {
     m.visible_area_m2 = in.pod<double>();
     m.total_area_m2 = in.pod<double>();
     m.emitter_patches = in.pod<int>();
-    m.estimated = in.pod<bool>();
+    m.estimated = in.boolean();
     m.note = in.str();
     rf.materials.push_back(std::move(m));
   }
@@ -284,7 +291,7 @@ bool readRadiometry(Reader& in, Radiometry& r) {
     it.max_change = in.pod<double>();
     rf.iterations.push_back(std::move(it));
   }
-  rf.converged = in.pod<bool>();
+  rf.converged = in.boolean();
   rf.final_change = in.pod<double>();
   rf.emitters = in.vec<int>();
   rf.notes = in.strings();
@@ -300,7 +307,7 @@ bool readRadiometry(Reader& in, Radiometry& r) {
     l.normal = in.pod<glm::dvec3>();
     l.area_m2 = in.pod<double>();
     l.material = in.pod<int>();
-    l.emitter = in.pod<bool>();
+    l.emitter = in.boolean();
     l.share = in.pod<double>();
     l.cumulative_share = in.pod<double>();
     lights.lights.push_back(std::move(l));
@@ -310,7 +317,7 @@ bool readRadiometry(Reader& in, Radiometry& r) {
   lights.candidates = in.pod<int>();
   lights.notes = in.strings();
 
-  if (in.pod<bool>()) {
+  if (in.boolean()) {
     IrradianceVolume v;
     v.origin = in.pod<glm::dvec3>();
     v.spacing = in.pod<glm::dvec3>();
@@ -358,6 +365,31 @@ bool consistent(const Radiometry& r) {
   }
   for (int e : r.reflectance.emitters) {
     if (e < 0 || static_cast<size_t>(e) >= n) return false;
+  }
+  // Fields later code uses as indices or switches on: a patch's corner count and material, its
+  // role, the bool inside the patch record (read as a byte: any value but 0 or 1 is malformed),
+  // every iteration's table and every light's material.
+  const size_t materials = r.reflectance.materials.size();
+  for (const Patch& p : r.observed.patches.patches) {
+    if ((p.corner_count != 3 && p.corner_count != 4) || p.material < 0 ||
+        static_cast<size_t>(p.material) >= materials) {
+      return false;
+    }
+  }
+  for (const PatchRadiometry& p : r.reflectance.patches) {
+    uint8_t voted = 0;
+    static_assert(sizeof(p.voted) == 1);
+    std::memcpy(&voted, &p.voted, 1);
+    if (voted > 1 || (p.role != PatchRole::kSeen && p.role != PatchRole::kHidden &&
+                      p.role != PatchRole::kEmitter)) {
+      return false;
+    }
+  }
+  for (const HoleFillIteration& it : r.reflectance.iterations) {
+    if (it.reflectance.size() != materials) return false;
+  }
+  for (const ImportantLight& l : r.lights.lights) {
+    if (l.material < -1 || l.material >= static_cast<int>(materials)) return false;
   }
   if (r.volume) {
     const IrradianceVolume& v = *r.volume;
@@ -458,6 +490,7 @@ uint64_t radiometryInputKey(const RoomMesh& mesh, const EnvironmentMap& map, con
     h.add(o.volume.resolution_z);
     h.add(o.volume.rays_per_point);
     h.add(o.volume.inset_m);
+    h.add(o.volume.important_samples);
     h.add(o.volume.seed);
   }
   return h.value();
