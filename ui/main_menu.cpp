@@ -14,6 +14,7 @@ MenuActions DrawMainMenu(PanelVisibility& panels, bool can_undo, bool can_redo, 
     actions.open_project = ImGui::MenuItem("Open project...");
     actions.save_project = ImGui::MenuItem("Save project", "Ctrl+S");
     actions.save_project_as = ImGui::MenuItem("Save project as...", "Ctrl+Shift+S");
+    actions.import_room_mesh = ImGui::MenuItem("Import room mesh (OBJ, PLY)...");
     ImGui::Separator();
     actions.open = ImGui::MenuItem("Open probe...", "Ctrl+O");
     actions.save_view = ImGui::MenuItem("Save view as (view, lat-long map, cube cross)...");
@@ -30,6 +31,7 @@ MenuActions DrawMainMenu(PanelVisibility& panels, bool can_undo, bool can_redo, 
     ImGui::MenuItem("Open panel", nullptr, &panels.open_panel);
     ImGui::MenuItem("View panel", nullptr, &panels.view_panel);
     ImGui::MenuItem("Modelling panel", nullptr, &panels.modelling_panel);
+    ImGui::MenuItem("Estimate panel", nullptr, &panels.estimate_panel);
     ImGui::Separator();
     actions.reset_view = ImGui::MenuItem("Reset view", "R");
     ImGui::EndMenu();
@@ -39,6 +41,8 @@ MenuActions DrawMainMenu(PanelVisibility& panels, bool can_undo, bool can_redo, 
       const Tool tool = static_cast<Tool>(t);
       if (ImGui::MenuItem(toolName(tool), toolKey(tool), current_tool == t)) actions.tool = t;
     }
+    ImGui::Separator();
+    actions.estimate = ImGui::MenuItem("Estimate (reflectances, lights)");
     ImGui::EndMenu();
   }
   // A small toolbar in the bar itself: undo/redo at hand.
@@ -49,6 +53,13 @@ MenuActions DrawMainMenu(PanelVisibility& panels, bool can_undo, bool can_redo, 
   ImGui::BeginDisabled(!can_redo);
   if (ImGui::SmallButton("Redo")) actions.redo = true;
   ImGui::EndDisabled();
+  // The step after modelling.
+  ImGui::Separator();
+  if (ImGui::SmallButton("Estimate")) actions.estimate = true;
+  actions.estimate_button_x =
+      static_cast<int>(0.5f * (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x));
+  actions.estimate_button_y =
+      static_cast<int>(0.5f * (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y));
   ImGui::EndMainMenuBar();
   return actions;
 }

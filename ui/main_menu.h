@@ -1,6 +1,7 @@
 #pragma once
-// The main menu bar: File (projects: New, Open, Save, Save as; probes: Open, Save view; Quit),
-// Edit (Undo, Redo), View (panel toggles), Tools (the modelling tools).
+// The main menu bar: File (projects: New, Open, Save, Save as; Import room mesh; probes: Open,
+// Save view; Quit), Edit (Undo, Redo), View (panel toggles), Tools (the modelling tools, then
+// Estimate), and a small toolbar: Undo, Redo, Estimate (the step after modelling).
 namespace relume {
 
 /// Which panels are shown; owned by the app (STYLE.md: visibility owned by the app).
@@ -9,7 +10,9 @@ struct PanelVisibility {
   bool view_panel = true;
   bool save_view = false;  // the "Save view as" dialog
   bool modelling_panel = true;
-  bool project_dialog = false;  // "Open project" / "Save project as"
+  bool project_dialog = false;    // "Open project" / "Save project as"
+  bool estimate_panel = false;    // the Estimate step (radiometry)
+  bool room_mesh_dialog = false;  // "Import room mesh"
 };
 
 struct MenuActions {
@@ -23,7 +26,11 @@ struct MenuActions {
   bool open_project = false;
   bool save_project = false;
   bool save_project_as = false;
-  int tool = -1;  // a Tools menu choice (Tool as int), -1: none
+  bool import_room_mesh = false;
+  bool estimate = false;  // show the Estimate panel and start an estimate
+  int tool = -1;          // a Tools menu choice (Tool as int), -1: none
+  /// The centre of the toolbar's Estimate button, window pixels (for tests that click it).
+  int estimate_button_x = 0, estimate_button_y = 0;
 };
 
 MenuActions DrawMainMenu(PanelVisibility& panels, bool can_undo, bool can_redo,

@@ -14,6 +14,8 @@ ModelState modelOfProject(const Project& project) {
   model.scale = project.scale;
   model.materials = project.materials;
   if (model.materials.empty()) model.materials = defaultMaterialGroups();
+  model.radiometry = project.radiometry;
+  model.room_mesh = project.room_mesh;
   return model;
 }
 
@@ -22,6 +24,8 @@ Project projectWithModel(Project base, const ModelState& model) {
   base.primitives = model.primitives;
   base.scale = model.scale;
   base.materials = model.materials;
+  base.radiometry = model.radiometry;
+  base.room_mesh = model.room_mesh;
   return base;
 }
 
@@ -166,7 +170,12 @@ std::string missingCalibration(const ModelState& model) {
 
 }  // namespace
 
-const RoomSolution* ModelSolver::update(const ModelState& model, const ProjectProbe& probe) {
+const RoomSolution* ModelSolver::update(const ModelState& model_in, const ProjectProbe& probe) {
+  // The Estimate step's settings and an imported mesh do not change the solve: editing them
+  // (a slider held for many frames) does not re-solve.
+  ModelState model = model_in;
+  model.radiometry = {};
+  model.room_mesh.reset();
   if (solved_for_ && *solved_for_ == model) return solution();
   solved_for_ = model;
   solution_.reset();

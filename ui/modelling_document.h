@@ -16,12 +16,15 @@
 
 namespace relume {
 
-/// The modelling part of a Project.
+/// The modelling part of a Project, with what the Estimate step reads (its settings and an
+/// imported room mesh), so that editing them is undoable and saved like any other edit.
 struct ModelState {
   std::vector<ProjectLine> lines;
   std::vector<Primitive> primitives;
   std::optional<KnownDistance> scale;
   std::vector<MaterialGroup> materials = defaultMaterialGroups();
+  RadiometrySettings radiometry;
+  std::optional<ProjectRoomMesh> room_mesh;  // used instead of the primitives when set
 
   bool operator==(const ModelState&) const = default;
 };

@@ -17,10 +17,14 @@
 #include <vector>
 
 #include "reconstruct/hdr_io.h"
+#include "reconstruct/mesh_import.h"
 #include "render/frame.h"
 #include "render/gl_context.h"
 #include "render/panorama_renderer.h"
 #include "render/render_target.h"
+#include "ui/estimate_overlay.h"
+#include "ui/estimate_panel.h"
+#include "ui/estimate_state.h"
 #include "ui/file_browser.h"
 #include "ui/loupe.h"
 #include "ui/main_menu.h"
@@ -29,9 +33,11 @@
 #include "ui/modelling_tools.h"
 #include "ui/open_panel.h"
 #include "ui/overlay_draw.h"
+#include "ui/overlay_projection.h"
 #include "ui/probe_display.h"
 #include "ui/project_panel.h"
 #include "ui/project_session.h"
+#include "ui/room_mesh_dialog.h"
 #include "ui/save_view_panel.h"
 #include "ui/screenshot.h"
 #include "ui/status_bar.h"
@@ -122,7 +128,50 @@ struct Panels {
   OpenPanelState open;
   SaveViewState save;
   ProjectDialogState project;
+  EstimatePanelState estimate;
+  RoomMeshDialogState room_mesh;
 };
+
+// The Estimate step's state outside the undoable document: the job and its last result, the
+// imported mesh's edges while it is aligned, what was last announced, and the overlay's cost.
+struct Estimating {
+  Estimator estimator;
+  ImportedMeshPreview mesh_preview;
+  std::optional<bool> announced_stale;  // for "estimate: stale" / "estimate: current"
+  FrameTimer overlay_timer;             // CPU time to build and record the overlay
+  FrameTimer frames_with_overlay;       // whole frames once there is a result, with patches drawn
+  FrameTimer frames_without_overlay;    // and without (mode off)
+  double overlay_ms = 0.0;
+  int overlay_polygons = 0;
+  std::string announced_anchor;       // the panel's controls' places, for tests
+  std::string announced_menu_anchor;  // the toolbar's Estimate button's
+};
+
+// O (no modifier, outside text fields) steps the estimate overlay's mode.
+bool overlayKey(const std::vector<InputEvent>& events, const InputCapture& capture) {
+  if (capture.text_input || capture.keyboard_to_ui) return false;
+  bool pressed = false;
+  for (const InputEvent& e : events) {
+    if (e.kind == InputEvent::Kind::kKey && e.action == GLFW_PRESS && e.key == GLFW_KEY_O &&
+        (e.mods & (GLFW_MOD_CONTROL | GLFW_MOD_ALT | GLFW_MOD_SUPER)) == 0) {
+      pressed = !pressed;
+    }
+  }
+  return pressed;
+}
+
+// The imported mesh's edges over the photograph (its probe pose as the project sets it).
+void drawMeshEdges(ImDrawList* list, const ViewCamera& camera, int width, int height,
+                   const ProjectRoomMesh& room_mesh,
+                   const std::vector<std::pair<glm::dvec3, glm::dvec3>>& edges) {
+  const glm::dmat3 world_from_probe = room_mesh.worldFromProbe();
+  for (const auto& [a, b] : edges) {
+    const std::optional<ScreenSegment> s = projectEdge(
+        camera, width, height, probeFromWorldPoint(world_from_probe, room_mesh.probe_centre_m, a),
+        probeFromWorldPoint(world_from_probe, room_mesh.probe_centre_m, b), 0.01);
+    if (s) list->AddLine(ImVec2(s->a.x, s->a.y), ImVec2(s->b.x, s->b.y), rgba(90, 230, 255, 210));
+  }
+}
 
 // The modelling tools' state outside the undoable document.
 struct Modelling {
@@ -231,6 +280,8 @@ Expected<int> runViewer(const ViewerOptions& options) {
   Modelling modelling;
   Panels panels;
   panels.open.browser.enter(std::filesystem::current_path());
+  panels.room_mesh.enter(std::filesystem::current_path());
+  Estimating estimating;
   StatusMessage status;
   ProbeDisplay display;
   ViewDrag drag;
@@ -266,6 +317,8 @@ Expected<int> runViewer(const ViewerOptions& options) {
     session = opened->session;
     doc = opened->doc;
     undo = UndoStack<DocumentState>(doc);
+    estimating.estimator.reset();  // another project: the last estimate is not its
+    estimating.announced_stale.reset();
     modelling.selection = {};
     modelling.state = ToolState{};
     panels.open.path = doc.settings.probe.path;
@@ -324,7 +377,8 @@ Expected<int> runViewer(const ViewerOptions& options) {
   while (true) {
     // Wait for input when nothing moves, so an idle viewer costs no CPU; keep drawing a few
     // frames after input so ImGui's hover and layout settle.
-    if (options.continuous || display.busy() || drag.active || frames_since_input < 3) {
+    if (options.continuous || display.busy() || estimating.estimator.running() || drag.active ||
+        frames_since_input < 3) {
       glfwPollEvents();
     } else {
       glfwWaitEventsTimeout(0.5);
@@ -377,6 +431,28 @@ Expected<int> runViewer(const ViewerOptions& options) {
         std::cerr << "relume: " << done->error << std::endl;
       }
     }
+    if (std::optional<Estimator::Finished> done = estimating.estimator.poll()) {
+      EstimatePanelState& panel = panels.estimate;
+      if (done->ok) {
+        announce("estimate: done: " + done->message);
+        status.set("estimated: " + done->message, false);
+        panel.message.clear();
+        panel.selected_light = -1;
+        panel.fold_settings = true;
+        estimating.announced_stale = false;
+      } else if (done->cancelled) {
+        announce("estimate: cancelled");
+        panel.message = "cancelled: the last estimate (if any) is kept";
+        panel.message_is_error = false;
+        status.set("estimate cancelled", false);
+      } else {
+        announce("estimate failed: " + done->message);
+        std::cerr << "relume: estimate failed: " << done->message << std::endl;
+        panel.message = done->message;
+        panel.message_is_error = true;
+        status.set("estimate failed: " + done->message, true);
+      }
+    }
     for (const std::string& dropped : input.takeDrops()) {
       panels.open.path = dropped;
       panels.visible.open_panel = true;
@@ -401,6 +477,13 @@ Expected<int> runViewer(const ViewerOptions& options) {
         handleToolInput(events, capture, win.x, win.y, edited.camera, modelling.solver.solution(),
                         modelling.options, modelling.state, modelling.selection, edited_doc.model);
     if (loupeKey(events, capture)) toggleLoupe(modelling.loupe);
+    if (overlayKey(events, capture)) {
+      EstimateOverlayOptions& o = panels.estimate.overlay;
+      o.mode = static_cast<EstimateOverlayMode>((static_cast<int>(o.mode) + 1) %
+                                                kEstimateOverlayModeCount);
+      announce(std::string("estimate overlay: ") + estimateOverlayModeName(o.mode));
+      status.set(std::string("estimate overlay: ") + estimateOverlayModeName(o.mode), false);
+    }
     if (!tool_frame.message.empty()) {
       status.set(tool_frame.message, tool_frame.message_is_error);
       announce(std::string(tool_frame.message_is_error ? "tool error: " : "tool: ") +
@@ -410,6 +493,15 @@ Expected<int> runViewer(const ViewerOptions& options) {
     const MenuActions menu = DrawMainMenu(panels.visible, undo.canUndo(), undo.canRedo(),
                                           static_cast<int>(modelling.options.tool));
     if (menu.tool >= 0) modelling.options.tool = static_cast<Tool>(menu.tool);
+    {
+      const std::string anchor = "menu: Estimate button at " +
+                                 std::to_string(menu.estimate_button_x) + "," +
+                                 std::to_string(menu.estimate_button_y);
+      if (anchor != estimating.announced_menu_anchor) {
+        estimating.announced_menu_anchor = anchor;
+        announce(anchor);
+      }
+    }
     if (menu.reset_view) edited.camera = ViewCamera{};
     if (menu.open || commands.focus_open) {
       panels.visible.open_panel = true;
@@ -430,6 +522,8 @@ Expected<int> runViewer(const ViewerOptions& options) {
       doc.model = ModelState{};
       edited_doc = doc;
       undo = UndoStack<DocumentState>(doc);
+      estimating.estimator.reset();
+      estimating.announced_stale.reset();
       modelling.selection = {};
       modelling.state = ToolState{};
       status.set(
@@ -459,6 +553,105 @@ Expected<int> runViewer(const ViewerOptions& options) {
                              modelling.options, modelling.selection, modelling.solver.solution(),
                              modelling.solver.error(), modelling.solver.lastMs(), &modelling.loupe);
       if (!modelling_result.message.empty()) status.set(modelling_result.message, false);
+    }
+    // The Estimate step: its panel edits the model's radiometry settings and imported mesh.
+    const std::string estimate_blocker = estimateBlocker(doc, display.shown());
+    const std::shared_ptr<const EstimateResult>& last_estimate = estimating.estimator.last();
+    const bool estimate_stale = last_estimate && estimateIsStale(*last_estimate, doc);
+    bool start_estimate = false;
+    if (menu.estimate) {
+      panels.visible.estimate_panel = true;
+      panels.visible.open_panel = false;  // the probe is open: the left side is the panel's
+      start_estimate = !estimating.estimator.running() && (!last_estimate || estimate_stale);
+    }
+    if (menu.import_room_mesh) {
+      panels.visible.room_mesh_dialog = true;
+      panels.room_mesh.focus_path = true;
+      panels.room_mesh.stale = true;
+    }
+    EstimatePanelResult estimate_result;
+    if (panels.visible.estimate_panel) {
+      EstimatePanelInput in;
+      in.running = estimating.estimator.running();
+      in.progress = estimating.estimator.progress();
+      in.stage = estimating.estimator.stage();
+      in.result = last_estimate.get();
+      in.stale = estimate_stale;
+      in.blocker = estimate_blocker;
+      in.mesh_error = doc.model.room_mesh ? estimating.mesh_preview.error : std::string();
+      in.overlay_ms = estimating.overlay_ms;
+      in.overlay_polygons = estimating.overlay_polygons;
+      estimate_result = DrawEstimatePanel("Estimate", &panels.visible.estimate_panel,
+                                          edited_doc.model, panels.estimate, in);
+      if (!estimate_result.message.empty()) status.set(estimate_result.message, false);
+      if (!estimate_result.anchor.empty() &&
+          estimate_result.anchor != estimating.announced_anchor) {
+        estimating.announced_anchor = estimate_result.anchor;
+        announce("estimate panel: " + estimate_result.anchor);
+      }
+    }
+    if (estimate_result.import_mesh) {
+      panels.visible.room_mesh_dialog = true;
+      panels.room_mesh.focus_path = true;
+      panels.room_mesh.stale = true;
+    }
+    if (estimate_result.estimate) start_estimate = true;
+    if (start_estimate) {
+      if (!estimate_blocker.empty()) {
+        panels.estimate.message = estimate_blocker;
+        panels.estimate.message_is_error = true;
+        status.set(estimate_blocker, true);
+        announce("estimate failed: " + estimate_blocker);
+      } else {
+        estimating.estimator.start(projectOf(session, doc), doc, *display.shown(), session.path);
+        panels.estimate.message.clear();
+        announce("estimate: started");
+      }
+    }
+    if (estimate_result.cancel) {
+      estimating.estimator.cancel();
+      announce("estimate: cancel requested");
+    }
+    if (panels.visible.room_mesh_dialog &&
+        DrawRoomMeshDialog(&panels.visible.room_mesh_dialog, panels.room_mesh)) {
+      RoomMeshDialogState& dialog = panels.room_mesh;
+      std::error_code ec;
+      const std::filesystem::path absolute = std::filesystem::absolute(dialog.path, ec);
+      const std::filesystem::path path = ec ? std::filesystem::path(dialog.path) : absolute;
+      MeshImportOptions import_options;
+      import_options.metres_per_unit = dialog.metres_per_unit;
+      import_options.flip_faces = dialog.flip_faces;
+      MeshImportReport report;
+      Expected<RoomMesh> mesh = importRoomMesh(path, import_options, &report);
+      if (!mesh) {
+        dialog.message = mesh.error().message;
+        dialog.message_is_error = true;
+        status.set(dialog.message, true);
+        std::cerr << "relume: " << dialog.message << std::endl;
+      } else {
+        ProjectRoomMesh room = roomMeshFor(path, *mesh, dialog.metres_per_unit, dialog.flip_faces);
+        if (edited_doc.model.room_mesh) {
+          // Another file for the same room keeps the probe's placement.
+          room.probe_centre_m = edited_doc.model.room_mesh->probe_centre_m;
+          room.probe_yaw_deg = edited_doc.model.room_mesh->probe_yaw_deg;
+          room.probe_pitch_deg = edited_doc.model.room_mesh->probe_pitch_deg;
+          room.probe_roll_deg = edited_doc.model.room_mesh->probe_roll_deg;
+        }
+        edited_doc.model.room_mesh = room;
+        const std::string line =
+            "imported room mesh " + room.path.string() + " (" + std::to_string(report.faces_read) +
+            " faces, " + std::to_string(mesh->materials.size()) + " material groups" +
+            (report.warnings.empty() ? std::string()
+                                     : ", " + std::to_string(report.warnings.size()) +
+                                           " warnings: " + report.warnings.front()) +
+            ")";
+        announce(line);
+        status.set(line, false);
+        dialog.message.clear();
+        panels.visible.room_mesh_dialog = false;
+        panels.visible.estimate_panel = true;
+        panels.visible.open_panel = false;
+      }
     }
     if (panels.visible.project_dialog &&
         DrawProjectDialog(&panels.visible.project_dialog, panels.project)) {
@@ -492,6 +685,7 @@ Expected<int> runViewer(const ViewerOptions& options) {
     // Every action (a tool's click or drag, a panel edit, a view change) is one undo step.
     std::string merge_key = view_result.merge_key;
     if (!modelling_result.merge_key.empty()) merge_key = modelling_result.merge_key;
+    if (!estimate_result.merge_key.empty()) merge_key = estimate_result.merge_key;
     if (!tool_frame.merge_key.empty()) merge_key = tool_frame.merge_key;
     if (drag.active || commands.drag_ended) merge_key = "view-drag";
     if (commands.scrolled) merge_key = "zoom";
@@ -530,6 +724,16 @@ Expected<int> runViewer(const ViewerOptions& options) {
       }
     }
     if (autosaveDue(session, doc)) writeAutosaveNow("");
+    if (estimating.estimator.last()) {
+      const bool stale = estimateIsStale(*estimating.estimator.last(), doc);
+      if (!gesture_open && estimating.announced_stale != stale) {
+        announce(stale ? "estimate: stale" : "estimate: current");
+        estimating.announced_stale = stale;
+      }
+    }
+    if (doc.model.room_mesh) {
+      updateImportedMeshPreview(estimating.mesh_preview, *doc.model.room_mesh);
+    }
 
     const std::string upload_error = display.sync(doc.settings, *renderer);
     if (!upload_error.empty()) status.set(upload_error, true);
@@ -554,6 +758,33 @@ Expected<int> runViewer(const ViewerOptions& options) {
     overlay.options = &modelling.options;
     overlay.cursor = modelling.state.cursor;
     overlay.cursor_known = modelling.state.cursor_known && !io.WantCaptureMouse;
+    // The estimate's patches under the wireframe, and the imported mesh's edges.
+    if (const EstimateResult* estimate = estimating.estimator.last().get()) {
+      const Clock::time_point overlay_start = Clock::now();
+      EstimateOverlayInput in;
+      in.camera = doc.settings.camera;
+      in.width = win.x;
+      in.height = win.y;
+      in.tone = doc.settings.tone;
+      in.pose = estimate->room.pose;
+      in.patches = &estimate->radiometry.observed.patches;
+      in.observation = &estimate->radiometry.observed.observation;
+      in.reflectance = &estimate->radiometry.reflectance;
+      in.lights = &estimate->radiometry.lights;
+      in.options = panels.estimate.overlay;
+      in.options.highlighted_light = estimate_result.hovered_light >= 0
+                                         ? estimate_result.hovered_light
+                                         : panels.estimate.selected_light;
+      estimating.overlay_polygons =
+          DrawEstimateOverlay(ImGui::GetBackgroundDrawList(), buildEstimateOverlay(in));
+      const double ms = 1000.0 * secondsSince(overlay_start);
+      estimating.overlay_timer.add(ms);
+      estimating.overlay_ms = estimating.overlay_timer.recentMs();
+    }
+    if (doc.model.room_mesh && modelling.options.show_wireframe) {
+      drawMeshEdges(ImGui::GetBackgroundDrawList(), doc.settings.camera, win.x, win.y,
+                    *doc.model.room_mesh, estimating.mesh_preview.edges);
+    }
     DrawModellingOverlay(ImGui::GetBackgroundDrawList(), overlay);
     // The magnifier beside the cursor while a modelling tool is active, with the same overlays.
     loupe.shown = false;
@@ -619,16 +850,29 @@ Expected<int> runViewer(const ViewerOptions& options) {
     }
     checkGl("read-back");
     window.swapBuffers();
-    timer.add(1000.0 * secondsSince(frame_start));
+    const double frame_ms = 1000.0 * secondsSince(frame_start);
+    timer.add(frame_ms);
+    if (estimating.estimator.last() && !estimating.estimator.running()) {
+      (estimating.overlay_polygons > 0 ? estimating.frames_with_overlay
+                                       : estimating.frames_without_overlay)
+          .add(frame_ms);
+    }
     ++frame_count;
     if (last_frame) break;
     if (commands.quit || menu.quit) quit = true;
   }
   display.stop();
+  estimating.estimator.stop();
   // Unsaved work survives the quit in the autosave (reopening the project offers it).
   if (autosaveDue(session, doc, /*force=*/true)) writeAutosaveNow(" on quit");
   announce("frame time: " + timer.summary() + " (" + std::to_string(options.width) + "x" +
            std::to_string(options.height) + ")");
+  if (estimating.estimator.last()) {
+    announce("estimate overlay time: " + estimating.overlay_timer.summary() + ", " +
+             std::to_string(estimating.overlay_polygons) + " polygons in the last frame");
+    announce("frame time with the estimate overlay: " + estimating.frames_with_overlay.summary() +
+             "; without: " + estimating.frames_without_overlay.summary());
+  }
   if (gl_error_count > 0) {
     std::cerr << "relume: " << gl_error_count << " frame(s) had GL errors" << std::endl;
     if (options.max_frames > 0) exit_code = 2;

@@ -1,0 +1,495 @@
+// The Estimate step end to end, in the real window under Xvfb with real X input (xdotool): a
+// project whose room is an imported OBJ (a shell with a window and a box, written here) and
+// whose probe is an equirect picture of that room (ray cast here, lit by the window), opened
+// with --project; the toolbar's Estimate button clicked (the panel opens, the job runs with
+// progress); the overlay's modes stepped with O; a settings edit (a click on the iterations
+// slider) makes the result stale, Ctrl+Z makes it current again, Ctrl+Shift+Z stale again; the
+// panel's Re-estimate button clicked; Ctrl+S saves the settings into the project. Screenshots go
+// to the test output (and docs/images/estimate-*.png with RELUME_UPDATE_DOCS=1), and the
+// hotel-room sample is estimated for the docs' reflectance picture.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <thread>
+
+#include <glm/geometric.hpp>
+
+#include "reconstruct/hdr_io.h"
+#include "reconstruct/latlong.h"
+#include "reconstruct/project.h"
+#include "support/test_support.h"
+#include "support/ui_harness.h"
+
+namespace relume {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using test::Child;
+using test::readFile;
+using test::waitUntil;
+
+constexpr int kW = 1280, kH = 720;
+// The room: x in [-2, 2], y in [-2, 3], z in [0, 2.6]; a window (the light) in the far wall
+// y = 3; a box on the floor.
+const glm::dvec3 kRoomMin(-2.0, -2.0, 0.0), kRoomMax(2.0, 3.0, 2.6);
+const glm::dvec3 kBoxMin(-1.2, 1.5, 0.0), kBoxMax(-0.2, 2.5, 0.8);
+const double kWindowX0 = -0.6, kWindowX1 = 0.6, kWindowZ0 = 1.0, kWindowZ1 = 2.0;
+const glm::dvec3 kCentre(0.3, -0.2, 1.2);
+const glm::dvec3 kWindowRadiance(8.0, 8.0, 9.0);
+
+const glm::dvec3 kWall(0.7, 0.65, 0.55), kFloor(0.4, 0.3, 0.2), kCeiling(0.8, 0.8, 0.78),
+    kBox(0.25, 0.35, 0.55);
+
+// The OBJ: shell faces point into the room, box faces out (as reconstruct/mesh_import.h takes
+// them); the far wall is a 3 x 3 grid whose middle cell is the window.
+void writeRoom(const fs::path& obj) {
+  std::ofstream mtl(obj.parent_path() / "room.mtl");
+  auto material = [&](const char* name, const glm::dvec3& kd) {
+    mtl << "newmtl " << name << "\nKd " << kd.r << " " << kd.g << " " << kd.b << "\n\n";
+  };
+  material("wall", kWall);
+  material("floor", kFloor);
+  material("ceiling", kCeiling);
+  material("window", glm::dvec3(1.0, 1.0, 1.0));
+  material("box", kBox);
+  std::ofstream out(obj);
+  out << "mtllib room.mtl\n";
+  int next = 1;
+  auto face = [&](std::initializer_list<glm::dvec3> corners) {
+    const int first = next;
+    for (const glm::dvec3& c : corners) out << "v " << c.x << " " << c.y << " " << c.z << "\n";
+    out << "f";
+    for (size_t i = 0; i < corners.size(); ++i) out << " " << first + static_cast<int>(i);
+    out << "\n";
+    next += static_cast<int>(corners.size());
+  };
+  const double x0 = kRoomMin.x, x1 = kRoomMax.x, y0 = kRoomMin.y, y1 = kRoomMax.y, h = kRoomMax.z;
+  out << "usemtl floor\n";
+  face({{x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0}});
+  out << "usemtl wall\n";
+  face({{x0, y0, 0}, {x0, y1, 0}, {x0, y1, h}, {x0, y0, h}});
+  face({{x1, y1, 0}, {x1, y0, 0}, {x1, y0, h}, {x1, y1, h}});
+  face({{x1, y0, 0}, {x0, y0, 0}, {x0, y0, h}, {x1, y0, h}});
+  const double xs[4] = {x0, kWindowX0, kWindowX1, x1}, zs[4] = {0.0, kWindowZ0, kWindowZ1, h};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      out << (i == 1 && j == 1 ? "usemtl window\n" : "usemtl wall\n");
+      face({{xs[i], y1, zs[j]},
+            {xs[i + 1], y1, zs[j]},
+            {xs[i + 1], y1, zs[j + 1]},
+            {xs[i], y1, zs[j + 1]}});
+    }
+  }
+  out << "usemtl ceiling\n";
+  face({{x0, y0, h}, {x0, y1, h}, {x1, y1, h}, {x1, y0, h}});
+  const glm::dvec3 a = kBoxMin, b = kBoxMax;
+  out << "usemtl box\n";
+  face({{a.x, a.y, b.z}, {b.x, a.y, b.z}, {b.x, b.y, b.z}, {a.x, b.y, b.z}});
+  face({{a.x, b.y, 0}, {a.x, a.y, 0}, {a.x, a.y, b.z}, {a.x, b.y, b.z}});
+  face({{b.x, a.y, 0}, {b.x, b.y, 0}, {b.x, b.y, b.z}, {b.x, a.y, b.z}});
+  face({{a.x, a.y, 0}, {b.x, a.y, 0}, {b.x, a.y, b.z}, {a.x, a.y, b.z}});
+  face({{b.x, b.y, 0}, {a.x, b.y, 0}, {a.x, b.y, b.z}, {b.x, b.y, b.z}});
+}
+
+// The probe: each pixel's ray from the centre to the nearest surface; a surface's radiance is
+// rho / pi times the window's direct irradiance (no shadows) plus a uniform ambient 0.3.
+Image renderProbe(int width, int height) {
+  Image image(width, height);
+  const glm::dvec3 window_centre(0.5 * (kWindowX0 + kWindowX1), kRoomMax.y,
+                                 0.5 * (kWindowZ0 + kWindowZ1));
+  const double window_area = (kWindowX1 - kWindowX0) * (kWindowZ1 - kWindowZ0);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const glm::dvec3 d = glm::dvec3(latlong::directionFromPixel(x, y, width, height));
+      double t = 1e30;
+      int axis = 0;
+      for (int i = 0; i < 3; ++i) {
+        if (std::abs(d[i]) < 1e-12) continue;
+        const double ti = ((d[i] > 0 ? kRoomMax[i] : kRoomMin[i]) - kCentre[i]) / d[i];
+        if (ti > 0 && ti < t) t = ti, axis = i;
+      }
+      glm::dvec3 normal(0.0);
+      normal[axis] = d[axis] > 0 ? -1.0 : 1.0;
+      glm::dvec3 rho = axis == 2 ? (d.z < 0 ? kFloor : kCeiling) : kWall;
+      double t0 = 0.0, t1 = 1e30;
+      int entered = -1;
+      for (int i = 0; i < 3; ++i) {
+        if (std::abs(d[i]) < 1e-12) continue;
+        double a = (kBoxMin[i] - kCentre[i]) / d[i], b = (kBoxMax[i] - kCentre[i]) / d[i];
+        if (a > b) std::swap(a, b);
+        if (a > t0) t0 = a, entered = i;
+        t1 = std::min(t1, b);
+      }
+      if (t0 <= t1 && entered >= 0 && t0 < t) {
+        t = t0;
+        normal = glm::dvec3(0.0);
+        normal[entered] = d[entered] > 0 ? -1.0 : 1.0;
+        rho = kBox;
+      }
+      const glm::dvec3 p = kCentre + t * d;
+      glm::dvec3 radiance;
+      if (axis == 1 && d.y > 0 && rho == kWall && p.x > kWindowX0 && p.x < kWindowX1 &&
+          p.z > kWindowZ0 && p.z < kWindowZ1) {
+        radiance = kWindowRadiance;
+      } else {
+        const glm::dvec3 to_window = window_centre - p;
+        const double r2 = std::max(glm::dot(to_window, to_window), 1e-6);
+        const glm::dvec3 l = to_window / std::sqrt(r2);
+        const double cos_p = std::max(0.0, glm::dot(normal, l));
+        const double cos_w = std::max(0.0, l.y);  // the window faces -Y, into the room
+        radiance =
+            rho / 3.14159265358979 * (kWindowRadiance * window_area * cos_p * cos_w / r2 + 0.3);
+      }
+      image.at(x, y) = glm::vec3(radiance);
+    }
+  }
+  return image;
+}
+
+bool updateDocs() {
+  const char* update = std::getenv("RELUME_UPDATE_DOCS");
+  return update && std::string(update) == "1";
+}
+
+class EstimateE2E : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!test::onPath("Xvfb") || !test::onPath("xdotool")) {
+      GTEST_SKIP() << "needs Xvfb and xdotool (Debian packages xvfb, xdotool) on PATH";
+    }
+    dir_ = test::outputDir();
+    x_ = std::make_unique<test::XSession>(dir_, "1280x800x24");
+    ASSERT_TRUE(x_->ok()) << "Xvfb did not start: " << x_->log();
+  }
+
+  std::string start(std::unique_ptr<Child>& child, const std::vector<std::string>& args,
+                    const std::string& name) {
+    Child::Spec spec;
+    spec.argv = {RELUME_BINARY, "--size", std::to_string(kW) + "x" + std::to_string(kH)};
+    spec.argv.insert(spec.argv.end(), args.begin(), args.end());
+    spec.display = x_->display();
+    spec.cwd = dir_;
+    spec.out = dir_ / (name + ".out");
+    spec.err = dir_ / (name + ".err");
+    out_ = spec.out;
+    err_ = spec.err;
+    child = std::make_unique<Child>(spec);
+    if (!child->started()) return "";
+    const std::string found =
+        x_->xdotool({"search", "--sync", "--onlyvisible", "--name", "Relume"}, 60s);
+    if (found.empty()) return "";
+    const std::string window = found.substr(0, found.find('\n'));
+    x_->xdotool({"mousemove", "--window", window, "900", "400"});
+    x_->xdotool({"windowfocus", window});
+    return window;
+  }
+  std::string log() const { return readFile(out_); }
+  int count(const std::string& text) const {
+    const std::string l = log();
+    int n = 0;
+    for (size_t at = l.find(text); at != std::string::npos; at = l.find(text, at + 1)) ++n;
+    return n;
+  }
+  bool waitCount(const std::string& text, int n, std::chrono::milliseconds timeout = 60s) {
+    const bool found = waitUntil([&] { return count(text) >= n; }, timeout);
+    EXPECT_TRUE(found) << "not " << n << " x '" << text << "' on stdout:\n"
+                       << log() << "\nstderr:\n"
+                       << readFile(err_);
+    return found;
+  }
+  bool waitLog(const std::string& text, std::chrono::milliseconds timeout = 60s) {
+    return waitCount(text, 1, timeout);
+  }
+  // The last "NAME at X,Y" announced.
+  std::optional<glm::ivec2> anchor(const std::string& name) const {
+    const std::string l = log();
+    const std::regex re(name + " at ([0-9]+),([0-9]+)");
+    std::optional<glm::ivec2> found;
+    for (auto it = std::sregex_iterator(l.begin(), l.end(), re); it != std::sregex_iterator();
+         ++it) {
+      found = glm::ivec2(std::stoi((*it)[1]), std::stoi((*it)[2]));
+    }
+    return found;
+  }
+  void click(const std::string& window, glm::ivec2 at) {
+    x_->xdotool({"mousemove", "--window", window, std::to_string(at.x), std::to_string(at.y),
+                 "sleep", "0.2", "click", "1", "sleep", "0.2"});
+  }
+  void keys(const std::vector<std::string>& names) {
+    std::vector<std::string> a;
+    for (const std::string& k : names) a.insert(a.end(), {"key", k, "sleep", "0.15"});
+    x_->xdotool(a);
+  }
+  // F12 with the pointer over the view; waits for the file and copies it to `name` (and to
+  // docs/images with RELUME_UPDATE_DOCS=1).
+  void screenshot(const std::string& window, const std::string& name) {
+    const fs::path shot = dir_ / ("relume-screenshot-" + std::string(shot_ < 10 ? "00" : "0") +
+                                  std::to_string(shot_) + ".png");
+    ++shot_;
+    x_->xdotool({"mousemove", "--window", window, "1000", "650", "sleep", "0.5", "key", "F12"});
+    ASSERT_TRUE(waitUntil([&] { return fs::exists(shot); }, 30s)) << readFile(err_);
+    std::this_thread::sleep_for(200ms);  // the file is written, then announced
+    fs::copy_file(shot, dir_ / name, fs::copy_options::overwrite_existing);
+    if (updateDocs()) {
+      const fs::path docs = fs::path(RELUME_SAMPLES).parent_path() / "docs" / "images";
+      fs::create_directories(docs);
+      fs::copy_file(shot, docs / name, fs::copy_options::overwrite_existing);
+    }
+  }
+
+  fs::path dir_, out_, err_;
+  int shot_ = 0;
+  std::unique_ptr<test::XSession> x_;
+};
+
+TEST_F(EstimateE2E, EstimateAnImportedRoomSwitchOverlaysUndoASettingReestimateAndSave) {
+  writeRoom(dir_ / "room.obj");
+  ASSERT_TRUE(writeExr(dir_ / "probe.exr", renderProbe(1024, 512)).ok());
+  Project project;
+  project.probe.path = dir_ / "probe.exr";
+  project.probe.mapping = ProbeMapping::kEquirect;
+  project.probe.latlong_width = 1024;
+  ProjectRoomMesh room;
+  room.path = dir_ / "room.obj";
+  room.probe_centre_m = kCentre;
+  project.room_mesh = room;
+  // Small settings: the test is about the window, not the accuracy.
+  project.radiometry.patch_area_m2 = 0.2;
+  project.radiometry.min_patch_area_m2 = 0.05;
+  project.radiometry.rays_per_patch = 64;
+  project.radiometry.max_iterations = 10;
+  project.radiometry.volume_resolution = 4;
+  project.radiometry.volume_rays = 64;
+  const fs::path saved = dir_ / "room.relume.json";
+  ASSERT_TRUE(saveProject(project, saved).ok());
+
+  std::unique_ptr<Child> relume;
+  const std::string window =
+      start(relume, {"--project", saved.string(), "--frames", "100000"}, "estimate");
+  ASSERT_FALSE(window.empty()) << readFile(err_);
+  ASSERT_TRUE(waitLog("relume: loaded " + (dir_ / "probe.exr").string()));
+  ASSERT_TRUE(waitLog("menu: Estimate button at"));
+  const std::optional<glm::ivec2> toolbar = anchor("menu: Estimate button");
+  ASSERT_TRUE(toolbar.has_value());
+
+  // The toolbar's Estimate button: the panel opens and the estimate runs.
+  click(window, *toolbar);
+  ASSERT_TRUE(waitLog("estimate: started"));
+  ASSERT_TRUE(waitLog("estimate: done: "));
+  EXPECT_EQ(log().find("estimate failed"), std::string::npos) << log();
+  std::smatch done;
+  const std::string out = log();
+  ASSERT_TRUE(std::regex_search(out, done,
+                                std::regex("estimate: done: ([0-9]+) patches .* ([0-9]+) of "
+                                           "([0-9]+) materials estimated, ([0-9]+) emitter")))
+      << out;
+  EXPECT_GT(std::stoi(done[1]), 50);
+  EXPECT_EQ(std::stoi(done[3]), 5);  // the OBJ's five materials
+  EXPECT_GE(std::stoi(done[2]), 4);  // all but perhaps the window's
+  EXPECT_GE(std::stoi(done[4]), 1);  // the window
+  // Close the Modelling panel (its title bar's close button; nothing to model in an imported
+  // room), widen the view and turn it towards the box and the window.
+  click(window, {1258, 249});
+  x_->xdotool({"mousemove", "--window", window, "1000", "400", "sleep", "0.3"});
+  keys({"minus", "minus", "minus", "Left", "Left"});
+  std::this_thread::sleep_for(500ms);
+  screenshot(window, "estimate-reflectance.png");
+  // Selecting the first important light highlights it in the view.
+  const std::optional<glm::ivec2> light_row = anchor("first light row");
+  ASSERT_TRUE(light_row.has_value()) << log();
+  click(window, *light_row);
+  screenshot(window, "estimate-lights.png");
+  click(window, *light_row);  // and again: deselected
+
+  // O steps the overlay: radiance, visibility, hidden patches, off, reflectance.
+  keys({"o"});
+  ASSERT_TRUE(waitLog("estimate overlay: radiance"));
+  screenshot(window, "estimate-radiance.png");
+  keys({"o"});
+  ASSERT_TRUE(waitLog("estimate overlay: visibility"));
+  screenshot(window, "estimate-visibility.png");
+  keys({"o"});
+  ASSERT_TRUE(waitLog("estimate overlay: hidden patches"));
+  keys({"o", "o"});
+  ASSERT_TRUE(waitLog("estimate overlay: reflectance"));
+
+  // A settings edit (the iterations slider's left end: 1 iteration) makes the result stale;
+  // undo makes it current again (the settings are exactly those estimated), redo stale again.
+  // The settings were folded away when the estimate finished: open them.
+  const int settings_shown = count("iterations slider at");
+  const std::optional<glm::ivec2> header = anchor("Settings header");
+  ASSERT_TRUE(header.has_value()) << log();
+  click(window, *header);
+  ASSERT_TRUE(waitCount("iterations slider at", settings_shown + 1));
+  const std::optional<glm::ivec2> slider = anchor("iterations slider");
+  ASSERT_TRUE(slider.has_value()) << log();
+  click(window, *slider);
+  ASSERT_TRUE(waitLog("estimate: stale"));
+  x_->xdotool({"mousemove", "--window", window, "1000", "500", "sleep", "0.3"});
+  keys({"ctrl+z"});
+  ASSERT_TRUE(waitLog("relume: undo ("));
+  ASSERT_TRUE(waitLog("estimate: current"));
+  keys({"ctrl+shift+z"});
+  ASSERT_TRUE(waitLog("relume: redo ("));
+  ASSERT_TRUE(waitCount("estimate: stale", 2));
+
+  // The panel's (Re-)estimate button, with one hole-filling iteration.
+  const std::optional<glm::ivec2> button = anchor("Estimate button");
+  ASSERT_TRUE(button.has_value()) << log();
+  click(window, *button);
+  ASSERT_TRUE(waitCount("estimate: started", 2));
+  ASSERT_TRUE(waitCount("estimate: done: ", 2));
+  EXPECT_NE(log().find("1 hole-filling iterations"), std::string::npos) << log();
+
+  keys({"ctrl+s"});
+  ASSERT_TRUE(waitLog("saved project " + saved.string()));
+  // Undo back to the first settings: that estimate is read from the project's cache.
+  x_->xdotool({"mousemove", "--window", window, "1000", "500", "sleep", "0.3"});
+  keys({"ctrl+z"});
+  ASSERT_TRUE(waitCount("estimate: stale", 3));
+  click(window, *anchor("Estimate button"));
+  ASSERT_TRUE(waitCount("estimate: done: ", 3));
+  EXPECT_NE(log().find("3 hole-filling iterations (converged"), std::string::npos) << log();
+  EXPECT_NE(log().find("(from the cache)"), std::string::npos) << log();
+  x_->xdotool({"mousemove", "--window", window, "1000", "500", "sleep", "0.5"});
+  keys({"ctrl+q"});
+  const std::optional<int> rc = relume->wait(30s);
+  ASSERT_TRUE(rc.has_value()) << "relume did not quit on Ctrl+Q";
+  EXPECT_EQ(*rc, 0) << readFile(err_);
+  EXPECT_EQ(readFile(err_).find("GL error"), std::string::npos) << readFile(err_);
+  const std::string final_log = log();
+  std::smatch frame;
+  if (std::regex_search(final_log, frame,
+                        std::regex("frame time: .*mean ([0-9.]+) ms, median ([0-9.]+)"))) {
+    test::reportMeasured("estimate_window_frame_mean_ms", std::stod(frame[1]));
+    test::reportMeasured("estimate_window_frame_median_ms", std::stod(frame[2]));
+  }
+  if (std::regex_search(final_log, frame,
+                        std::regex("estimate overlay time: .*mean ([0-9.]+) ms, median "
+                                   "([0-9.]+) ms, p95 ([0-9.]+) ms, ([0-9]+) polygons"))) {
+    test::reportMeasured("estimate_overlay_mean_ms", std::stod(frame[1]));
+    test::reportMeasured("estimate_overlay_p95_ms", std::stod(frame[3]));
+    test::reportMeasured("estimate_overlay_polygons", std::stod(frame[4]));
+  }
+
+  // The saved project keeps the imported mesh and the edited setting.
+  Expected<Project> reopened = loadProject(saved);
+  ASSERT_TRUE(reopened.ok()) << reopened.error().message;
+  ASSERT_TRUE(reopened->room_mesh.has_value());
+  EXPECT_EQ(reopened->room_mesh->path, dir_ / "room.obj");
+  EXPECT_NEAR(reopened->room_mesh->probe_centre_m.x, kCentre.x, 1e-9);
+  EXPECT_EQ(reopened->radiometry.max_iterations, 1);
+  EXPECT_EQ(reopened->radiometry.rays_per_patch, 64);
+}
+
+// The Blender test room (tests/fixtures/blender/radiometry_room: the mesh Cycles rendered and
+// its probe), imported and estimated in the window: the reflectance overlay and the table next
+// to the albedos Cycles used, for the docs.
+TEST_F(EstimateE2E, BlenderRoomImportedAndEstimated) {
+  const fs::path fixture = test::fixturePath("blender/radiometry_room");
+  if (!fs::exists(fixture / "probe.exr") || !fs::exists(fixture / "truth.json")) {
+    GTEST_SKIP() << "no Blender radiometry room in " << fixture;
+  }
+  // The probe's position from truth.json ("probes"[0]."position").
+  const std::string truth = readFile(fixture / "truth.json");
+  std::smatch position;
+  ASSERT_TRUE(
+      std::regex_search(truth, position,
+                        std::regex("\"position\": \\[\\s*(-?[0-9.eE+-]+),\\s*(-?[0-9.eE+-]+),"
+                                   "\\s*(-?[0-9.eE+-]+)")))
+      << truth.substr(0, 400);
+  Project project;
+  project.probe.path = fixture / "probe.exr";
+  project.probe.mapping = ProbeMapping::kEquirect;
+  project.probe.latlong_width = 1024;
+  ProjectRoomMesh room;
+  room.path = fixture / "room.obj";
+  room.probe_centre_m =
+      glm::dvec3(std::stod(position[1]), std::stod(position[2]), std::stod(position[3]));
+  project.room_mesh = room;
+  project.radiometry.volume_resolution = 4;  // the volume is not shown in the window
+  project.radiometry.volume_rays = 64;
+  const fs::path saved = dir_ / "blender-room.relume.json";
+  ASSERT_TRUE(saveProject(project, saved).ok());
+  std::unique_ptr<Child> relume;
+  const std::string window =
+      start(relume, {"--project", saved.string(), "--frames", "100000"}, "blender");
+  ASSERT_FALSE(window.empty()) << readFile(err_);
+  ASSERT_TRUE(waitLog("relume: loaded "));
+  ASSERT_TRUE(waitLog("menu: Estimate button at"));
+  click(window, *anchor("menu: Estimate button"));
+  ASSERT_TRUE(waitLog("estimate: done: ", 120s));
+  EXPECT_EQ(log().find("estimate failed"), std::string::npos) << log();
+  click(window, {1258, 249});  // close the Modelling panel
+  x_->xdotool({"mousemove", "--window", window, "1000", "400", "sleep", "0.3"});
+  keys({"minus", "minus", "Up", "Up"});
+  std::this_thread::sleep_for(500ms);
+  screenshot(window, "estimate-blender-room.png");
+  keys({"ctrl+q"});
+  const std::optional<int> rc = relume->wait(30s);
+  ASSERT_TRUE(rc.has_value());
+  EXPECT_EQ(*rc, 0) << readFile(err_);
+}
+
+// The sample project (modelled from real picks), estimated in the window: the reflectance
+// overlay over the real photograph, for the docs.
+TEST_F(EstimateE2E, HotelRoomSampleReflectanceOverlay) {
+  Expected<Project> sample = loadProject(test::samplePath("projects/hotel-room.relume.json"));
+  ASSERT_TRUE(sample.ok()) << sample.error().message;
+  // Coarser than the defaults, so the test stays short; the view turned towards the bed.
+  Project project = *sample;
+  project.radiometry.patch_area_m2 = 0.1;
+  project.radiometry.rays_per_patch = 128;
+  project.radiometry.volume_resolution = 4;
+  project.radiometry.volume_rays = 64;
+  const fs::path copy = dir_ / "hotel-room.relume.json";
+  ASSERT_TRUE(saveProject(project, copy).ok());
+  std::unique_ptr<Child> relume;
+  // Redrawing continuously, so the frame times with and without the overlay can be compared.
+  const std::string window =
+      start(relume, {"--project", copy.string(), "--frames", "100000", "--continuous"}, "hotel");
+  ASSERT_FALSE(window.empty()) << readFile(err_);
+  ASSERT_TRUE(waitLog("relume: loaded "));
+  ASSERT_TRUE(waitLog("menu: Estimate button at"));
+  click(window, *anchor("menu: Estimate button"));
+  ASSERT_TRUE(waitLog("estimate: done: ", 120s));
+  EXPECT_EQ(log().find("estimate failed"), std::string::npos) << log();
+  std::smatch done;
+  const std::string out = log();
+  ASSERT_TRUE(std::regex_search(out, done, std::regex("estimate: done: ([0-9]+) patches")));
+  EXPECT_GT(std::stoi(done[1]), 1000);
+  click(window, {1258, 249});       // close the Modelling panel: more of the photograph
+  std::this_thread::sleep_for(2s);  // frames with the reflectance overlay
+  screenshot(window, "estimate-hotel-room.png");
+  keys({"o", "o", "o", "o"});
+  ASSERT_TRUE(waitLog("estimate overlay: off"));
+  std::this_thread::sleep_for(2s);  // frames without it
+  keys({"ctrl+q"});
+  const std::optional<int> rc = relume->wait(30s);
+  ASSERT_TRUE(rc.has_value());
+  EXPECT_EQ(*rc, 0) << readFile(err_);
+  const std::string final_log = log();
+  std::smatch t;
+  const std::regex with(
+      "with the estimate overlay: ([0-9]+) frames, mean ([0-9.]+) ms, median ([0-9.]+) ms, p95 "
+      "([0-9.]+) ms; without: ([0-9]+) frames, mean ([0-9.]+) ms, median ([0-9.]+) ms");
+  if (std::regex_search(final_log, t, with)) {
+    test::reportMeasured("hotel_frame_with_overlay_median_ms", std::stod(t[3]));
+    test::reportMeasured("hotel_frame_with_overlay_p95_ms", std::stod(t[4]));
+    test::reportMeasured("hotel_frame_without_overlay_median_ms", std::stod(t[7]));
+  }
+  if (std::regex_search(final_log, t,
+                        std::regex("estimate overlay time: .*median ([0-9.]+) ms, p95 "
+                                   "([0-9.]+) ms, ([0-9]+) polygons"))) {
+    test::reportMeasured("hotel_overlay_cpu_median_ms", std::stod(t[1]));
+    test::reportMeasured("hotel_overlay_cpu_p95_ms", std::stod(t[2]));
+  }
+}
+
+}  // namespace
+}  // namespace relume
