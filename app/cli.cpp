@@ -162,23 +162,6 @@ std::string checkOutputPath(const std::string& what, const fs::path& path) {
          "' (use .exr, .png, .hdr or .pfm)";
 }
 
-// Positional arguments in order; an unknown option is a usage error.
-void takePositional(const std::string& arg, std::vector<std::string>* positionals) {
-  if (looksLikeOption(arg)) throw UsageError("unknown option '" + arg + "'");
-  positionals->push_back(arg);
-}
-
-void requirePositionals(const std::vector<std::string>& got, size_t min, size_t max,
-                        const char* names) {
-  if (got.size() < min) throw UsageError(std::string("missing arguments: expected ") + names);
-  if (got.size() > max) throw UsageError("unexpected argument '" + got[max] + "'");
-}
-
-int failure(const std::string& command, const std::string& message) {
-  std::cerr << "relume " << command << ": " << message << "\n";
-  return kExitFailure;
-}
-
 // "123 ms" since `start`; formatted apart so that std::cout's flags never change.
 std::string elapsedSince(std::chrono::steady_clock::time_point start) {
   const double ms =
@@ -247,11 +230,11 @@ struct ConvertArgs {
       } else if (arg == "--face") {
         a.face = parsePositiveInt(arg, args.value(arg));
       } else {
-        takePositional(arg, &positionals);
+        collectPositional(arg, &positionals);
       }
     }
     if (a.help) return a;
-    requirePositionals(positionals, 2, 2, "IN OUT");
+    checkPositionalCount(positionals, 2, 2, "IN OUT");
     a.input = positionals[0];
     a.output = positionals[1];
     return a;
@@ -298,7 +281,7 @@ Image reprojected(const Image& latlong, ProbeMapping to, std::optional<int> face
 
 int runConvert(const ConvertArgs& a) {
   Expected<Probe> probe = loadProbe(a.input, a.mapping);
-  if (!probe) return failure("convert", probe.error().message);
+  if (!probe) return commandFailure("convert", probe.error().message);
   reportProbe("convert", *probe);
 
   int width = a.width.value_or(defaultLatLongWidth(probe->geometry));
@@ -307,7 +290,7 @@ int runConvert(const ConvertArgs& a) {
 
   const auto start = std::chrono::steady_clock::now();
   Expected<EnvironmentMap> map = toLatLong(*probe, width, height);
-  if (!map) return failure("convert", map.error().message);
+  if (!map) return commandFailure("convert", map.error().message);
   std::cout << "converted to a " << width << " x " << height << " lat-long map in "
             << elapsedSince(start) << "\n";
 
@@ -324,21 +307,21 @@ int runConvert(const ConvertArgs& a) {
     what = "lat-long map";
     written = writeImage(a.output, map->radiance);
   }
-  if (!written) return failure("convert", written.message());
+  if (!written) return commandFailure("convert", written.message());
   const Image& shown = out_image.empty() ? map->radiance : out_image;
   std::cout << "wrote " << a.output.string() << ": " << shown.width << " x " << shown.height << " ("
             << what << ")\n";
 
   if (a.confidence) {
     if (Status s = writeImage(*a.confidence, confidenceAsImage(map->confidence)); !s) {
-      return failure("convert", s.message());
+      return commandFailure("convert", s.message());
     }
     std::cout << "wrote " << a.confidence->string() << ": confidence\n";
   }
   if (a.sharpened) {
     const float amount = a.sharpen.value_or(0.5f);
     if (Status s = writeImage(*a.sharpened, laplacianSharpen(map->radiance, amount)); !s) {
-      return failure("convert", s.message());
+      return commandFailure("convert", s.message());
     }
     std::cout << "wrote " << a.sharpened->string() << ": sharpened (amount " << amount << ")\n";
   }
@@ -387,11 +370,11 @@ struct ViewArgs {
         args.noValue(arg);
         a.cpu = true;
       } else {
-        takePositional(arg, &positionals);
+        collectPositional(arg, &positionals);
       }
     }
     if (a.help) return a;
-    requirePositionals(positionals, 2, 2, "IN OUT");
+    checkPositionalCount(positionals, 2, 2, "IN OUT");
     a.input = positionals[0];
     a.output = positionals[1];
     return a;
@@ -414,10 +397,10 @@ struct ViewArgs {
 
 int runView(const ViewArgs& a) {
   Expected<Probe> probe = loadProbe(a.input, a.mapping);
-  if (!probe) return failure("view", probe.error().message);
+  if (!probe) return commandFailure("view", probe.error().message);
   reportProbe("view", *probe);
   Expected<EnvironmentMap> map = toLatLong(*probe, defaultLatLongWidth(probe->geometry), 0);
-  if (!map) return failure("view", map.error().message);
+  if (!map) return commandFailure("view", map.error().message);
 
   const auto start = std::chrono::steady_clock::now();
   ViewRenderer renderer(a.cpu);
@@ -427,7 +410,7 @@ int runView(const ViewArgs& a) {
   if (!renderer.usingGl() && !a.cpu) std::cout << "note: ";
   std::cout << "renderer: " << renderer.note() << "\n";
 
-  if (Status s = writeImage(a.output, view, a.tone); !s) return failure("view", s.message());
+  if (Status s = writeImage(a.output, view, a.tone); !s) return commandFailure("view", s.message());
   std::cout << "wrote " << a.output.string() << ": " << view.width << " x " << view.height
             << " view (yaw " << a.camera.yaw_deg << ", pitch " << a.camera.pitch_deg << ", fov "
             << a.camera.fov_y_deg << ") rendered in " << elapsed << "\n";
@@ -453,11 +436,11 @@ struct InfoArgs {
         args.noValue(arg);
         a.json = true;
       } else {
-        takePositional(arg, &positionals);
+        collectPositional(arg, &positionals);
       }
     }
     if (a.help) return a;
-    requirePositionals(positionals, 1, 1, "IN");
+    checkPositionalCount(positionals, 1, 1, "IN");
     a.input = positionals[0];
     return a;
   }
@@ -467,7 +450,7 @@ struct InfoArgs {
 
 int runInfo(const InfoArgs& a) {
   Expected<Probe> probe = loadProbe(a.input, MappingOptions{});
-  if (!probe) return failure("info", probe.error().message);
+  if (!probe) return commandFailure("info", probe.error().message);
   const LoadedImage& loaded = probe->loaded;
   const ImageStats stats = computeStats(loaded.image);
   const ProbeGeometry& geometry = probe->geometry;
@@ -563,11 +546,11 @@ struct ViewsArgs {
         args.noValue(arg);
         a.cpu = true;
       } else {
-        takePositional(arg, &positionals);
+        collectPositional(arg, &positionals);
       }
     }
     if (a.help) return a;
-    requirePositionals(positionals, 1, 2, "OUTDIR [IN]");
+    checkPositionalCount(positionals, 1, 2, "OUTDIR [IN]");
     a.folder = positionals[0];
     if (positionals.size() > 1) a.input = positionals[1];
     return a;
@@ -622,20 +605,20 @@ int runViews(const ViewsArgs& a) {
     if (input.empty()) {
       std::string message = "the bundled sample probe was not found; looked for";
       for (const fs::path& p : searched) message += "\n  " + p.string();
-      return failure("views", message + "\ngive one: relume views OUTDIR IN");
+      return commandFailure("views", message + "\ngive one: relume views OUTDIR IN");
     }
   }
   Expected<Probe> probe = loadProbe(input, a.mapping);
-  if (!probe) return failure("views", probe.error().message);
+  if (!probe) return commandFailure("views", probe.error().message);
   reportProbe("views", *probe);
   Expected<EnvironmentMap> map = toLatLong(*probe, defaultLatLongWidth(probe->geometry), 0);
-  if (!map) return failure("views", map.error().message);
+  if (!map) return commandFailure("views", map.error().message);
 
   std::error_code ec;
   fs::create_directories(a.folder, ec);
   if (ec || !fs::is_directory(a.folder)) {
-    return failure("views", a.folder.string() + ": cannot create the folder" +
-                                (ec ? " (" + ec.message() + ")" : std::string()));
+    return commandFailure("views", a.folder.string() + ": cannot create the folder" +
+                                       (ec ? " (" + ec.message() + ")" : std::string()));
   }
 
   std::vector<fs::path> written;
@@ -654,13 +637,13 @@ int runViews(const ViewsArgs& a) {
     const Image view = renderer.render(camera, a.size.x, a.size.y);
     for (const char* ext : {".png", ".exr"}) {
       if (Status s = write(a.folder / (std::string(v.name) + ext), view); !s) {
-        return failure("views", s.message());
+        return commandFailure("views", s.message());
       }
     }
   }
   for (const char* ext : {".png", ".exr"}) {
     if (Status s = write(a.folder / (std::string("latlong") + ext), map->radiance); !s) {
-      return failure("views", s.message());
+      return commandFailure("views", s.message());
     }
   }
   std::cout << "renderer: " << renderer.note() << "\n";

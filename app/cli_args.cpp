@@ -2,6 +2,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <iostream>
 #include <limits>
 #include <system_error>
 #include <utility>
@@ -121,6 +123,28 @@ glm::ivec2 parseSize(const std::string& option, const std::string& text) {
     badValue(option, "WIDTHxHEIGHT with positive integers (e.g. 960x540)", text);
   }
   return {std::stoi(text.substr(0, x)), std::stoi(text.substr(x + 1))};
+}
+
+void collectPositional(const std::string& arg, std::vector<std::string>* positionals) {
+  if (looksLikeOption(arg)) throw UsageError("unknown option '" + arg + "'");
+  positionals->push_back(arg);
+}
+
+void checkPositionalCount(const std::vector<std::string>& got, size_t min, size_t max,
+                          const char* names) {
+  if (got.size() < min) throw UsageError(std::string("missing arguments: expected ") + names);
+  if (got.size() > max) throw UsageError("unexpected argument '" + got[max] + "'");
+}
+
+int commandFailure(const std::string& command, const std::string& message) {
+  std::cerr << "relume " << command << ": " << message << "\n";
+  return 1;
+}
+
+std::string fixed(double x, int digits) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", digits, x);
+  return text;
 }
 
 }  // namespace relume::cli

@@ -1,6 +1,5 @@
 #include "app/cli_estimate.h"
 
-#include <cstdio>
 #include <iostream>
 #include <string>
 
@@ -40,22 +39,11 @@ Exit status: 0 estimated, 1 the project, its probe or its room fails, 2 a usage 
 
 namespace {
 
-constexpr int kExitFailure = 1;
-
-std::string fixed(double x, int digits = 3) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", digits, x);
-  return text;
-}
-
 std::string rgbText(const glm::dvec3& c, int digits = 3) {
   return fixed(c.r, digits) + " " + fixed(c.g, digits) + " " + fixed(c.b, digits);
 }
 
-int fail(const std::string& message) {
-  std::cerr << "relume estimate: " << message << "\n";
-  return kExitFailure;
-}
+int fail(const std::string& message) { return commandFailure("estimate", message); }
 
 std::string padded(std::string s, size_t width) {
   if (s.size() < width) s.append(width - s.size(), ' ');
@@ -141,15 +129,12 @@ EstimateArgs EstimateArgs::parse(ArgCursor& args) {
     } else if (arg == "--quiet") {
       args.noValue(arg);
       a.quiet = true;
-    } else if (looksLikeOption(arg)) {
-      throw UsageError("unknown option '" + arg + "'");
     } else {
-      positionals.push_back(arg);
+      collectPositional(arg, &positionals);
     }
   }
   if (a.help) return a;
-  if (positionals.empty()) throw UsageError("missing arguments: expected PROJECT");
-  if (positionals.size() > 1) throw UsageError("unexpected argument '" + positionals[1] + "'");
+  checkPositionalCount(positionals, 1, 1, "PROJECT");
   a.project = positionals[0];
   return a;
 }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstdio>
 #include <iostream>
 #include <map>
 #include <string>
@@ -37,8 +36,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kExitFailure = 1;
-
 std::string lowerExtension(const fs::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -46,20 +43,11 @@ std::string lowerExtension(const fs::path& path) {
   return ext;
 }
 
-std::string fixed(double x, int digits = 3) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", digits, x);
-  return text;
-}
-
 std::string withSigma(const Dimension& d) {
   return fixed(d.metres) + " +- " + fixed(d.sigma_m) + " m";
 }
 
-int fail(const std::string& message) {
-  std::cerr << "relume solve: " << message << "\n";
-  return kExitFailure;
-}
+int fail(const std::string& message) { return commandFailure("solve", message); }
 
 // "corner 1", "top 3", "floor_edge": what pick `index` of primitive `id` looked at.
 std::string pickLabel(const Project& project, int id, int index) {
@@ -174,15 +162,12 @@ SolveArgs SolveArgs::parse(ArgCursor& args) {
       a.meshes.emplace_back(args.value(arg));
     } else if (arg == "--report") {
       a.report = args.value(arg);
-    } else if (looksLikeOption(arg)) {
-      throw UsageError("unknown option '" + arg + "'");
     } else {
-      positionals.push_back(arg);
+      collectPositional(arg, &positionals);
     }
   }
   if (a.help) return a;
-  if (positionals.empty()) throw UsageError("missing arguments: expected PROJECT");
-  if (positionals.size() > 1) throw UsageError("unexpected argument '" + positionals[1] + "'");
+  checkPositionalCount(positionals, 1, 1, "PROJECT");
   a.project = positionals[0];
   return a;
 }

@@ -25,6 +25,8 @@
 #include <tbb/parallel_for.h>
 #include <glm/geometric.hpp>
 
+#include "reconstruct/sampling.h"
+
 namespace relume {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -57,29 +59,16 @@ double parallelSquaresFormFactor(double side, double distance) {
 
 namespace {
 
-// splitmix64 (Steele, Lea, Flood 2014): a tiny, well-mixed generator; one per patch.
-struct Rng {
-  uint64_t state;
-  uint64_t next() {
-    uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  /// Uniform in [0, 1).
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  /// Uniform in [0, n).
-  int below(int n) { return static_cast<int>(uniform() * n); }
-};
-
-Rng patchRng(uint64_t seed, int patch) {
-  Rng mix{seed};
-  Rng rng{mix.next() ^ (0xD1B54A32D192ED03ull * (static_cast<uint64_t>(patch) + 1))};
+// One stream per patch, seeded from (seed, patch). irradiance_volume.cpp mixes (seed, index)
+// differently; each keeps its own so fixed-seed results stay as they were.
+SplitMix64 patchRng(uint64_t seed, int patch) {
+  SplitMix64 mix{seed};
+  SplitMix64 rng{mix.next() ^ (0xD1B54A32D192ED03ull * (static_cast<uint64_t>(patch) + 1))};
   rng.next();
   return rng;
 }
 
-void shuffle(std::vector<int>& cells, Rng& rng) {
+void shuffle(std::vector<int>& cells, SplitMix64& rng) {
   std::iota(cells.begin(), cells.end(), 0);
   for (int i = static_cast<int>(cells.size()) - 1; i > 0; --i) {
     std::swap(cells[static_cast<size_t>(i)], cells[static_cast<size_t>(rng.below(i + 1))]);
@@ -87,7 +76,7 @@ void shuffle(std::vector<int>& cells, Rng& rng) {
 }
 
 /// A jittered point in cell `cell` of an n x n grid over the unit square.
-void jittered(int cell, int n, Rng& rng, double& u, double& v) {
+void jittered(int cell, int n, SplitMix64& rng, double& u, double& v) {
   u = (cell % n + rng.uniform()) / n;
   v = (cell / n + rng.uniform()) / n;
 }
@@ -190,7 +179,7 @@ struct PatchRow {
 
 /// (form_factors.h) F(e, s) = A_s / M sum_k cos_e cos_s / (pi r^2) V over M stratified point
 /// pairs; only called for far pairs, so r > radius_e + radius_s > 0 and nothing blows up.
-double explicitFormFactor(const Context& ctx, int e, int s, Rng& rng, std::vector<int>& perm,
+double explicitFormFactor(const Context& ctx, int e, int s, SplitMix64& rng, std::vector<int>& perm,
                           int64_t& rays) {
   const Patch& pe = ctx.patches->patches[static_cast<size_t>(e)];
   const Patch& ps = ctx.patches->patches[static_cast<size_t>(s)];
@@ -224,7 +213,7 @@ void formFactorsOfPatch(const Context& ctx, int e, PatchRow& row) {
   const PatchSet& set = *ctx.patches;
   const Patch& pe = set.patches[static_cast<size_t>(e)];
   if (!usable(pe)) return;  // degenerate: no area to leave, an empty row
-  Rng rng = patchRng(ctx.seed, e);
+  SplitMix64 rng = patchRng(ctx.seed, e);
   std::vector<int> perm;
 
   // 1. Explicit pairs (sorted like ctx.sources).

@@ -14,6 +14,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "reconstruct/sampling.h"
+
 namespace relume {
 
 namespace {
@@ -46,19 +48,8 @@ constexpr std::array<double, 9> kCosineBand = {
     kPi,       2.0 * kPi / 3.0, 2.0 * kPi / 3.0, 2.0 * kPi / 3.0, kPi / 4.0,
     kPi / 4.0, kPi / 4.0,       kPi / 4.0,       kPi / 4.0};
 
-// splitmix64 (Steele et al. 2014): a tiny, well-mixed generator; each grid point seeds its own
-// from (seed, index), so the result does not depend on how TBB splits the work.
-struct SplitMix64 {
-  uint64_t state;
-  uint64_t next() {
-    uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0,1)
-};
-
+// Each grid point seeds its own stream from (seed, index), so the result does not depend on how
+// TBB splits the work.
 SplitMix64 pointRng(uint64_t seed, int64_t index) {
   SplitMix64 mix{seed};
   const uint64_t a = mix.next();

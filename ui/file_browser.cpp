@@ -6,15 +6,21 @@
 
 namespace relume {
 
-bool isSupportedImage(const std::filesystem::path& path) {
+std::string lowercaseExtension(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+bool isSupportedImage(const std::filesystem::path& path) {
+  const std::string ext = lowercaseExtension(path);
   return ext == ".exr" || ext == ".hdr" || ext == ".pfm" || ext == ".png" || ext == ".jpg" ||
          ext == ".jpeg";
 }
 
-Expected<std::vector<FolderEntry>> listFolder(const std::filesystem::path& folder) {
+Expected<std::vector<FolderEntry>> listFolder(const std::filesystem::path& folder,
+                                              bool (*accept)(const std::filesystem::path&)) {
   std::error_code ec;
   if (!std::filesystem::is_directory(folder, ec)) {
     return Error{folder.string() + ": not a folder" + (ec ? " (" + ec.message() + ")" : "")};
@@ -30,7 +36,7 @@ Expected<std::vector<FolderEntry>> listFolder(const std::filesystem::path& folde
     std::error_code type_ec;
     if (it->is_directory(type_ec)) {
       folders.push_back({name, true});
-    } else if (isSupportedImage(it->path())) {
+    } else if (accept(it->path())) {
       files.push_back({name, false});
     }
   }
@@ -41,12 +47,17 @@ Expected<std::vector<FolderEntry>> listFolder(const std::filesystem::path& folde
   return folders;
 }
 
-void FileBrowserState::enter(const std::filesystem::path& new_folder) {
+std::filesystem::path normalisedFolder(const std::filesystem::path& folder) {
   std::error_code ec;
-  std::filesystem::path absolute = std::filesystem::absolute(new_folder, ec);
-  folder = (ec ? new_folder : absolute).lexically_normal();
+  const std::filesystem::path absolute = std::filesystem::absolute(folder, ec);
+  std::filesystem::path normal = (ec ? folder : absolute).lexically_normal();
   // "a/b/" normalises to "a/b/": drop the empty last element so parent_path() goes up.
-  if (folder.has_relative_path() && !folder.has_filename()) folder = folder.parent_path();
+  if (normal.has_relative_path() && !normal.has_filename()) normal = normal.parent_path();
+  return normal;
+}
+
+void FileBrowserState::enter(const std::filesystem::path& new_folder) {
+  folder = normalisedFolder(new_folder);
   stale = true;
 }
 

@@ -8,6 +8,9 @@
 
 namespace relume {
 
+/// The path's extension in lower case, with its dot (".exr"); empty when it has none.
+std::string lowercaseExtension(const std::filesystem::path& path);
+
 /// True for the extensions the viewer opens: .exr .hdr .pfm .png .jpg .jpeg (any case).
 bool isSupportedImage(const std::filesystem::path& path);
 
@@ -17,9 +20,19 @@ struct FolderEntry {
   bool operator==(const FolderEntry&) const = default;
 };
 
-/// Sub-folders (hidden ones skipped) then supported images, each sorted by name. Errors name the
-/// folder (missing, not a folder, no permission).
-Expected<std::vector<FolderEntry>> listFolder(const std::filesystem::path& folder);
+/// Sub-folders (hidden ones skipped) then the files `accept` takes, each sorted by name. Errors
+/// name the folder (missing, not a folder, no permission).
+Expected<std::vector<FolderEntry>> listFolder(const std::filesystem::path& folder,
+                                              bool (*accept)(const std::filesystem::path&));
+
+/// listFolder with the supported images.
+inline Expected<std::vector<FolderEntry>> listFolder(const std::filesystem::path& folder) {
+  return listFolder(folder, isSupportedImage);
+}
+
+/// `folder` made absolute (as given when that fails) and normalised, without a trailing
+/// separator, so that parent_path() goes up one folder.
+std::filesystem::path normalisedFolder(const std::filesystem::path& folder);
 
 /// State of a browser widget: the folder shown and its (cached) listing.
 struct FileBrowserState {

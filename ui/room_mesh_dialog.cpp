@@ -4,52 +4,22 @@
 #include <imgui_stdlib.h>
 
 #include <algorithm>
-#include <cctype>
-#include <system_error>
 
 #include "ui/panel_message.h"
 
 namespace relume {
 
 bool isSupportedMesh(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string ext = lowercaseExtension(path);
   return ext == ".obj" || ext == ".ply";
 }
 
 Expected<std::vector<FolderEntry>> listMeshFolder(const std::filesystem::path& folder) {
-  std::error_code ec;
-  if (!std::filesystem::is_directory(folder, ec)) {
-    return Error{folder.string() + ": not a folder" + (ec ? " (" + ec.message() + ")" : "")};
-  }
-  std::vector<FolderEntry> folders, files;
-  std::filesystem::directory_iterator it(
-      folder, std::filesystem::directory_options::skip_permission_denied, ec);
-  if (ec) return Error{folder.string() + ": cannot list (" + ec.message() + ")"};
-  for (; it != std::filesystem::directory_iterator(); it.increment(ec)) {
-    if (ec) return Error{folder.string() + ": cannot list (" + ec.message() + ")"};
-    const std::string name = it->path().filename().string();
-    if (name.empty() || name[0] == '.') continue;
-    std::error_code type_ec;
-    if (it->is_directory(type_ec)) {
-      folders.push_back({name, true});
-    } else if (isSupportedMesh(it->path())) {
-      files.push_back({name, false});
-    }
-  }
-  auto by_name = [](const FolderEntry& a, const FolderEntry& b) { return a.name < b.name; };
-  std::sort(folders.begin(), folders.end(), by_name);
-  std::sort(files.begin(), files.end(), by_name);
-  folders.insert(folders.end(), files.begin(), files.end());
-  return folders;
+  return listFolder(folder, isSupportedMesh);
 }
 
 void RoomMeshDialogState::enter(const std::filesystem::path& new_folder) {
-  std::error_code ec;
-  const std::filesystem::path absolute = std::filesystem::absolute(new_folder, ec);
-  folder = (ec ? new_folder : absolute).lexically_normal();
-  if (folder.has_relative_path() && !folder.has_filename()) folder = folder.parent_path();
+  folder = normalisedFolder(new_folder);
   stale = true;
 }
 

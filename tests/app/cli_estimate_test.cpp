@@ -2,9 +2,6 @@
 // folder (a box room OBJ and an equirect EXR probe): the summary lists every material, the report
 // is JSON, the second run reads the cache and --no-cache does not; bad usage exits 2; a project
 // whose probe or room mesh fails exits 1 naming the file. The real executable runs too.
-#include <sys/wait.h>
-
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -16,6 +13,7 @@
 #include "reconstruct/hdr_io.h"
 #include "reconstruct/project.h"
 #include "reconstruct/room_mesh.h"
+#include "support/radiometry_rooms.h"
 #include "support/run_cli.h"
 #include "support/test_support.h"
 
@@ -24,50 +22,16 @@ namespace {
 
 namespace fs = std::filesystem;
 using glm::dvec3;
+using test::runBinary;
 using test::runCli;
 using test::RunResult;
 
-// Runs the real executable, its output into files under `dir`.
-RunResult runBinary(const std::vector<std::string>& args, const fs::path& dir) {
-  std::string command = std::string("'") + RELUME_BINARY + "'";
-  for (const std::string& a : args) command += " '" + a + "'";
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  command += " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = test::readBytes(out);
-  r.err = test::readBytes(err);
-  return r;
-}
-
-void addRect(RoomMesh* room, dvec3 o, dvec3 a, dvec3 b, int material) {
-  std::vector<RoomPolyMesh::VertexHandle> vs;
-  for (const dvec3& p : {o, o + a, o + a + b, o + b}) {
-    vs.push_back(room->mesh.add_vertex({p.x, p.y, p.z}));
-  }
-  const auto fh = room->mesh.add_face(vs);
-  ASSERT_TRUE(fh.is_valid());
-  room->mesh.property(room->material, fh) = material;
-  room->mesh.property(room->primitive, fh) = -1;
-}
-
-const std::vector<std::string> kMaterials = {"floor", "ceiling", "walls", "lamp"};
+const std::vector<std::string>& kMaterials = test::kLampBoxMaterials;
 
 // A 2 x 2 x 2 m room with a lamp in a ceiling corner, as OBJ; a grey equirect probe with a bright
 // spot, as EXR; the project pointing at both.
 fs::path writeProject(const fs::path& dir) {
-  RoomMesh room;
-  for (const std::string& m : kMaterials) room.materials.push_back({m});
-  addRect(&room, {0, 0, 0}, {2, 0, 0}, {0, 2, 0}, 0);
-  addRect(&room, {0, 0, 2}, {0, 2, 0}, {1, 0, 0}, 1);
-  addRect(&room, {1, 0, 2}, {0, 1, 0}, {1, 0, 0}, 1);
-  addRect(&room, {1, 1, 2}, {0, 1, 0}, {1, 0, 0}, 3);
-  addRect(&room, {0, 0, 0}, {0, 2, 0}, {0, 0, 2}, 2);
-  addRect(&room, {2, 0, 0}, {0, 0, 2}, {0, 2, 0}, 2);
-  addRect(&room, {0, 0, 0}, {0, 0, 2}, {2, 0, 0}, 2);
-  addRect(&room, {0, 2, 0}, {2, 0, 0}, {0, 0, 2}, 2);
-  room.mesh.update_face_normals();
+  const RoomMesh room = test::lampBoxRoom();
   const Status mesh = writeRoomMesh(room, dir / "room.obj");
   EXPECT_TRUE(mesh) << mesh.message();
 

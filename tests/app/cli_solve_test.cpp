@@ -3,8 +3,6 @@
 // exits 1 naming the file and the field; bad usage exits 2. The real executable runs too.
 #include <OpenMesh/Core/IO/MeshIO.hh>
 
-#include <sys/wait.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -26,22 +24,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using test::runBinary;
 using test::runCli;
 using test::RunResult;
-
-// Runs the real executable, its output into files under `dir`.
-RunResult runBinary(const std::vector<std::string>& args, const fs::path& dir) {
-  std::string command = std::string("'") + RELUME_BINARY + "'";
-  for (const std::string& a : args) command += " '" + a + "'";
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  command += " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = test::readBytes(out);
-  r.err = test::readBytes(err);
-  return r;
-}
 
 // The synthetic room of reconstruct/synthetic_room.h (4.2 x 3.6 x 2.6 m, a bed snapped to a wall, a
 // table with a crate on it, a door and a picture), picked with 0.5 px of noise, saved as a project.

@@ -16,20 +16,14 @@
 
 #include "reconstruct/room_mesh.h"
 #include "reconstruct/synthetic_room.h"
+#include "support/solved_rooms.h"
 #include "support/test_support.h"
 
 namespace relume {
 namespace {
 
 namespace fs = std::filesystem;
-
-double faceArea(const RoomPolyMesh& mesh, RoomPolyMesh::FaceHandle f) {
-  std::vector<OpenMesh::Vec3d> p;
-  for (const auto v : mesh.fv_range(f)) p.push_back(mesh.point(v));
-  OpenMesh::Vec3d n(0, 0, 0);
-  for (size_t i = 0; i < p.size(); ++i) n += OpenMesh::cross(p[i], p[(i + 1) % p.size()]);
-  return 0.5 * n.norm();
-}
+using test::faceArea;
 
 double totalArea(const RoomMesh& room) {
   double area = 0.0;
@@ -59,20 +53,7 @@ RoomMesh smallRoom() {
       {"floor", {1, 0, 0}}, {"ceiling", {0, 1, 0}}, {"walls", {0, 0, 1}}, {"furniture", {1, 1, 0}}};
   const auto add = [&](int id, PrimitiveKind kind, int material, glm::dvec3 lo, glm::dvec3 hi,
                        Axis axis = Axis::kX, double offset = 0.0) {
-    Primitive p;
-    p.id = id;
-    p.kind = kind;
-    p.material = material;
-    p.wall_axis = axis;
-    primitives.push_back(p);
-    SolvedPrimitive s;
-    s.id = id;
-    s.kind = kind;
-    s.wall_axis = axis;
-    s.offset.metres = offset;
-    s.min = lo;
-    s.max = hi;
-    solution.primitives.push_back(s);
+    test::addSolvedPrimitive(&solution, &primitives, id, kind, material, lo, hi, {}, axis, offset);
   };
   using K = PrimitiveKind;
   add(1, K::kFloor, 0, {-2, -1.5, 0}, {2, 1.5, 0});

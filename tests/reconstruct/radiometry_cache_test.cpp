@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include "support/radiometry_rooms.h"
 #include "support/test_support.h"
 
 namespace relume {
@@ -22,34 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using glm::dvec3;
-
-void addRect(RoomMesh* room, dvec3 o, dvec3 a, dvec3 b, int material) {
-  std::vector<RoomPolyMesh::VertexHandle> vs;
-  for (const dvec3& p : {o, o + a, o + a + b, o + b}) {
-    vs.push_back(room->mesh.add_vertex({p.x, p.y, p.z}));
-  }
-  const auto fh = room->mesh.add_face(vs);
-  ASSERT_TRUE(fh.is_valid());
-  room->mesh.property(room->material, fh) = material;
-  room->mesh.property(room->primitive, fh) = -1;
-}
-
-// A 2 x 2 x 2 m box room with a lamp in the ceiling: floor 0, ceiling 1, walls 2, lamp 3.
-RoomMesh makeRoom(double wall_x = 2.0) {
-  RoomMesh room;
-  room.materials = {{"floor"}, {"ceiling"}, {"walls"}, {"lamp"}};
-  const double w = 2.0, d = 2.0, h = 2.0;
-  addRect(&room, {0, 0, 0}, {w, 0, 0}, {0, d, 0}, 0);
-  addRect(&room, {0, 0, h}, {0, d, 0}, {1.0, 0, 0}, 1);
-  addRect(&room, {1.0, 0, h}, {0, 1.0, 0}, {1.0, 0, 0}, 1);
-  addRect(&room, {1.0, 1.0, h}, {0, 1.0, 0}, {1.0, 0, 0}, 3);
-  addRect(&room, {0, 0, 0}, {0, d, 0}, {0, 0, h}, 2);
-  addRect(&room, {wall_x, 0, 0}, {0, 0, h}, {0, d, 0}, 2);
-  addRect(&room, {0, 0, 0}, {0, 0, h}, {w, 0, 0}, 2);
-  addRect(&room, {0, d, 0}, {w, 0, 0}, {0, 0, h}, 2);
-  room.mesh.update_face_normals();
-  return room;
-}
+using test::lampBoxRoom;
 
 EnvironmentMap makeMap() {
   EnvironmentMap map;
@@ -88,7 +62,7 @@ uint64_t keyOf(const RoomMesh& mesh, const EnvironmentMap& map, const ProbePose&
 // One estimate shared by the tests (small: ~60 patches, a 2^3 volume).
 const Radiometry& estimate() {
   static const Radiometry r = [] {
-    const RoomMesh room = makeRoom();
+    const RoomMesh room = lampBoxRoom();
     Expected<Radiometry> e =
         estimateRadiometry(room, makeMap(), makePose(), kLo, kHi, smallOptions());
     EXPECT_TRUE(e.ok()) << (e.ok() ? "" : e.error().message);
@@ -170,20 +144,20 @@ void expectStructurallySound(const Radiometry& r) {
 // The key
 
 TEST(RadiometryCache, KeyChangesWithEveryInputAndNothingElse) {
-  const RoomMesh room = makeRoom();
+  const RoomMesh room = lampBoxRoom();
   const EnvironmentMap map = makeMap();
   const ProbePose pose = makePose();
   const RadiometryOptions options = smallOptions();
   const uint64_t key = keyOf(room, map, pose, options);
 
   // The same inputs, built again: the same key.
-  EXPECT_EQ(keyOf(makeRoom(), makeMap(), makePose(), smallOptions()), key);
+  EXPECT_EQ(keyOf(lampBoxRoom(), makeMap(), makePose(), smallOptions()), key);
 
   // A mesh vertex.
-  EXPECT_NE(keyOf(makeRoom(2.0 + 1e-9), map, pose, options), key);
+  EXPECT_NE(keyOf(lampBoxRoom(2.0 + 1e-9), map, pose, options), key);
   // A material's name.
   {
-    RoomMesh renamed = makeRoom();
+    RoomMesh renamed = lampBoxRoom();
     renamed.materials[2].name = "wall";
     EXPECT_NE(keyOf(renamed, map, pose, options), key);
   }
@@ -361,7 +335,7 @@ TEST(RadiometryCache, FlippedBytesNeverCrashOrGiveAnUnsoundEstimate) {
 
 TEST(RadiometryCache, SecondCallReadsTheCacheAndGivesTheSameResult) {
   const fs::path project = test::outputDir() / "room.relume.json";
-  const RoomMesh room = makeRoom();
+  const RoomMesh room = lampBoxRoom();
   const EnvironmentMap map = makeMap();
   bool from_cache = true;
   std::string note = "x";
@@ -415,8 +389,9 @@ TEST(RadiometryCache, UnwritableCacheFolderStillGivesTheResultWithANote) {
   test::writeBytes(dir / "room.cache", "in the way");
   bool from_cache = true;
   std::string note;
-  Expected<Radiometry> r = estimateRadiometryCached(
-      makeRoom(), makeMap(), makePose(), kLo, kHi, smallOptions(), project, {}, &from_cache, &note);
+  Expected<Radiometry> r =
+      estimateRadiometryCached(lampBoxRoom(), makeMap(), makePose(), kLo, kHi, smallOptions(),
+                               project, {}, &from_cache, &note);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_FALSE(from_cache);
   EXPECT_NE(note.find("not cached"), std::string::npos) << note;

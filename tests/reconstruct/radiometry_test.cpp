@@ -18,6 +18,7 @@
 #include "reconstruct/latlong.h"
 #include "reconstruct/room_solve.h"
 #include "reconstruct/synthetic_room.h"
+#include "support/radiometry_rooms.h"
 #include "support/test_support.h"
 
 namespace relume {
@@ -25,20 +26,10 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 using glm::dvec3;
+using test::addRect;
 
 // ---------------------------------------------------------------------------------------------
 // A box room built by hand
-
-void addRect(RoomMesh* room, dvec3 o, dvec3 a, dvec3 b, int material) {
-  std::vector<RoomPolyMesh::VertexHandle> vs;
-  for (const dvec3& p : {o, o + a, o + a + b, o + b}) {
-    vs.push_back(room->mesh.add_vertex({p.x, p.y, p.z}));
-  }
-  const auto fh = room->mesh.add_face(vs);
-  ASSERT_TRUE(fh.is_valid());
-  room->mesh.property(room->material, fh) = material;
-  room->mesh.property(room->primitive, fh) = -1;
-}
 
 enum Material { kFloor, kCeiling, kWallX, kWallY, kLamp, kCupboardTop, kMaterialCount };
 

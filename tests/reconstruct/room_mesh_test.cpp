@@ -18,12 +18,14 @@
 #include <gtest/gtest.h>
 
 #include "reconstruct/synthetic_room.h"
+#include "support/solved_rooms.h"
 #include "support/test_support.h"
 
 namespace relume {
 namespace {
 
 namespace fs = std::filesystem;
+using test::faceArea;
 
 // Ids of the test room.
 enum : int {
@@ -50,21 +52,8 @@ struct TestRoom {
 
   void add(int id, PrimitiveKind kind, int material, glm::dvec3 lo, glm::dvec3 hi,
            SupportRef support = {}, Axis axis = Axis::kX, double offset = 0.0) {
-    Primitive p;
-    p.id = id;
-    p.kind = kind;
-    p.material = material;
-    p.wall_axis = axis;
-    p.support = support;
-    primitives.push_back(p);
-    SolvedPrimitive s;
-    s.id = id;
-    s.kind = kind;
-    s.wall_axis = axis;
-    s.offset.metres = offset;
-    s.min = lo;
-    s.max = hi;
-    solution.primitives.push_back(s);
+    test::addSolvedPrimitive(&solution, &primitives, id, kind, material, lo, hi, support, axis,
+                             offset);
   }
   void remove(int id) {
     std::erase_if(primitives, [&](const Primitive& p) { return p.id == id; });
@@ -98,14 +87,6 @@ OpenMesh::Vec3d centroid(const RoomPolyMesh& mesh, RoomPolyMesh::FaceHandle f) {
   int n = 0;
   for (const auto v : mesh.fv_range(f)) c += mesh.point(v), ++n;
   return c / n;
-}
-
-double faceArea(const RoomPolyMesh& mesh, RoomPolyMesh::FaceHandle f) {
-  std::vector<OpenMesh::Vec3d> p;
-  for (const auto v : mesh.fv_range(f)) p.push_back(mesh.point(v));
-  OpenMesh::Vec3d n(0, 0, 0);
-  for (size_t i = 0; i < p.size(); ++i) n += OpenMesh::cross(p[i], p[(i + 1) % p.size()]);
-  return 0.5 * n.norm();
 }
 
 std::map<int, double> areaByPrimitive(const RoomMesh& room) {

@@ -1,7 +1,8 @@
 #pragma once
 // The Xvfb + xdotool harness of the window tests (header-only, as each test executable links
 // only test_support.cpp): a child process killed and reaped when it goes out of scope, a
-// private X server on a free display, and xdotool runs on it.
+// private X server on a free display, xdotool runs on it, and the fixture that drives the real
+// relume window there.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -17,10 +18,15 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "support/test_support.h"
 
 namespace relume::test {
 
@@ -178,6 +184,112 @@ class XSession {
   std::filesystem::path dir_;
   std::string display_;
   std::unique_ptr<Child> xvfb_;
+};
+
+/// The fixture of the window tests: a private 1280x800 X server (the test is skipped without
+/// Xvfb and xdotool), the test's output folder, and the real relume window (RELUME_BINARY)
+/// started there and driven with real X input. What relume prints is how the tests follow it.
+class WindowTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!onPath("Xvfb") || !onPath("xdotool")) {
+      GTEST_SKIP() << "needs Xvfb and xdotool (Debian packages xvfb, xdotool) on PATH";
+    }
+    dir_ = outputDir();
+    x_ = std::make_unique<XSession>(dir_, "1280x800x24");
+    ASSERT_TRUE(x_->ok()) << "Xvfb did not start: " << x_->log();
+  }
+
+  /// Starts relume with `--size WxH` and `args` in the output folder (stdout and stderr to
+  /// NAME.out and NAME.err there, which log() then reads), waits for its window, moves the
+  /// pointer to `pointer` and focuses it. Returns the window's id, "" when it did not come up.
+  std::string start(std::unique_ptr<Child>& child, const std::vector<std::string>& args,
+                    const std::string& name, glm::ivec2 size, glm::ivec2 pointer) {
+    Child::Spec spec;
+    spec.argv = {RELUME_BINARY, "--size", std::to_string(size.x) + "x" + std::to_string(size.y)};
+    spec.argv.insert(spec.argv.end(), args.begin(), args.end());
+    spec.display = x_->display();
+    spec.cwd = dir_;
+    spec.out = dir_ / (name + ".out");
+    spec.err = dir_ / (name + ".err");
+    out_ = spec.out;
+    err_ = spec.err;
+    child = std::make_unique<Child>(spec);
+    if (!child->started()) return "";
+    const std::string found = x_->xdotool({"search", "--sync", "--onlyvisible", "--name", "Relume"},
+                                          std::chrono::seconds(60));
+    if (found.empty()) return "";
+    const std::string window = found.substr(0, found.find('\n'));
+    x_->xdotool(
+        {"mousemove", "--window", window, std::to_string(pointer.x), std::to_string(pointer.y)});
+    x_->xdotool({"windowfocus", window});
+    return window;
+  }
+
+  /// The last started window's stdout so far.
+  std::string log() const { return readFile(out_); }
+  /// How often `text` stands in log().
+  int count(const std::string& text) const {
+    const std::string l = log();
+    int n = 0;
+    for (size_t at = l.find(text); at != std::string::npos; at = l.find(text, at + 1)) ++n;
+    return n;
+  }
+  /// Waits until log() holds `text` (at least `n` times); a timeout fails the test, showing
+  /// stdout and stderr.
+  bool waitLog(const std::string& text) { return waitLog(text, wait_timeout_); }
+  bool waitLog(const std::string& text, std::chrono::milliseconds timeout) {
+    const bool found = waitUntil([&] { return log().find(text) != std::string::npos; }, timeout);
+    EXPECT_TRUE(found) << "no '" << text << "' on stdout:\n"
+                       << log() << "\nstderr:\n"
+                       << readFile(err_);
+    return found;
+  }
+  bool waitCount(const std::string& text, int n) { return waitCount(text, n, wait_timeout_); }
+  bool waitCount(const std::string& text, int n, std::chrono::milliseconds timeout) {
+    const bool found = waitUntil([&] { return count(text) >= n; }, timeout);
+    EXPECT_TRUE(found) << "not " << n << " x '" << text << "' on stdout:\n"
+                       << log() << "\nstderr:\n"
+                       << readFile(err_);
+    return found;
+  }
+  /// The last "NAME at X,Y" relume announced: where a widget the test clicks is drawn.
+  std::optional<glm::ivec2> anchor(const std::string& name) const {
+    const std::string l = log();
+    const std::regex re(name + " at ([0-9]+),([0-9]+)");
+    std::optional<glm::ivec2> found;
+    for (auto it = std::sregex_iterator(l.begin(), l.end(), re); it != std::sregex_iterator();
+         ++it) {
+      found = glm::ivec2(std::stoi((*it)[1]), std::stoi((*it)[2]));
+    }
+    return found;
+  }
+
+  /// A left click at window pixel `at`, with pauses so that a frame sees each event.
+  void click(const std::string& window, glm::ivec2 at) {
+    x_->xdotool({"mousemove", "--window", window, std::to_string(at.x), std::to_string(at.y),
+                 "sleep", "0.2", "click", "1", "sleep", "0.2"});
+  }
+  /// The keys (xdotool names: "o", "ctrl+z", "Left") one after another.
+  void keys(const std::vector<std::string>& names) {
+    std::vector<std::string> a;
+    for (const std::string& k : names) a.insert(a.end(), {"key", k, "sleep", "0.15"});
+    x_->xdotool(a);
+  }
+
+  /// Ctrl+Q (to the focused window), then the exit code must be 0 within `timeout`. Call it in
+  /// ASSERT_NO_FATAL_FAILURE, so that the test stops when relume does not quit.
+  void quit(std::unique_ptr<Child>& child,
+            std::chrono::milliseconds timeout = std::chrono::seconds(30)) {
+    keys({"ctrl+q"});
+    const std::optional<int> rc = child->wait(timeout);
+    ASSERT_TRUE(rc.has_value()) << "relume did not quit on Ctrl+Q";
+    EXPECT_EQ(*rc, 0) << readFile(err_);
+  }
+
+  std::filesystem::path dir_, out_, err_;
+  std::unique_ptr<XSession> x_;
+  std::chrono::milliseconds wait_timeout_ = std::chrono::seconds(60);  // waitLog's default
 };
 
 }  // namespace relume::test

@@ -156,74 +156,40 @@ bool updateDocs() {
   return update && std::string(update) == "1";
 }
 
-class EstimateE2E : public ::testing::Test {
- protected:
-  void SetUp() override {
-    if (!test::onPath("Xvfb") || !test::onPath("xdotool")) {
-      GTEST_SKIP() << "needs Xvfb and xdotool (Debian packages xvfb, xdotool) on PATH";
-    }
-    dir_ = test::outputDir();
-    x_ = std::make_unique<test::XSession>(dir_, "1280x800x24");
-    ASSERT_TRUE(x_->ok()) << "Xvfb did not start: " << x_->log();
-  }
+// A project whose room is the OBJ `obj` (probe centre `centre`) and whose probe the equirect
+// `probe`.
+Project importedRoomProject(const fs::path& probe, const fs::path& obj, const glm::dvec3& centre) {
+  Project project;
+  project.probe.path = probe;
+  project.probe.mapping = ProbeMapping::kEquirect;
+  project.probe.latlong_width = 1024;
+  ProjectRoomMesh room;
+  room.path = obj;
+  room.probe_centre_m = centre;
+  project.room_mesh = room;
+  return project;
+}
 
-  std::string start(std::unique_ptr<Child>& child, const std::vector<std::string>& args,
-                    const std::string& name) {
-    Child::Spec spec;
-    spec.argv = {RELUME_BINARY, "--size", std::to_string(kW) + "x" + std::to_string(kH)};
-    spec.argv.insert(spec.argv.end(), args.begin(), args.end());
-    spec.display = x_->display();
-    spec.cwd = dir_;
-    spec.out = dir_ / (name + ".out");
-    spec.err = dir_ / (name + ".err");
-    out_ = spec.out;
-    err_ = spec.err;
-    child = std::make_unique<Child>(spec);
-    if (!child->started()) return "";
-    const std::string found =
-        x_->xdotool({"search", "--sync", "--onlyvisible", "--name", "Relume"}, 60s);
-    if (found.empty()) return "";
-    const std::string window = found.substr(0, found.find('\n'));
-    x_->xdotool({"mousemove", "--window", window, "900", "400"});
-    x_->xdotool({"windowfocus", window});
-    return window;
+class EstimateE2E : public test::WindowTest {
+ protected:
+  // Saves `project` as `file` and opens it in the window (with `extra` arguments); the window's
+  // id, "" when it did not come up.
+  std::string open(std::unique_ptr<Child>& child, const Project& project, const fs::path& file,
+                   const std::string& name, const std::vector<std::string>& extra = {}) {
+    const Status saved = saveProject(project, file);
+    EXPECT_TRUE(saved.ok()) << saved.message();
+    if (!saved.ok()) return "";
+    std::vector<std::string> args = {"--project", file.string(), "--frames", "100000"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return start(child, args, name, {kW, kH}, {900, 400});
   }
-  std::string log() const { return readFile(out_); }
-  int count(const std::string& text) const {
-    const std::string l = log();
-    int n = 0;
-    for (size_t at = l.find(text); at != std::string::npos; at = l.find(text, at + 1)) ++n;
-    return n;
-  }
-  bool waitCount(const std::string& text, int n, std::chrono::milliseconds timeout = 60s) {
-    const bool found = waitUntil([&] { return count(text) >= n; }, timeout);
-    EXPECT_TRUE(found) << "not " << n << " x '" << text << "' on stdout:\n"
-                       << log() << "\nstderr:\n"
-                       << readFile(err_);
-    return found;
-  }
-  bool waitLog(const std::string& text, std::chrono::milliseconds timeout = 60s) {
-    return waitCount(text, 1, timeout);
-  }
-  // The last "NAME at X,Y" announced.
-  std::optional<glm::ivec2> anchor(const std::string& name) const {
-    const std::string l = log();
-    const std::regex re(name + " at ([0-9]+),([0-9]+)");
-    std::optional<glm::ivec2> found;
-    for (auto it = std::sregex_iterator(l.begin(), l.end(), re); it != std::sregex_iterator();
-         ++it) {
-      found = glm::ivec2(std::stoi((*it)[1]), std::stoi((*it)[2]));
-    }
-    return found;
-  }
-  void click(const std::string& window, glm::ivec2 at) {
-    x_->xdotool({"mousemove", "--window", window, std::to_string(at.x), std::to_string(at.y),
-                 "sleep", "0.2", "click", "1", "sleep", "0.2"});
-  }
-  void keys(const std::vector<std::string>& names) {
-    std::vector<std::string> a;
-    for (const std::string& k : names) a.insert(a.end(), {"key", k, "sleep", "0.15"});
-    x_->xdotool(a);
+  // The toolbar's Estimate button, once drawn; true when the estimate is done without failing.
+  bool estimateFromToolbar(const std::string& window, std::chrono::milliseconds timeout) {
+    if (!waitLog("menu: Estimate button at")) return false;
+    click(window, *anchor("menu: Estimate button"));
+    if (!waitLog("estimate: done: ", timeout)) return false;
+    EXPECT_EQ(log().find("estimate failed"), std::string::npos) << log();
+    return true;
   }
   // F12 with the pointer over the view; waits for the file and copies it to `name` (and to
   // docs/images with RELUME_UPDATE_DOCS=1).
@@ -242,22 +208,13 @@ class EstimateE2E : public ::testing::Test {
     }
   }
 
-  fs::path dir_, out_, err_;
   int shot_ = 0;
-  std::unique_ptr<test::XSession> x_;
 };
 
 TEST_F(EstimateE2E, EstimateAnImportedRoomSwitchOverlaysUndoASettingReestimateAndSave) {
   writeRoom(dir_ / "room.obj");
   ASSERT_TRUE(writeExr(dir_ / "probe.exr", renderProbe(1024, 512)).ok());
-  Project project;
-  project.probe.path = dir_ / "probe.exr";
-  project.probe.mapping = ProbeMapping::kEquirect;
-  project.probe.latlong_width = 1024;
-  ProjectRoomMesh room;
-  room.path = dir_ / "room.obj";
-  room.probe_centre_m = kCentre;
-  project.room_mesh = room;
+  Project project = importedRoomProject(dir_ / "probe.exr", dir_ / "room.obj", kCentre);
   // Small settings: the test is about the window, not the accuracy.
   project.radiometry.patch_area_m2 = 0.2;
   project.radiometry.min_patch_area_m2 = 0.05;
@@ -266,11 +223,8 @@ TEST_F(EstimateE2E, EstimateAnImportedRoomSwitchOverlaysUndoASettingReestimateAn
   project.radiometry.volume_resolution = 4;
   project.radiometry.volume_rays = 64;
   const fs::path saved = dir_ / "room.relume.json";
-  ASSERT_TRUE(saveProject(project, saved).ok());
-
   std::unique_ptr<Child> relume;
-  const std::string window =
-      start(relume, {"--project", saved.string(), "--frames", "100000"}, "estimate");
+  const std::string window = open(relume, project, saved, "estimate");
   ASSERT_FALSE(window.empty()) << readFile(err_);
   ASSERT_TRUE(waitLog("relume: loaded " + (dir_ / "probe.exr").string()));
   ASSERT_TRUE(waitLog("menu: Estimate button at"));
@@ -357,10 +311,7 @@ TEST_F(EstimateE2E, EstimateAnImportedRoomSwitchOverlaysUndoASettingReestimateAn
   EXPECT_NE(log().find("3 hole-filling iterations (converged"), std::string::npos) << log();
   EXPECT_NE(log().find("(from the cache)"), std::string::npos) << log();
   x_->xdotool({"mousemove", "--window", window, "1000", "500", "sleep", "0.5"});
-  keys({"ctrl+q"});
-  const std::optional<int> rc = relume->wait(30s);
-  ASSERT_TRUE(rc.has_value()) << "relume did not quit on Ctrl+Q";
-  EXPECT_EQ(*rc, 0) << readFile(err_);
+  ASSERT_NO_FATAL_FAILURE(quit(relume));
   EXPECT_EQ(readFile(err_).find("GL error"), std::string::npos) << readFile(err_);
   const std::string final_log = log();
   std::smatch frame;
@@ -403,37 +354,22 @@ TEST_F(EstimateE2E, BlenderRoomImportedAndEstimated) {
                         std::regex("\"position\": \\[\\s*(-?[0-9.eE+-]+),\\s*(-?[0-9.eE+-]+),"
                                    "\\s*(-?[0-9.eE+-]+)")))
       << truth.substr(0, 400);
-  Project project;
-  project.probe.path = fixture / "probe.exr";
-  project.probe.mapping = ProbeMapping::kEquirect;
-  project.probe.latlong_width = 1024;
-  ProjectRoomMesh room;
-  room.path = fixture / "room.obj";
-  room.probe_centre_m =
-      glm::dvec3(std::stod(position[1]), std::stod(position[2]), std::stod(position[3]));
-  project.room_mesh = room;
+  Project project = importedRoomProject(
+      fixture / "probe.exr", fixture / "room.obj",
+      glm::dvec3(std::stod(position[1]), std::stod(position[2]), std::stod(position[3])));
   project.radiometry.volume_resolution = 4;  // the volume is not shown in the window
   project.radiometry.volume_rays = 64;
-  const fs::path saved = dir_ / "blender-room.relume.json";
-  ASSERT_TRUE(saveProject(project, saved).ok());
   std::unique_ptr<Child> relume;
-  const std::string window =
-      start(relume, {"--project", saved.string(), "--frames", "100000"}, "blender");
+  const std::string window = open(relume, project, dir_ / "blender-room.relume.json", "blender");
   ASSERT_FALSE(window.empty()) << readFile(err_);
   ASSERT_TRUE(waitLog("relume: loaded "));
-  ASSERT_TRUE(waitLog("menu: Estimate button at"));
-  click(window, *anchor("menu: Estimate button"));
-  ASSERT_TRUE(waitLog("estimate: done: ", 120s));
-  EXPECT_EQ(log().find("estimate failed"), std::string::npos) << log();
+  ASSERT_TRUE(estimateFromToolbar(window, 120s));
   click(window, {1258, 249});  // close the Modelling panel
   x_->xdotool({"mousemove", "--window", window, "1000", "400", "sleep", "0.3"});
   keys({"minus", "minus", "Up", "Up"});
   std::this_thread::sleep_for(500ms);
   screenshot(window, "estimate-blender-room.png");
-  keys({"ctrl+q"});
-  const std::optional<int> rc = relume->wait(30s);
-  ASSERT_TRUE(rc.has_value());
-  EXPECT_EQ(*rc, 0) << readFile(err_);
+  ASSERT_NO_FATAL_FAILURE(quit(relume));
 }
 
 // The sample project (modelled from real picks), estimated in the window: the reflectance
@@ -447,18 +383,13 @@ TEST_F(EstimateE2E, HotelRoomSampleReflectanceOverlay) {
   project.radiometry.rays_per_patch = 128;
   project.radiometry.volume_resolution = 4;
   project.radiometry.volume_rays = 64;
-  const fs::path copy = dir_ / "hotel-room.relume.json";
-  ASSERT_TRUE(saveProject(project, copy).ok());
   std::unique_ptr<Child> relume;
   // Redrawing continuously, so the frame times with and without the overlay can be compared.
   const std::string window =
-      start(relume, {"--project", copy.string(), "--frames", "100000", "--continuous"}, "hotel");
+      open(relume, project, dir_ / "hotel-room.relume.json", "hotel", {"--continuous"});
   ASSERT_FALSE(window.empty()) << readFile(err_);
   ASSERT_TRUE(waitLog("relume: loaded "));
-  ASSERT_TRUE(waitLog("menu: Estimate button at"));
-  click(window, *anchor("menu: Estimate button"));
-  ASSERT_TRUE(waitLog("estimate: done: ", 120s));
-  EXPECT_EQ(log().find("estimate failed"), std::string::npos) << log();
+  ASSERT_TRUE(estimateFromToolbar(window, 120s));
   std::smatch done;
   const std::string out = log();
   ASSERT_TRUE(std::regex_search(out, done, std::regex("estimate: done: ([0-9]+) patches")));
@@ -469,10 +400,7 @@ TEST_F(EstimateE2E, HotelRoomSampleReflectanceOverlay) {
   keys({"o", "o", "o", "o"});
   ASSERT_TRUE(waitLog("estimate overlay: off"));
   std::this_thread::sleep_for(2s);  // frames without it
-  keys({"ctrl+q"});
-  const std::optional<int> rc = relume->wait(30s);
-  ASSERT_TRUE(rc.has_value());
-  EXPECT_EQ(*rc, 0) << readFile(err_);
+  ASSERT_NO_FATAL_FAILURE(quit(relume));
   const std::string final_log = log();
   std::smatch t;
   const std::regex with(

@@ -102,15 +102,12 @@ Image syntheticRoom(int width, int height) {
   return image;
 }
 
-class ModellingE2E : public ::testing::Test {
+class ModellingE2E : public test::WindowTest {
  protected:
   void SetUp() override {
-    if (!test::onPath("Xvfb") || !test::onPath("xdotool")) {
-      GTEST_SKIP() << "needs Xvfb and xdotool (Debian packages xvfb, xdotool) on PATH";
-    }
-    dir_ = test::outputDir();
-    x_ = std::make_unique<test::XSession>(dir_, "1280x800x24");
-    ASSERT_TRUE(x_->ok()) << "Xvfb did not start: " << x_->log();
+    wait_timeout_ = 30s;
+    WindowTest::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
     probe_ = dir_ / "room.exr";
     ASSERT_TRUE(writeExr(probe_, syntheticRoom(2048, 1024)).ok());
   }
@@ -118,32 +115,7 @@ class ModellingE2E : public ::testing::Test {
   // Starts relume with `args` (in the output folder) and waits for its window.
   std::string start(std::unique_ptr<Child>& child, const std::vector<std::string>& args,
                     const std::string& name) {
-    Child::Spec spec;
-    spec.argv = {RELUME_BINARY, "--size", std::to_string(kW) + "x" + std::to_string(kH)};
-    spec.argv.insert(spec.argv.end(), args.begin(), args.end());
-    spec.display = x_->display();
-    spec.cwd = dir_;
-    spec.out = dir_ / (name + ".out");
-    spec.err = dir_ / (name + ".err");
-    out_ = spec.out;
-    err_ = spec.err;
-    child = std::make_unique<Child>(spec);
-    if (!child->started()) return "";
-    const std::string found =
-        x_->xdotool({"search", "--sync", "--onlyvisible", "--name", "Relume"}, 60s);
-    if (found.empty()) return "";
-    const std::string window = found.substr(0, found.find('\n'));
-    x_->xdotool({"mousemove", "--window", window, "600", "400"});
-    x_->xdotool({"windowfocus", window});
-    return window;
-  }
-  std::string log() const { return readFile(out_); }
-  bool waitLog(const std::string& text, std::chrono::milliseconds timeout = 30s) {
-    const bool found = waitUntil([&] { return log().find(text) != std::string::npos; }, timeout);
-    EXPECT_TRUE(found) << "no '" << text << "' on stdout:\n"
-                       << log() << "\nstderr:\n"
-                       << readFile(err_);
-    return found;
+    return WindowTest::start(child, args, name, {kW, kH}, {600, 400});
   }
 
   // The window pixel (rounded, as the pointer lands on whole pixels) of a world point.
@@ -174,18 +146,8 @@ class ModellingE2E : public ::testing::Test {
     a.insert(a.end(), {"sleep", "0.15", "mouseup", "1", "sleep", "0.15"});
     x_->xdotool(a);
   }
-  void click(const std::string& window, glm::ivec2 at) {
-    x_->xdotool({"mousemove", "--window", window, std::to_string(at.x), std::to_string(at.y),
-                 "sleep", "0.2", "click", "1", "sleep", "0.2"});
-  }
-  void keys(const std::vector<std::string>& names) {
-    std::vector<std::string> a;
-    for (const std::string& k : names) a.insert(a.end(), {"key", k, "sleep", "0.15"});
-    x_->xdotool(a);
-  }
 
-  fs::path dir_, probe_, out_, err_;
-  std::unique_ptr<test::XSession> x_;
+  fs::path probe_;
 };
 
 TEST_F(ModellingE2E, DrawLinesPlaceABoxSaveAndReopen) {
@@ -287,10 +249,7 @@ TEST_F(ModellingE2E, DrawLinesPlaceABoxSaveAndReopen) {
   keys({"Delete"});
   ASSERT_TRUE(waitLog("tool: deleted line 6"));
 
-  keys({"ctrl+q"});
-  const std::optional<int> rc = relume->wait(30s);
-  ASSERT_TRUE(rc.has_value()) << "relume did not quit on Ctrl+Q";
-  EXPECT_EQ(*rc, 0) << readFile(err_);
+  ASSERT_NO_FATAL_FAILURE(quit(relume));
   const std::string out = log();
   std::smatch frame;
   if (std::regex_search(out, frame,
@@ -368,10 +327,8 @@ TEST_F(ModellingE2E, DrawLinesPlaceABoxSaveAndReopen) {
   // The view it was saved with (pitched up again to draw the last line), the wireframe on it.
   x_->xdotool({"mousemove", "--window", window2, "560", "520", "sleep", "0.5", "key", "F12"});
   EXPECT_TRUE(waitUntil([&] { return fs::exists(dir_ / "relume-screenshot-001.png"); }, 30s));
-  x_->xdotool({"mousemove", "--window", window2, "600", "400", "sleep", "0.3", "key", "ctrl+q"});
-  const std::optional<int> rc2 = again->wait(30s);
-  ASSERT_TRUE(rc2.has_value());
-  EXPECT_EQ(*rc2, 0) << readFile(err_);
+  x_->xdotool({"mousemove", "--window", window2, "600", "400", "sleep", "0.3"});
+  ASSERT_NO_FATAL_FAILURE(quit(again));
 }
 
 TEST_F(ModellingE2E, MalformedProjectIsAnErrorNotACrash) {
@@ -392,10 +349,8 @@ TEST_F(ModellingE2E, MalformedProjectIsAnErrorNotACrash) {
   // The probe given beside it still opens (loading runs in the background: wait for it, a fixed
   // frame count races the load on a fast machine).
   EXPECT_TRUE(waitLog("relume: loaded " + probe_.string()));
-  x_->xdotool({"mousemove", "--window", window, "600", "400", "sleep", "0.3", "key", "ctrl+q"});
-  const std::optional<int> rc = relume->wait(60s);
-  ASSERT_TRUE(rc.has_value()) << "relume did not quit on Ctrl+Q";
-  EXPECT_EQ(*rc, 0);
+  x_->xdotool({"mousemove", "--window", window, "600", "400", "sleep", "0.3"});
+  ASSERT_NO_FATAL_FAILURE(quit(relume, 60s));
   const std::string err = readFile(err_);
   EXPECT_NE(err.find("bad.relume.json"), std::string::npos) << err;
   EXPECT_NE(err.find("lines[0]"), std::string::npos) << err;
