@@ -227,20 +227,24 @@ struct VolumeRun {
   IrradianceVolume volume;
 };
 
+// `area_lights`: the important lights' share of the all-light set by area sampling (the
+// pipeline's way); false: sphere rays only, the baseline.
 VolumeRun runVolume(const BlenderRoom& room, const Radiometry& r, int resolution, int rays,
-                    uint64_t seed, int repeats) {
+                    uint64_t seed, int repeats, bool area_lights = true, int light_samples = 4) {
   std::vector<glm::dvec3> radiosity(r.reflectance.patches.size());
   for (size_t i = 0; i < radiosity.size(); ++i) radiosity[i] = r.reflectance.patches[i].radiosity;
   IrradianceVolumeOptions options;
   options.resolution_x = options.resolution_y = options.resolution_z = resolution;
   options.rays_per_point = rays;
   options.seed = seed;
+  options.important_samples = light_samples;
   VolumeRun run;
   std::string failure;
   run.seconds = medianSeconds(
       [&] {
         Expected<IrradianceVolume> v = computeIrradianceVolume(
-            r.observed.scene, radiosity, r.lights.patch_is_important, room.lo, room.hi, options);
+            r.observed.scene, radiosity, r.lights.patch_is_important, room.lo, room.hi, options, {},
+            area_lights ? &r.observed.patches.patches : nullptr);
         if (!v) {
           failure = v.error().message;
           return;
@@ -402,6 +406,7 @@ std::string benchRadiometry(const BenchContext& context) {
   const int reference_rays = context.quick ? 8192 : 16384;
   struct VolumeRow {
     int resolution, rays;
+    bool area_lights;
     double seconds;
     double error, error_unimportant;  // < 0: not measured
   };
@@ -410,28 +415,36 @@ std::string benchRadiometry(const BenchContext& context) {
   const auto reference = [&](int resolution) -> const IrradianceVolume& {
     auto it = references.find(resolution);
     if (it == references.end())
-      it = references.emplace(resolution, runVolume(room, rd, resolution, reference_rays, 7, 1))
+      it = references
+               .emplace(resolution, runVolume(room, rd, resolution, reference_rays, 7, 1, true, 64))
                .first;
     return it->second.volume;
   };
-  std::vector<std::pair<int, int>> volume_points = {{8, 1024}, {16, 256}, {16, 1024}};
-  if (!context.quick) volume_points.insert(volume_points.end(), {{16, 4096}, {32, 1024}});
-  for (const auto& [res, rays] : volume_points) {
-    const VolumeRun v = runVolume(room, rd, res, rays, 1, res >= 32 ? 1 : volume_repeats);
+  struct VolumePoint {
+    int resolution, rays;
+    bool area_lights;
+  };
+  std::vector<VolumePoint> volume_points = {
+      {8, 1024, true}, {16, 256, true}, {16, 1024, true}, {16, 1024, false}};
+  if (!context.quick)
+    volume_points.insert(volume_points.end(), {{16, 4096, true}, {32, 1024, true}});
+  for (const auto& [res, rays, area] : volume_points) {
+    const VolumeRun v = runVolume(room, rd, res, rays, 1, res >= 32 ? 1 : volume_repeats, area);
     const double err = res <= 16 ? volumeRelativeRms(v.volume, reference(res)) : -1.0;
     const double err_u =
         res <= 16 ? volumeRelativeRms(v.volume, reference(res), /*unimportant_only=*/true) : -1.0;
-    volume_rows.push_back({res, rays, v.seconds, err, err_u});
+    volume_rows.push_back({res, rays, area, v.seconds, err, err_u});
   }
   double volume16 = 0.0, volume16_err = 0.0, volume16_err_u = 0.0;
-  Table vtable({"grid", "rays per point", "time (s)",
+  Table vtable({"grid", "rays per point", "important lights", "time (s)",
                 "relative RMS error, all light (vs " + std::to_string(reference_rays) + " rays)",
                 "the same, all but the important lights", "reference time (s)", "under 5 s"});
   for (const VolumeRow& v : volume_rows) {
-    if (v.resolution == 16 && v.rays == 1024)
+    if (v.resolution == 16 && v.rays == 1024 && v.area_lights)
       volume16 = v.seconds, volume16_err = v.error, volume16_err_u = v.error_unimportant;
     const auto ref = references.find(v.resolution);
     vtable.addRow({std::to_string(v.resolution) + "^3", std::to_string(v.rays),
+                   v.area_lights ? "by area (4 samples a patch)" : "sphere rays only (baseline)",
                    format(v.seconds, 2), v.error >= 0.0 ? format(v.error, 4) : "-",
                    v.error_unimportant >= 0.0 ? format(v.error_unimportant, 4) : "-",
                    ref != references.end() ? format(ref->second.seconds, 2) : "-",
@@ -507,7 +520,11 @@ std::string benchRadiometry(const BenchContext& context) {
      << "exactly with shadows (the reference's own noise "
         "adds about "
      << format(100.0 * (std::sqrt(1.0 + 1024.0 / reference_rays) - 1.0), 0)
-     << "% to the 1024-ray figure). The 32^3 grid has the same rays per point as 16^3, so the "
+     << "% to the 1024-ray figure). The important lights' share of the first set is integrated "
+     << "over their area with shadow rays, as the pipeline does; the baseline row leaves it to the "
+     << "sphere rays, which catch only a few rays of a small lamp. The reference samples the "
+        "lights "
+     << "with 64 points a patch. The 32^3 grid has the same rays per point as 16^3, so the "
      << "same per-point error; its reference would cost minutes and is not run.\n\n"
      << vtable.markdown() << "\n"
      << "#### Targets\n\n"

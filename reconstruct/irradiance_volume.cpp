@@ -77,12 +77,25 @@ struct PointResult {
 
 /// The important lights integrated over their area (see the header): each patch's samples are
 /// stratified points with their share of its area, each visible one adding L dA cos_s / r^2.
+/// A point and a light patch are a far pair when the point lies farther from the patch's centre
+/// than kFarPairRadii times its radius: there the area estimate is sharp, while near a lamp its
+/// 1/r^2 makes it noisy and the sphere rays (which see a near lamp as a large solid angle) are
+/// the better estimator. Each (point, patch) pair uses exactly one of them, so nothing is
+/// counted twice or left out (the form factors' rule, form_factors.h).
+constexpr double kFarPairRadii = 1.5;
+
 struct ExplicitLights {
   std::vector<const Patch*> patches;  // the important patches
   std::vector<int> ids;               // their indices (for the radiosity)
+  std::vector<double> radius;         // each patch's largest centre-to-corner distance
+  std::vector<int> light_of_patch;    // patch id -> index into `patches`, -1 when not important
   int samples_per_axis = 0;           // samples per patch = samples_per_axis^2
   float epsilon = 1e-4f;
   bool enabled() const { return samples_per_axis > 0 && !patches.empty(); }
+  bool farPair(size_t light, const glm::dvec3& point) const {
+    const double d = glm::length(point - patches[light]->centre);
+    return d > kFarPairRadii * radius[light];
+  }
 };
 
 /// A point of a patch for (u, v) in [0,1)^2 and the area it stands for per unit (u, v) square:
@@ -125,7 +138,8 @@ PointResult gatherPoint(const RayScene& scene, const std::vector<glm::dvec3>& ra
     const std::array<double, 9> y = shBasis(dir);
     const bool skip = !important.empty() && important[s] != 0;
     // With explicit lights, the important patches' directions belong to their area estimate.
-    const bool in_all = !(skip && lights.enabled());
+    const bool in_all = !(skip && lights.enabled() &&
+                          lights.farPair(static_cast<size_t>(lights.light_of_patch[s]), point));
     for (size_t k = 0; k < 9; ++k) {
       const glm::dvec3 term = radiance * y[k];
       if (in_all) sum_all[k] += term;
@@ -161,6 +175,7 @@ PointResult gatherPoint(const RayScene& scene, const std::vector<glm::dvec3>& ra
     const int m = lights.samples_per_axis;
     const double cell = 1.0 / m;
     for (size_t l = 0; l < lights.patches.size(); ++l) {
+      if (!lights.farPair(l, point)) continue;  // the sphere rays count this one
       const Patch& patch = *lights.patches[l];
       const glm::dvec3 radiance = radiosity[static_cast<size_t>(lights.ids[l])] / kPi;
       for (int i = 0; i < m; ++i) {
@@ -385,8 +400,17 @@ Expected<IrradianceVolume> computeIrradianceVolume(
     }
     for (size_t s = 0; s < important.size(); ++s) {
       if (important[s]) {
-        lights.patches.push_back(&(*patches)[s]);
+        const Patch& patch = (*patches)[s];
+        double radius = 0.0;
+        for (int k = 0; k < patch.corner_count; ++k) {
+          radius =
+              std::max(radius, glm::length(patch.corners[static_cast<size_t>(k)] - patch.centre));
+        }
+        lights.light_of_patch.resize(radiosity.size(), -1);
+        lights.light_of_patch[s] = static_cast<int>(lights.patches.size());
+        lights.patches.push_back(&patch);
         lights.ids.push_back(static_cast<int>(s));
+        lights.radius.push_back(radius);
       }
     }
     // Samples per patch: the option, fewer when the lights have many patches (at least one).
