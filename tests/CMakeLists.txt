@@ -6,12 +6,22 @@ include(GoogleTest)
 set(RELUME_FIXTURES ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
 set(RELUME_SAMPLES ${PROJECT_SOURCE_DIR}/samples)
 
+# The shared helpers, compiled once (not once per test executable): fixture paths, output
+# folders, image comparison.
+add_library(relume_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+target_link_libraries(relume_test_support PUBLIC relume_reconstruct GTest::gtest relume_policy)
+target_include_directories(relume_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(relume_test_support PRIVATE
+  RELUME_FIXTURES="${RELUME_FIXTURES}" RELUME_SAMPLES="${RELUME_SAMPLES}"
+  RELUME_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output")
+
 function(relume_add_tests folder)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
   foreach(source ${test_sources})
     get_filename_component(name ${source} NAME_WE)
-    add_executable(${name} ${source} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
-    target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main relume_policy)
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE ${ARGN} relume_test_support GTest::gtest
+                          GTest::gtest_main relume_policy)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(${name} PRIVATE
       RELUME_FIXTURES="${RELUME_FIXTURES}" RELUME_SAMPLES="${RELUME_SAMPLES}"
