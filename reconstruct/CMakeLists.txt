@@ -8,3 +8,8 @@ target_link_libraries(relume_reconstruct
   PRIVATE ${OpenCV_LIBS} OpenEXR::OpenEXR TBB::tbb nlohmann_json::nlohmann_json Threads::Threads
           Eigen3::Eigen Ceres::ceres embree tinyobjloader::tinyobjloader_double)
 target_include_directories(relume_reconstruct SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+if(RELUME_FUZZ)
+  # Coverage for libFuzzer in the code it fuzzes (the readers live here); the sanitizer runtime
+  # supplies the hooks, so tests and the app link as they are.
+  target_compile_options(relume_reconstruct PRIVATE -fsanitize=fuzzer-no-link)
+endif()

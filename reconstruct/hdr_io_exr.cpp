@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <Iex.h>
@@ -70,31 +72,55 @@ int32_t readInt32Le(const std::string& bytes, size_t at) {
   return static_cast<int32_t>(v);
 }
 
-// Scans the first header's attributes for dataWindow (the layout is OpenEXR's documented file
-// format: name\0 type\0 int32 size, value), so a header claiming a huge image is rejected before
-// OpenEXR allocates its line tables. Returns false when the header cannot be walked; OpenEXR
-// then reports the problem itself.
-bool peekDataWindow(const std::string& bytes, int64_t* width, int64_t* height) {
+// What a walk over the headers' attributes found before OpenEXR reads them.
+struct HeaderScan {
+  std::optional<std::string> error;  // an attribute that claims more bytes than the file has
+  int64_t width = 0, height = 0;     // the first header's dataWindow
+  bool has_data_window = false;
+};
+
+// Walks every header's attributes (OpenEXR's documented layout: name\0 type\0 int32 size,
+// value; a multi-part file has headers until an empty one). A header claiming a huge image is
+// rejected before OpenEXR allocates its line tables, and an attribute that claims more bytes than
+// the file holds before OpenEXR allocates them: it sizes an unknown attribute's buffer from the
+// claim, so a 300-byte file could ask for 2 GB (found by fuzzing). Where the walk cannot go on
+// (a name without an end), OpenEXR reports the problem itself.
+HeaderScan scanExrHeaders(const std::string& bytes) {
+  HeaderScan scan;
+  if (bytes.size() < 8) return scan;
+  const bool multipart = (readInt32Le(bytes, 4) & 0x1000) != 0;
   size_t at = 8;  // magic and version
-  while (at < bytes.size()) {
-    const size_t name_end = bytes.find('\0', at);
-    if (name_end == std::string::npos) return false;
-    if (name_end == at) return false;  // end of header without a dataWindow
-    const size_t type_end = bytes.find('\0', name_end + 1);
-    if (type_end == std::string::npos || type_end + 5 > bytes.size()) return false;
-    const int32_t size = readInt32Le(bytes, type_end + 1);
-    const size_t value = type_end + 5;
-    if (size < 0 || static_cast<size_t>(size) > bytes.size() - value) return false;
-    if (bytes.compare(at, name_end - at, "dataWindow") == 0 && size == 16) {
-      const int64_t x_min = readInt32Le(bytes, value), y_min = readInt32Le(bytes, value + 4);
-      const int64_t x_max = readInt32Le(bytes, value + 8), y_max = readInt32Le(bytes, value + 12);
-      *width = x_max - x_min + 1;
-      *height = y_max - y_min + 1;
-      return true;
+  for (int part = 0; at < bytes.size(); ++part) {
+    if (bytes[at] == '\0') return scan;  // an empty header ends a multi-part file's headers
+    while (at < bytes.size()) {
+      const size_t name_end = bytes.find('\0', at);
+      if (name_end == std::string::npos) return scan;
+      if (name_end == at) {  // the end of this header
+        ++at;
+        break;
+      }
+      const size_t type_end = bytes.find('\0', name_end + 1);
+      if (type_end == std::string::npos || type_end + 5 > bytes.size()) return scan;
+      const int32_t size = readInt32Le(bytes, type_end + 1);
+      const size_t value = type_end + 5;
+      const std::string name = bytes.substr(at, std::min<size_t>(name_end - at, 64));
+      if (size < 0 || static_cast<size_t>(size) > bytes.size() - value) {
+        scan.error = "header attribute '" + name + "' claims " + std::to_string(size) +
+                     " bytes, but only " + std::to_string(bytes.size() - value) + " follow";
+        return scan;
+      }
+      if (part == 0 && name == "dataWindow" && size == 16) {
+        const int64_t x_min = readInt32Le(bytes, value), y_min = readInt32Le(bytes, value + 4);
+        const int64_t x_max = readInt32Le(bytes, value + 8), y_max = readInt32Le(bytes, value + 12);
+        scan.width = x_max - x_min + 1;
+        scan.height = y_max - y_min + 1;
+        scan.has_data_window = true;
+      }
+      at = value + static_cast<size_t>(size);
     }
-    at = value + static_cast<size_t>(size);
+    if (!multipart) return scan;
   }
-  return false;
+  return scan;
 }
 
 const char* compressionName(Imf::Compression c) {
@@ -139,9 +165,10 @@ const char* pixelTypeName(Imf::PixelType t) {
 
 Expected<LoadedImage> decodeExrOrThrow(const std::string& bytes, const std::string& file,
                                        const ReadOptions& options) {
-  int64_t peek_w = 0, peek_h = 0;
-  if (peekDataWindow(bytes, &peek_w, &peek_h)) {
-    if (auto error = checkDimensions(file, peek_w, peek_h, options)) return *error;
+  const HeaderScan scan = scanExrHeaders(bytes);
+  if (scan.error) return fileError(file, "truncated or corrupt OpenEXR file: " + *scan.error);
+  if (scan.has_data_window) {
+    if (auto error = checkDimensions(file, scan.width, scan.height, options)) return *error;
   }
 
   MemoryIStream stream(bytes, file.c_str());

@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -28,6 +29,19 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kPlanarRelative = 1e-9;
 // A polygon (or triangle) is degenerate when its area is below this times its size squared.
 constexpr double kDegenerateRelative = 1e-12;
+// The largest material or primitive id a PLY face may carry.
+constexpr double kMaxFaceId = double(1 << 20);
+// How far from the origin a room mesh's point may lie, in metres after the import transform:
+// beyond this it is not a room in metres (wrong units, or a corrupt file), and float geometry on
+// the GPU would lose its millimetres.
+constexpr double kMaxCoordinateMetres = 1e5;
+
+// A number for a message ("1e+308", "0.5", "nan").
+std::string formatNumber(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", x);
+  return text;
+}
 
 // One polygon as read: indices into RawMesh::points, its group and where it came from (for
 // warnings: "line 12" for OBJ, "face 7" for PLY).
@@ -223,9 +237,23 @@ Expected<RawMesh> readObj(const fs::path& path, std::vector<std::string>* warnin
     size_t offset = 0;
     for (size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f, ++face_number) {
       RawFace face;
+      face.where = face_number < scan->face_lines.size()
+                       ? "line " + std::to_string(scan->face_lines[face_number])
+                       : "face " + std::to_string(face_number);
       const size_t n = shape.mesh.num_face_vertices[f];
+      if (offset + n > shape.mesh.indices.size()) {
+        return Error{file + ": " + face.where + ": the face's corners could not be read"};
+      }
       for (size_t k = 0; k < n; ++k) {
-        face.vertices.push_back(shape.mesh.indices[offset + k].vertex_index);
+        const int index = shape.mesh.indices[offset + k].vertex_index;
+        // The scan checked the indices against the vertices it counted; tinyobjloader may read
+        // fewer (a vertex line with a NUL byte in it, found by fuzzing), so check again.
+        if (index < 0 || static_cast<size_t>(index) >= raw.points.size()) {
+          return Error{file + ": " + face.where + ": face vertex " + std::to_string(k + 1) +
+                       " refers to a vertex that could not be read (" +
+                       std::to_string(raw.points.size()) + " vertices read)"};
+        }
+        face.vertices.push_back(index);
       }
       offset += n;
       if (by_material) {
@@ -234,9 +262,6 @@ Expected<RawMesh> readObj(const fs::path& path, std::vector<std::string>* warnin
       } else {
         face.group = shape_group;
       }
-      face.where = face_number < scan->face_lines.size()
-                       ? "line " + std::to_string(scan->face_lines[face_number])
-                       : "face " + std::to_string(face_number);
       raw.faces.push_back(std::move(face));
     }
   }
@@ -311,8 +336,8 @@ enum class PlyFormat { kAscii, kBinaryLittle, kBinaryBig };
 // naming the file and the element it ended in.
 class PlyBody {
  public:
-  PlyBody(const std::string& file, const std::string& bytes, size_t start, PlyFormat format)
-      : file_(file), bytes_(bytes), pos_(start), format_(format) {}
+  PlyBody(const std::string& bytes, size_t start, PlyFormat format)
+      : bytes_(bytes), pos_(start), format_(format) {}
 
   // false when the body ended (or an ascii token is not a number).
   bool read(PlyType type, double* out) {
@@ -376,7 +401,6 @@ class PlyBody {
     return *end == '\0' && std::isfinite(*out);
   }
 
-  const std::string& file_;
   const std::string& bytes_;
   size_t pos_;
   PlyFormat format_;
@@ -433,7 +457,8 @@ Expected<RawMesh> readPly(const fs::path& path, std::vector<std::string>* warnin
       // "comment material <i> <name>", as writeRoomMesh writes; the name is the rest of the line.
       std::string what;
       int index = -1;
-      if (words >> what && what == "material" && words >> index && index >= 0) {
+      if (words >> what && what == "material" && words >> index && index >= 0 &&
+          index <= kMaxFaceId) {
         std::string name;
         std::getline(words >> std::ws, name);
         comment_names[index] = name;
@@ -475,7 +500,7 @@ Expected<RawMesh> readPly(const fs::path& path, std::vector<std::string>* warnin
   RawMesh raw;
   std::vector<int> materials;  // per face; -1 when absent
   bool has_material = false;
-  PlyBody body(file, *bytes, pos, *format);
+  PlyBody body(*bytes, pos, *format);
   bool has_vertices = false, has_faces = false;
   for (const PlyElement& element : elements) {
     const bool is_vertex = element.name == "vertex";
@@ -549,8 +574,15 @@ Expected<RawMesh> readPly(const fs::path& path, std::vector<std::string>* warnin
           if (i == x) point.x = value;
           if (i == y) point.y = value;
           if (i == z) point.z = value;
-          if (i == material) face_material = static_cast<int>(value);
-          if (i == primitive) face.primitive = static_cast<int>(value);
+          if (i == material || i == primitive) {
+            // An id: a whole number in range (a cast of 1e308 to int is undefined behaviour).
+            if (value != std::floor(value) || value < -1.0 || value > kMaxFaceId) {
+              return Error{file + ": face " + std::to_string(n) + ": " + p.name + " " +
+                           formatNumber(value) + " is not an id (a whole number from -1 to " +
+                           std::to_string(static_cast<long long>(kMaxFaceId)) + ")"};
+            }
+            (i == material ? face_material : face.primitive) = static_cast<int>(value);
+          }
         }
       }
       if (is_vertex) raw.points.push_back(point);
@@ -685,6 +717,23 @@ Expected<RoomMesh> buildMesh(const std::string& file, const RawMesh& raw,
   // file share a vertex (and their edges) in the mesh; created when first used.
   std::vector<glm::dvec3> world(raw.points.size());
   for (size_t i = 0; i < raw.points.size(); ++i) world[i] = toWorld(raw.points[i], options);
+  // Every point a face uses is finite and within a room's reach: NaN, 1e308 or a light-year
+  // would reach the ray scene, the patches and the GPU as undefined behaviour or lost precision.
+  for (const RawFace& face : raw.faces) {
+    for (const int index : face.vertices) {
+      const glm::dvec3& p = world[static_cast<size_t>(index)];
+      const bool finite = std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+      const double reach = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+      if (finite && reach <= kMaxCoordinateMetres) continue;
+      const std::string at =
+          "(" + formatNumber(p.x) + ", " + formatNumber(p.y) + ", " + formatNumber(p.z) + ") m";
+      if (!finite)
+        return Error{file + ": " + face.where + ": a vertex at " + at + " is not finite"};
+      return Error{file + ": " + face.where + ": a vertex at " + at + " is more than " +
+                   formatNumber(kMaxCoordinateMetres / 1000.0) +
+                   " km from the origin: not a room in metres (check the units)"};
+    }
+  }
   std::map<std::array<double, 3>, RoomPolyMesh::VertexHandle> vertex_at;
   const auto vertexOf = [&](const glm::dvec3& p) -> RoomPolyMesh::VertexHandle {
     const std::array<double, 3> key = {p.x, p.y, p.z};
@@ -706,7 +755,12 @@ Expected<RoomMesh> buildMesh(const std::string& file, const RawMesh& raw,
       // OpenMesh refuses a face that would make an edge or vertex non-manifold: keep the face
       // on vertices of its own (it is still seen and lit), and say so.
       if (non_manifold++ == 0) first_non_manifold = source.where;
-      for (auto& h : handles) h = mesh.add_vertex(mesh.point(h));
+      // Copy the point first: add_vertex may grow the point array, and a reference into it
+      // would dangle (a heap-use-after-free that fuzzing found, issue 9).
+      for (auto& h : handles) {
+        const OpenMesh::Vec3d point = mesh.point(h);
+        h = mesh.add_vertex(point);
+      }
       f = mesh.add_face(handles);
     }
     if (!f.is_valid()) return;  // cannot happen with fresh vertices; never crash

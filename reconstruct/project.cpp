@@ -36,6 +36,10 @@ struct FieldError {
 // Directions already unit within this are kept bit for bit, so save -> load is exact; others
 // are renormalised.
 constexpr double kUnitTolerance = 1e-12;
+// A pick direction's largest component must be at least this (before renormalising), and a
+// component smaller than this times the largest is read as 0: 1e-9 of a radian is far below any
+// pick's precision, and well above the denormals (below 2.2e-308) that a damaged file can hold.
+constexpr double kMinDirectionComponent = 1e-9;
 
 std::string member(const std::string& parent, const char* key) {
   return parent.empty() ? std::string(key) : parent + "." + key;
@@ -56,7 +60,8 @@ class Reader {
   const Json& object(const Json& value, const std::string& field,
                      std::initializer_list<const char*> known) {
     if (!value.is_object()) fail(field, std::string("expected an object, got ") + typeName(value));
-    for (const auto& [key, unused] : value.items()) {
+    for (const auto& item : value.items()) {
+      const std::string& key = item.key();
       const bool is_known =
           std::any_of(known.begin(), known.end(), [&](const char* k) { return key == k; });
       if (!is_known && warnings_) {
@@ -114,11 +119,25 @@ class Reader {
         !std::all_of(value.begin(), value.end(), [](const Json& x) { return x.is_number(); })) {
       fail(field, "expected an array of 3 numbers");
     }
-    const glm::dvec3 d(number(value[0], field), number(value[1], field), number(value[2], field));
+    glm::dvec3 d(number(value[0], field), number(value[1], field), number(value[2], field));
+    // The largest component first: a length computed from squares overflows at 1e155 and
+    // underflows at 1e-155, and a direction must survive neither.
+    const double largest = std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)});
+    if (!std::isfinite(largest)) fail(field, "direction too large");
+    if (largest == 0.0) fail(field, "zero direction");
+    if (largest < kMinDirectionComponent) {
+      fail(field, "nearly zero direction (largest component " + Json(largest).dump() +
+                      "): a pick is a unit vector from the probe centre");
+    }
+    // Components that are denormal next to the others are zero: they carry no direction and
+    // would only slow and destabilise the solve.
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(d[k]) < kMinDirectionComponent * largest) d[k] = 0.0;
+    }
     const double length = glm::length(d);
-    if (!std::isfinite(length)) fail(field, "direction too large");
-    if (!(length > 0.0)) fail(field, "zero direction");
-    return std::abs(length - 1.0) <= kUnitTolerance ? d : d / length;
+    if (std::abs(length - 1.0) <= kUnitTolerance) return d;  // also false for an overflow
+    const glm::dvec3 scaled = d / largest;  // in [-1, 1]: its length neither over- nor underflows
+    return scaled / glm::length(scaled);
   }
   static void range(bool ok, const std::string& field, const std::string& what) {
     if (!ok) fail(field, what);
@@ -750,6 +769,22 @@ Expected<Project> loadProject(const fs::path& path, std::vector<std::string>* wa
     if (colon != std::string::npos) what = what.substr(colon + 2);
     return Error{file + ": line " + std::to_string(line) + ", column " + std::to_string(column) +
                  ": not valid JSON: " + what};
+  } catch (const Json::out_of_range& e) {
+    // A number beyond a double ("1e400"): the parser names the number but not where it is
+    // (found by fuzzing; it escaped loadProject before).
+    const std::string what = e.what();
+    const size_t open = what.find("parsing '");
+    const size_t close = open == std::string::npos ? open : what.find('\'', open + 9);
+    const std::string number =
+        close == std::string::npos ? std::string() : what.substr(open + 9, close - open - 9);
+    const size_t at = number.empty() ? std::string::npos : text.find(number);
+    std::string where;
+    if (at != std::string::npos) {
+      const auto [line, column] = lineAndColumn(text, at);
+      where = "line " + std::to_string(line) + ", column " + std::to_string(column) + ": ";
+    }
+    return Error{file + ": " + where + "number out of range" +
+                 (number.empty() ? std::string() : " (" + number + ")")};
   }
 
   std::vector<std::string> found;

@@ -120,7 +120,9 @@ class Reader {
       return values;
     }
     values.resize(static_cast<size_t>(n));
-    std::memcpy(values.data(), data_.data() + pos_, static_cast<size_t>(n) * sizeof(T));
+    // (An empty vector's data() may be null, and memcpy from or to null is undefined even for
+    // zero bytes: found by fuzzing.)
+    if (n > 0) std::memcpy(values.data(), data_.data() + pos_, static_cast<size_t>(n) * sizeof(T));
     pos_ += static_cast<size_t>(n) * sizeof(T);
     return values;
   }

@@ -38,6 +38,12 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+// Relume's Eigen allocates as Debian's Ceres does (glibc's malloc, already 16-byte aligned): the
+// allocation functions are inline and merged across both, so a mismatch frees memory the wrong
+// way (cmake/relume_policy.cmake, issue 9).
+static_assert(EIGEN_MALLOC_ALREADY_ALIGNED == 1,
+              "Eigen must allocate as Debian's Ceres was compiled (EIGEN_MALLOC_ALREADY_ALIGNED)");
+
 namespace relume {
 namespace {
 

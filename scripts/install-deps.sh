@@ -6,6 +6,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config clang-format
+  clang libclang-rt-14-dev llvm
   libglfw3-dev libglm-dev libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libgles-dev
   libimgui-dev libstb-dev
   libopencv-dev libopenexr-dev libimath-dev

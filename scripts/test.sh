@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds Relume twice (optimised, and with AddressSanitizer +
-# UndefinedBehaviorSanitizer) and runs every test in both. Used verbatim by .ci/run.
+# Installs what is missing, builds Relume twice (optimised with gcc, and with clang's
+# AddressSanitizer + UndefinedBehaviorSanitizer and libFuzzer) and runs every test in both, then
+# every fuzz target for a bounded time (scripts/fuzz.sh). Used verbatim by .ci/run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -22,5 +23,8 @@ mkdir -p build
 echo "== optimised build and tests =="
 run_suite build -DCMAKE_BUILD_TYPE=RelWithDebInfo
 echo "== sanitizer build and tests (ASan + UBSan) =="
-run_suite build-asan -DCMAKE_BUILD_TYPE=Debug -DRELUME_SANITIZE=ON -DRELUME_BUILD_BENCH=OFF -DRELUME_BUILD_TOOLS=OFF
+run_suite build-asan -DCMAKE_BUILD_TYPE=Debug -DRELUME_SANITIZE=ON -DRELUME_BUILD_BENCH=OFF \
+  -DRELUME_BUILD_TOOLS=OFF -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
+echo "== fuzzing: every reader for a bounded time (scripts/fuzz.sh) =="
+bash scripts/fuzz.sh --seconds "${RELUME_FUZZ_SECONDS:-20}" --build build-asan
 echo "all tests passed in both builds"

@@ -46,3 +46,6 @@ relume_add_tests(reconstruct relume_reconstruct)
 relume_add_tests(render relume_render)
 relume_add_tests(app relume_cli)
 relume_add_tests(ui relume_ui)
+
+# Fuzz targets: replay tests in every build, libFuzzer binaries with RELUME_FUZZ.
+add_subdirectory(fuzz)

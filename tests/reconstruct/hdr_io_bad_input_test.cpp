@@ -227,6 +227,10 @@ void putBigEndian(std::string& bytes, size_t at, uint32_t v, int count) {
   for (int i = 0; i < count; ++i) bytes[at + i] = char((v >> (8 * (count - 1 - i))) & 0xff);
 }
 
+void putLittleEndian(std::string& bytes, size_t at, uint32_t v) {
+  for (int i = 0; i < 4; ++i) bytes[at + i] = char((v >> (8 * i)) & 0xff);
+}
+
 TEST(HdrIoBadInput, HugeDimensionsAreRejectedBeforeAllocating) {
   const fs::path dir = test::outputDir();
   std::vector<Sample> samples = validSamples(dir);
@@ -255,6 +259,27 @@ TEST(HdrIoBadInput, HugeDimensionsAreRejectedBeforeAllocating) {
   writeBytes(dir / "wrap.hdr",
              "#?RADIANCE\n\n-Y 4294967297 +X 4294967297\n" + std::string(64, '\x10'));
   EXPECT_TRUE(failsNamingFile(dir / "wrap.hdr"));
+}
+
+// An OpenEXR attribute that claims more bytes than the file holds: OpenEXR sizes an unknown
+// attribute's buffer from the claim, so a few hundred bytes could ask for 2 GB (found by
+// fuzzing). Refused, naming the attribute, before OpenEXR reads the header.
+TEST(HdrIoBadInput, ExrAttributeLargerThanTheFileIsRefusedBeforeAllocating) {
+  const fs::path dir = test::outputDir();
+  std::string exr = validSamples(dir)[0].bytes;
+  const std::string name("dataWindow\0box2i\0", 17);
+  const size_t size_at = exr.find(name) + name.size();
+  putLittleEndian(exr, size_at, 0x7ffffff0);
+  writeBytes(dir / "claims.exr", exr);
+  const std::string error = errorOf(dir / "claims.exr");
+  EXPECT_TRUE(failsNamingFile(dir / "claims.exr"));
+  EXPECT_TRUE(contains(error, "header attribute 'dataWindow' claims 2147483632 bytes, but only"))
+      << error;
+  // A negative size, likewise.
+  putLittleEndian(exr, size_at, 0xfffffff0u);
+  writeBytes(dir / "negative.exr", exr);
+  EXPECT_TRUE(contains(errorOf(dir / "negative.exr"), "claims -16 bytes"))
+      << errorOf(dir / "negative.exr");
 }
 
 TEST(HdrIoBadInput, ReadOptionsLimitsApplyToEveryFormat) {

@@ -277,6 +277,25 @@ TEST(MeshImport, DegenerateAndNonManifoldFacesAreWarnedNotFatal) {
   EXPECT_NE(all.find("not closed"), std::string::npos) << all;
 }
 
+// A box-shaped cupboard flush in a corner of a closed room shell, its back faces sharing the
+// corner's vertices: OpenMesh refuses them as non-manifold, and the fallback that adds them on
+// vertices of their own read a point through a reference that add_vertex invalidated (a
+// heap-use-after-free under AddressSanitizer, issue 9). It is also a fuzz regression input.
+TEST(MeshImport, CupboardFlushInACornerIsImportedOnVerticesOfItsOwn) {
+  const fs::path file = fs::path(RELUME_FIXTURES) / "../fuzz/regressions/obj/corner-cupboard.obj";
+  MeshImportReport report;
+  Expected<RoomMesh> read = importRoomMesh(file, {}, &report);
+  ASSERT_TRUE(read) << read.error().message;
+  EXPECT_EQ(report.faces_read, 11);
+  EXPECT_EQ(read->mesh.n_faces(), 11u);
+  std::string all;
+  for (const std::string& w : report.warnings) all += w + "\n";
+  EXPECT_NE(all.find("non-manifold"), std::string::npos) << all;
+  // Every face kept its area: the room's and the cupboard's faces, 4 x 3 x 2.5 and 1 x 1 x 2.
+  const double shell = 2 * 4 * 3 + 2 * (4 + 3) * 2.5, cupboard = 4 * 1 * 2 + 1;
+  EXPECT_NEAR(totalArea(*read), shell + cupboard, 1e-9);
+}
+
 void expectError(const fs::path& file, const std::string& bytes, const std::string& expected) {
   if (!bytes.empty() || !expected.empty()) test::writeBytes(file, bytes);
   Expected<RoomMesh> read = importRoomMesh(file);
@@ -322,6 +341,34 @@ TEST(MeshImport, MalformedFilesAreClearErrors) {
               "y\nproperty double z\nelement face 1\nproperty list uchar int "
               "vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n",
               "face 0: vertex index 3 out of range");
+  // Numbers that parse but are no room (issue 9): each names the face that uses the point.
+  expectError(dir / "huge.obj", "v 0 0 0\nv 1e308 0 0\nv 0 1 0\nf 1 2 3\n",
+              "line 4: a vertex at (1e+308, 0, 0) m is more than 100 km from the origin");
+  expectError(dir / "overflow.obj", "v 0 0 0\nv 1e999 0 0\nv 0 1 0\nf 1 2 3\n",
+              "line 2: expected a vertex of 3 finite numbers");
+  expectError(dir / "lightyear.obj", "v 0 0 0\nv 9.46e15 0 0\nv 0 9.46e15 0\nf 1 2 3\n",
+              "line 4: a vertex at (9.46e+15, 0, 0) m is more than 100 km");
+  const std::string ply_header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+      "property double z\nelement face 1\nproperty list uchar int vertex_indices\n"
+      "property int material\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+  expectError(dir / "material.ply", ply_header + "3 0 1 2 1e308\n",
+              "face 0: material 1e+308 is not an id (a whole number from -1 to 1048576)");
+  expectError(dir / "fraction.ply", ply_header + "3 0 1 2 0.5\n",
+              "face 0: material 0.5 is not an id");
+  // A finite point that the import's scale takes past the largest double.
+  MeshImportOptions scaled;
+  scaled.metres_per_unit = 1e10;
+  test::writeBytes(dir / "overflowing.obj", "v 0 0 0\nv 1e300 0 0\nv 0 1 0\nf 1 2 3\n");
+  Expected<RoomMesh> overflowing = importRoomMesh(dir / "overflowing.obj", scaled);
+  ASSERT_FALSE(overflowing);
+  EXPECT_NE(overflowing.error().message.find("line 4: a vertex at (inf, "), std::string::npos)
+      << overflowing.error().message;
+  EXPECT_NE(overflowing.error().message.find("m is not finite"), std::string::npos)
+      << overflowing.error().message;
+  // A point no face uses may be anything: it never reaches the mesh.
+  test::writeBytes(dir / "unused.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1e300 0 0\nf 1 2 3\n");
+  EXPECT_TRUE(importRoomMesh(dir / "unused.obj"));
   // A degenerate-only file has no mesh.
   expectError(dir / "flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", "no faces with an area");
 }

@@ -11,6 +11,7 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -262,6 +263,37 @@ TEST(Project, HandWrittenFileLoadsWithRenormalisedDirections) {
   EXPECT_EQ(g.probe_from_mapping, probeFromMappingAngles(10.0f, 2.0f, -1.0f));
 }
 
+// Directions a damaged file can hold that are numbers but not directions (issue 9): a component
+// that is denormal next to the others is read as 0, and a direction whose every component is
+// tiny is an error, also where the squared length would underflow to 0.
+TEST(Project, DenormalDirectionComponentsReadAsZero) {
+  const fs::path file = test::outputDir() / "denormal.relume.json";
+  writeText(file, replaced(kValid, "[0, 1, 1]", "[1e-320, 3, 4]"));
+  Expected<Project> loaded = loadProject(file);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  EXPECT_EQ(loaded->lines[1].a.x, 0.0);
+  EXPECT_NEAR(loaded->lines[1].a.y, 0.6, 1e-15);
+  EXPECT_NEAR(loaded->lines[1].a.z, 0.8, 1e-15);
+  // Huge components: the squared length would overflow, the direction does not.
+  writeText(file, replaced(kValid, "[0, 1, 1]", "[1e308, 0, -1e308]"));
+  loaded = loadProject(file);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  EXPECT_NEAR(loaded->lines[1].a.x, std::sqrt(0.5), 1e-15);
+  EXPECT_EQ(loaded->lines[1].a.y, 0.0);
+  EXPECT_NEAR(loaded->lines[1].a.z, -std::sqrt(0.5), 1e-15);
+  for (const auto& [to, message] : std::vector<std::pair<std::string, std::string>>{
+           {"[1e-320, 0, 0]", "lines[1].a: nearly zero direction (largest component 1e-320)"},
+           {"[1e-200, -1e-200, 0]", "lines[1].a: nearly zero direction (largest component 1e-200)"},
+           {"[0, 1e-10, 0]", "lines[1].a: nearly zero direction"},
+       }) {
+    writeText(file, replaced(kValid, "[0, 1, 1]", to));
+    Expected<Project> bad = loadProject(file);
+    ASSERT_FALSE(bad) << "accepted: " << to;
+    EXPECT_EQ(bad.error().message.rfind(file.string() + ": " + message, 0), 0u)
+        << "got: " << bad.error().message << "\nwanted: " << message;
+  }
+}
+
 TEST(Project, MissingOptionalFieldsTakeDefaults) {
   const fs::path file = test::outputDir() / "minimal.relume.json";
   writeText(file, R"({"format_version": 1, "probe": {"path": "p.exr", "mapping": "equirect"}})");
@@ -459,6 +491,13 @@ TEST(Project, NotJsonGivesLineAndColumn) {
   ASSERT_FALSE(loaded);
   EXPECT_NE(loaded.error().message.find(": line 1, column 1: not valid JSON"), std::string::npos)
       << loaded.error().message;
+
+  // A number beyond a double escaped the reader as an exception (found by fuzzing).
+  writeText(file, "{\n  \"format_version\": 1,\n  \"probe\": {\"yaw\": 0.3E1374}\n}\n");
+  loaded = loadProject(file);
+  ASSERT_FALSE(loaded);
+  EXPECT_EQ(loaded.error().message,
+            file.string() + ": line 3, column 20: number out of range (0.3E1374)");
 
   loaded = loadProject(test::outputDir() / "nope.relume.json");
   ASSERT_FALSE(loaded);

@@ -15,8 +15,10 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "reconstruct/project.h"
 #include "reconstruct/synthetic_room.h"
 #include "support/test_support.h"
 
@@ -621,6 +623,29 @@ TEST(RoomSolve, WithoutUncertaintiesTheSigmasAreZero) {
   EXPECT_EQ(s.room.width.sigma_m, 0.0);
   EXPECT_GT(s.room.width.metres, 4.0);
   for (const SolvedPrimitive& p : s.primitives) EXPECT_EQ(p.size[0].sigma_m, 0.0);
+}
+
+// The rank-deficient covariance's fallback (dense SVD inside Ceres), which only a damaged
+// project reached: in the sample, one wall pick's x component replaced by 1e-320 (read as 0)
+// leaves a parameter undetermined. Under AddressSanitizer this freed Eigen memory the wrong way
+// (issue 9); now it solves, warns and gives finite sigmas.
+TEST(RoomSolve, RankDeficientCovarianceFallsBackToThePseudoInverse) {
+  Expected<Project> project = loadProject(test::samplePath("projects/hotel-room.relume.json"));
+  ASSERT_TRUE(project) << project.error().message;
+  glm::dvec3& dir = project->primitives[3].picks[1].dir;
+  dir.x = 0.0;
+  dir = glm::normalize(dir);
+  Expected<RoomSolution> s = solveRoom(*project);
+  ASSERT_TRUE(s) << s.error().message;
+  std::string warnings;
+  for (const std::string& w : s->warnings) warnings += w + "\n";
+  EXPECT_THAT(warnings, HasSubstr("rank-deficient covariance")) << warnings;
+  EXPECT_TRUE(std::isfinite(s->room.width.sigma_m));
+  EXPECT_TRUE(std::isfinite(s->room.length.sigma_m));
+  EXPECT_TRUE(std::isfinite(s->room.height.sigma_m));
+  for (const SolvedPrimitive& p : s->primitives) {
+    for (const Dimension& d : p.size) EXPECT_TRUE(std::isfinite(d.sigma_m) && d.sigma_m >= 0.0);
+  }
 }
 
 TEST(RoomSolve, RectanglesOnEverySupport) {
