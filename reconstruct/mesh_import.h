@@ -9,7 +9,9 @@
 // `material` (as writeRoomMesh writes) gives the group, named from "comment material <i> <name>"
 // lines when present; `primitive` is kept when present. Polygons are kept as they are when
 // planar and convex, else triangulated (fan from the first vertex, for convex polygons; ear
-// clipping otherwise).
+// clipping otherwise). A point a face uses must be finite and within 100 km of the origin after
+// the transform (a room in metres); a face OpenMesh refuses as non-manifold is kept on vertices of
+// its own.
 #include <filesystem>
 #include <string>
 #include <vector>

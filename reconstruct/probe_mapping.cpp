@@ -263,7 +263,13 @@ std::optional<glm::dvec3> PreparedMapping::nativeFromPixel(glm::dvec2 p) const {
           glm::normalize(glm::dvec3(p.x - 0.5 * width_, focal_px_, -(p.y - 0.5 * height_)));
       const glm::dvec3 c = ball_distance_ * ball_axis_;
       const double b = glm::dot(d, c);
-      const double disc = b * b - (ball_distance_ * ball_distance_ - 1.0);
+      double disc = b * b - (ball_distance_ * ball_distance_ - 1.0);
+      // A ray within a thousandth of a pixel outside the silhouette grazes the ball: the pixel
+      // that pixelFromDirection gives for a direction next to the hidden cone is a float, and its
+      // rounding (1e-5 px) can put it just outside. d(disc)/d(angle) = 2 sqrt(D^2 - 1) there.
+      const double grazing =
+          2.0 * std::sqrt(ball_distance_ * ball_distance_ - 1.0) * 1e-3 / focal_px_;
+      if (disc < 0.0 && disc > -grazing) disc = 0.0;
       if (!(disc >= 0.0)) return std::nullopt;
       const glm::dvec3 hit = (b - std::sqrt(disc)) * d;
       const glm::dvec3 n = glm::normalize(hit - c);

@@ -273,6 +273,11 @@ class Reader {
         fail(c, "expected an array of 3 numbers");
       }
       mesh.probe_centre_m = {number((*x)[0], c), number((*x)[1], c), number((*x)[2], c)};
+      // As for the mesh's own points (mesh_import.cpp): a room in metres is within 100 km.
+      for (int k = 0; k < 3; ++k) {
+        range(std::abs(mesh.probe_centre_m[k]) <= 1e5, c,
+              "more than 100 km from the origin: not a room in metres");
+      }
     }
     if (const Json* x = optional(value, "probe_yaw_deg")) {
       mesh.probe_yaw_deg = number(*x, "room_mesh.probe_yaw_deg");

@@ -28,7 +28,11 @@ glm::dvec3 NoisyProbe::perturb(const glm::dvec3& d) {
   const glm::dvec3 t1 = glm::normalize(glm::cross(d, helper));
   const glm::dvec3 t2 = glm::cross(d, t1);
   std::normal_distribution<double> gauss(0.0, noise_rad_);
-  return glm::normalize(d + gauss(rng_) * t1 + gauss(rng_) * t2);
+  // One draw per statement: the order in which operands are evaluated differs between compilers
+  // (gcc and clang drew these two the other way round), and a seed must give the same room.
+  const double along_t1 = gauss(rng_);
+  const double along_t2 = gauss(rng_);
+  return glm::normalize(d + along_t1 * t1 + along_t2 * t2);
 }
 
 void addFloorAndCeiling(Project* project, int floor_id) {

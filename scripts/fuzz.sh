@@ -14,13 +14,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 seconds=20
-jobs=$(nproc)
+parallel=$(nproc)
 build=build-asan
 targets=()
 while (($#)); do
   case $1 in
     --seconds) seconds=$2; shift 2 ;;
-    --jobs) jobs=$2; shift 2 ;;
+    --jobs) parallel=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
     -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
@@ -46,23 +46,32 @@ run_one() {
   mkdir -p "$out/corpus/$t" "$out/crashes/$t"
   # -timeout: one input may take 10 s at most (a hang is a failure); -rss_limit_mb: a reader
   # that allocates what a header claims without checking it is a failure too.
+  local rc=0
   RELUME_FUZZ_TARGET=$t \
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:symbolize=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "$fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2560 -print_final_stats=1 \
-      -artifact_prefix="$out/crashes/$t/" "${dirs[@]}" > "$out/$t.log" 2>&1
+      -artifact_prefix="$out/crashes/$t/" "${dirs[@]}" > "$out/$t.log" 2>&1 || rc=$?
+  echo "$rc" > "$out/$t.status"
 }
 
-pids=() names=()
+names=()
 for t in "${targets[@]}"; do
-  while (($(jobs -rp | wc -l) >= jobs)); do wait -n || true; done
+  while (($(jobs -rp | wc -l) >= parallel)); do wait -n || true; done
+  rm -f "$out/$t.status"
   run_one "$t" &
-  pids+=($!) names+=("$t")
+  names+=("$t")
 done
+wait
 failed=0
 status=()
-for i in "${!pids[@]}"; do
-  if wait "${pids[$i]}"; then status[$i]=clean; else status[$i]=FAILED; failed=1; fi
+for i in "${!names[@]}"; do
+  if [[ $(cat "$out/${names[$i]}.status" 2>/dev/null) == 0 ]]; then
+    status[$i]=clean
+  else
+    status[$i]=FAILED
+    failed=1
+  fi
 done
 
 printf '%-14s %10s %9s %7s %7s %7s  %s\n' target runs "exec/s" cov ft corpus result

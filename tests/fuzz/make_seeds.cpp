@@ -19,7 +19,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "reconstruct/hdr_io.h"
+#include "reconstruct/project.h"
 #include "reconstruct/radiometry_cache.h"
+#include "reconstruct/synthetic_room.h"
 #include "support/radiometry_rooms.h"
 
 namespace fs = std::filesystem;
@@ -224,6 +226,12 @@ int main(int argc, char** argv) {
     objSeeds(folder("obj"));
     plySeeds(folder("ply"));
     cacheSeeds(folder("cache"));
+    // A synthetic room with its picks (fast to solve, every primitive kind) beside the sample.
+    Project synthetic = synthetic::syntheticProject({});
+    if (synthetic.probe.path.empty()) synthetic.probe.path = out / "probe.exr";
+    for (const char* target : {"project", "project_solve"}) {
+      check(saveProject(synthetic, folder(target) / "synthetic-room.relume.json"));
+    }
     if (argc > 2) {
       for (const char* target : {"project", "project_solve"}) {
         fs::copy_file(argv[2], folder(target) / "hotel-room.relume.json",

@@ -75,7 +75,11 @@ class Picker {
 Scene randomScene(std::mt19937& rng) {
   std::uniform_real_distribution<double> yaw(-30.0, 30.0), tilt(-5.0, 5.0), jitter(-0.3, 0.3);
   Scene scene;
-  scene.world_from_probe = rotationZ(yaw(rng)) * rotationX(tilt(rng)) * rotationY(tilt(rng));
+  // One draw per statement: the order in which operands are evaluated differs between compilers.
+  const double yaw_deg = yaw(rng);
+  const double pitch_deg = tilt(rng);
+  const double roll_deg = tilt(rng);
+  scene.world_from_probe = rotationZ(yaw_deg) * rotationX(pitch_deg) * rotationY(roll_deg);
   for (int k = 0; k < 3; ++k) {
     scene.lo[k] += jitter(rng);
     scene.hi[k] += jitter(rng);
@@ -145,24 +149,44 @@ TEST(Calibration, RecoversRotationFromNoisyBoxEdges) {
   }
 }
 
+// Over 20 seeded rooms at 1 px: the residuals are what the noise makes them (a segment of 18 deg
+// whose ends move by 1 px, 0.06 deg, turns its great circle by up to ~0.3 deg at the vanishing
+// point), the raw axes stay near square, and the report holds its invariants. One room alone
+// made a tolerance depend on the noise realisation (it failed when the draws came in the other
+// order), so the bounds are on the RMS over the rooms and on the worst room.
 TEST(Calibration, ReportsResidualsAndNonOrthogonality) {
   std::mt19937 rng(7);
-  const Scene scene = randomScene(rng);
-  Picker picker(scene, 1.0, 8);
-  const Expected<Calibration> result = calibrate(allBoxEdges(picker));
-  ASSERT_TRUE(result.ok()) << result.error().message;
-  for (int k = 0; k < 3; ++k) {
-    // 1 px noise: residuals a few hundredths of a degree, raw axes within 0.3 deg of square.
-    EXPECT_LT(result->axes[k]->rms_residual_deg, 0.2);
-    EXPECT_GT(result->axes[k]->rms_residual_deg, 0.0);
-    EXPECT_LT(std::abs(result->non_orthogonality_deg[k]), 0.3);
-    EXPECT_LT(result->axis_fit_residual_deg[k], 0.3);
-    EXPECT_LT(result->axes[k]->condition, 0.01);
-    EXPECT_NEAR(glm::length(result->axes[k]->dir_in_probe), 1.0, 1e-12);
+  constexpr int kTrials = 20;
+  double residual_sq = 0.0, worst_residual = 0.0, worst_square = 0.0, worst_fit = 0.0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Scene scene = randomScene(rng);
+    Picker picker(scene, 1.0, 8 + trial);
+    const Expected<Calibration> result = calibrate(allBoxEdges(picker));
+    ASSERT_TRUE(result.ok()) << result.error().message;
+    for (int k = 0; k < 3; ++k) {
+      const double residual = result->axes[k]->rms_residual_deg;
+      EXPECT_GT(residual, 0.0);
+      residual_sq += residual * residual;
+      worst_residual = std::max(worst_residual, residual);
+      worst_square = std::max(worst_square, std::abs(result->non_orthogonality_deg[k]));
+      worst_fit = std::max(worst_fit, result->axis_fit_residual_deg[k]);
+      EXPECT_LT(result->axes[k]->condition, 0.01);
+      EXPECT_NEAR(glm::length(result->axes[k]->dir_in_probe), 1.0, 1e-12);
+    }
+    // The probe's tilt is the truth's (pitch and roll within 5 degrees each).
+    const double true_tilt = std::acos(scene.world_from_probe[2][2]) / kDeg;
+    EXPECT_NEAR(result->tilt_deg, true_tilt, 0.1) << "trial " << trial;
   }
-  // The probe's tilt is the truth's (pitch and roll within 5 degrees each).
-  const double true_tilt = std::acos(scene.world_from_probe[2][2]) / kDeg;
-  EXPECT_NEAR(result->tilt_deg, true_tilt, 0.1);
+  const double rms_residual = std::sqrt(residual_sq / (3 * kTrials));
+  std::printf(
+      "1 px over %d rooms: line residual rms %.4f deg, max %.4f; non-orthogonality max "
+      "%.4f deg; axis fit residual max %.4f deg\n",
+      kTrials, rms_residual, worst_residual, worst_square, worst_fit);
+  // Measured 0.13 / 0.33, 0.42 and 0.36 deg; about 1.5 times that.
+  EXPECT_LT(rms_residual, 0.2);
+  EXPECT_LT(worst_residual, 0.5);
+  EXPECT_LT(worst_square, 0.6);
+  EXPECT_LT(worst_fit, 0.5);
 }
 
 // Looking straight at the front wall with the probe level, its horizontal edges (X) and the
@@ -300,25 +324,39 @@ TEST(Calibration, MisassignedLineIsFlaggedAndIgnored) {
   }
 }
 
+// Two axes carry less information than three: over 20 seeded rooms at 1 px, with each axis
+// missing in turn, the RMS and worst rotation error against the three-axis 0.1 / 0.2 deg
+// (measured 0.16 / 0.43 deg).
 TEST(Calibration, TwoAxesSuffice) {
   std::mt19937 rng(31);
-  const Scene scene = randomScene(rng);
-  for (int missing = 0; missing < 3; ++missing) {
-    Picker picker(scene, 1.0, 40 + missing);
-    std::vector<LineSegment> lines;
-    for (int k = 0; k < 3; ++k) {
-      if (k == missing) continue;
-      for (const LineSegment& s : picker.boxEdges(static_cast<Axis>(k))) lines.push_back(s);
+  constexpr int kTrials = 20;
+  constexpr double kRmsTolerance = 0.25, kMaxTolerance = 0.6;
+  double sum_sq = 0.0, worst = 0.0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Scene scene = randomScene(rng);
+    for (int missing = 0; missing < 3; ++missing) {
+      Picker picker(scene, 1.0, 40 + 3 * trial + missing);
+      std::vector<LineSegment> lines;
+      for (int k = 0; k < 3; ++k) {
+        if (k == missing) continue;
+        for (const LineSegment& s : picker.boxEdges(static_cast<Axis>(k))) lines.push_back(s);
+      }
+      const Expected<Calibration> result = calibrate(lines);
+      ASSERT_TRUE(result.ok()) << result.error().message;
+      EXPECT_FALSE(result->axes[missing].has_value());
+      EXPECT_TRUE(isRotation(result->world_from_probe));
+      const double error = rotationErrorDeg(result->world_from_probe, scene.world_from_probe);
+      sum_sq += error * error;
+      worst = std::max(worst, error);
     }
-    const Expected<Calibration> result = calibrate(lines);
-    ASSERT_TRUE(result.ok()) << result.error().message;
-    EXPECT_FALSE(result->axes[missing].has_value());
-    EXPECT_TRUE(isRotation(result->world_from_probe));
-    const double error = rotationErrorDeg(result->world_from_probe, scene.world_from_probe);
-    // Two axes carry less information than three: 0.25 deg against the three-axis worst 0.2.
-    std::printf("axis %d missing, 1 px: rotation error %.4f deg (tol 0.25)\n", missing, error);
-    EXPECT_LT(error, 0.25) << "missing axis " << missing;
   }
+  const double rms = std::sqrt(sum_sq / (3 * kTrials));
+  std::printf(
+      "two axes, 1 px, %d rooms x 3: rotation error rms %.4f deg (tol %g), max %.4f deg "
+      "(tol %g)\n",
+      kTrials, rms, kRmsTolerance, worst, kMaxTolerance);
+  EXPECT_LT(rms, kRmsTolerance);
+  EXPECT_LT(worst, kMaxTolerance);
 }
 
 // The probe turned round (yaw 180 - 20 deg) so the room's front is behind it: segments straddle

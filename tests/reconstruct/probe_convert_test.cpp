@@ -392,8 +392,9 @@ Image syntheticBallPhoto(BallCircle circle, int w, int h, unsigned seed) {
     for (int x = 0; x < w; ++x) {
       const float texture = 0.25f + 0.1f * std::sin(x * 0.21f) * std::cos(y * 0.13f) +
                             0.08f * ((x / 17 + y / 11) % 2);
-      photo.at(x, y) =
-          glm::vec3(texture + noise(rng), texture * 0.9f + noise(rng), texture * 0.8f + noise(rng));
+      // One draw per statement (argument order differs between compilers).
+      const float r = noise(rng), g = noise(rng), b = noise(rng);
+      photo.at(x, y) = glm::vec3(texture + r, texture * 0.9f + g, texture * 0.8f + b);
     }
   }
   const ProbeGeometry g = geometryOf(ProbeMapping::kMirrorBallOrthographic, w, h, circle);

@@ -69,7 +69,10 @@ std::vector<glm::vec3> randomDirections(int count, unsigned seed) {
   std::normal_distribution<float> n(0.0f, 1.0f);
   std::vector<glm::vec3> dirs;
   while (static_cast<int>(dirs.size()) < count) {
-    const glm::vec3 d(n(rng), n(rng), n(rng));
+    // One draw per statement: the order in which arguments are evaluated differs between
+    // compilers, and the directions must not.
+    glm::vec3 d;
+    for (int k = 0; k < 3; ++k) d[k] = n(rng);
     if (glm::length(d) > 1e-3f) dirs.push_back(glm::normalize(d));
   }
   return dirs;
@@ -269,13 +272,18 @@ TEST(ProbeMapping, DirectionPixelDirectionRoundTrips) {
       tested_dirs.push_back(g.probe_from_mapping *
                             glm::normalize(glm::vec3(0.05f * std::cos(t), 1, 0.05f * std::sin(t))));
     }
+    // Next to the perspective ball's hidden cone: its float pixel fell a hair outside the
+    // silhouette, so the pixel mapped to no direction (found by a clang build's random draws).
+    tested_dirs.push_back(glm::vec3(0.040970325f, 0.946332097f, -0.320588648f));
     double worst = 0.0;
     int tested = 0;
     for (glm::vec3 d : tested_dirs) {
       const auto p = pixelFromDirection(g, d);
       if (!p) continue;
       const auto back = directionFromPixel(g, *p);
-      ASSERT_TRUE(back.has_value()) << rc.name;
+      ASSERT_TRUE(back.has_value())
+          << rc.name << ": direction (" << d.x << ", " << d.y << ", " << d.z << ") maps to pixel ("
+          << p->x << ", " << p->y << "), which maps to no direction";
       worst = std::max(worst, angleBetween(*back, d));
       ++tested;
     }

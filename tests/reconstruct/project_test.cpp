@@ -855,6 +855,8 @@ TEST(Project, BadRoomMeshAndRadiometryValuesNameTheField) {
        "room_mesh.flip_faces: expected true or false"},
       {R"("room_mesh": {"path": "r.obj", "probe_centre": [0, 1]},)",
        "room_mesh.probe_centre: expected an array of 3 numbers"},
+      {R"("room_mesh": {"path": "r.obj", "probe_centre": [0, 1e308, 1]},)",
+       "room_mesh.probe_centre: more than 100 km from the origin: not a room in metres"},
       {R"("room_mesh": {"path": "r.obj", "probe_yaw_deg": "north"},)",
        "room_mesh.probe_yaw_deg: expected a number"},
   };
