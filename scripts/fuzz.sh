@@ -100,4 +100,4 @@ if ((failed)); then
   done
   exit 1
 fi
-echo "fuzz: ${#names[@]} targets ran clean for ${seconds} s each"
+echo "fuzz: ${#names[@]} targets ran clean for ${seconds} s each (${SECONDS} s in all)"
