@@ -3,6 +3,7 @@
 #include "reconstruct/radiometry_cache.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -372,11 +373,19 @@ bool consistent(const Radiometry& r) {
   // role, the bool inside the patch record (read as a byte: any value but 0 or 1 is malformed),
   // every iteration's table and every light's material.
   const size_t materials = r.reflectance.materials.size();
+  const auto finite = [](const glm::dvec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+  };
   for (const Patch& p : r.observed.patches.patches) {
     if ((p.corner_count != 3 && p.corner_count != 4) || p.material < 0 ||
         static_cast<size_t>(p.material) >= materials) {
       return false;
     }
+    // The geometry the ray scene is rebuilt from: a damaged coordinate would reach Embree.
+    for (int c = 0; c < p.corner_count; ++c) {
+      if (!finite(p.corners[static_cast<size_t>(c)])) return false;
+    }
+    if (!finite(p.centre) || !finite(p.normal) || !std::isfinite(p.area_m2)) return false;
   }
   for (const PatchRadiometry& p : r.reflectance.patches) {
     uint8_t voted = 0;
@@ -395,9 +404,20 @@ bool consistent(const Radiometry& r) {
   }
   if (r.volume) {
     const IrradianceVolume& v = *r.volume;
+    // Each side in range before the product, which would overflow for damaged sides (found by
+    // fuzzing); 2^16 per side is far beyond any volume (the settings allow up to a few hundred).
+    constexpr int kMaxSide = 1 << 16;
+    for (const int side : {v.nx, v.ny, v.nz}) {
+      if (side < 1 || side > kMaxSide) return false;
+    }
+    // The grid's frame, which every lookup turns into indices.
+    if (!finite(v.origin) || !finite(v.spacing) || !(v.spacing.x > 0.0) || !(v.spacing.y > 0.0) ||
+        !(v.spacing.z > 0.0)) {
+      return false;
+    }
     const int64_t points = int64_t(v.nx) * v.ny * v.nz;
-    if (v.nx < 1 || v.ny < 1 || v.nz < 1 || static_cast<int64_t>(v.all.size()) != points ||
-        v.unimportant.size() != v.all.size() || v.invalid.size() != v.all.size()) {
+    if (static_cast<int64_t>(v.all.size()) != points || v.unimportant.size() != v.all.size() ||
+        v.invalid.size() != v.all.size()) {
       return false;
     }
   }
@@ -548,7 +568,10 @@ Expected<Radiometry> loadRadiometryCache(const fs::path& file, uint64_t key) {
   if (!readRadiometry(reader, r) || !reader.atEnd()) {
     return Error{file.string() + ": the cache is truncated or malformed"};
   }
-  if (!consistent(r)) return Error{file.string() + ": the cache's arrays do not agree"};
+  if (!consistent(r)) {
+    return Error{file.string() +
+                 ": the cache's arrays do not agree, or hold values no estimate writes"};
+  }
   Expected<RayScene> scene = buildPatchScene(r.observed.patches);
   if (!scene) return Error{file.string() + ": " + scene.error().message};
   r.observed.scene = std::move(scene.value());
