@@ -12,6 +12,8 @@
 #include <Eigen/Dense>
 #include <glm/geometric.hpp>
 
+#include "reconstruct/finite.h"
+
 namespace relume {
 namespace {
 
@@ -50,10 +52,6 @@ std::string linesOf(Axis axis, const std::vector<int>& indices) {
 
 Eigen::Vector3d toEigen(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 glm::dvec3 toGlm(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-bool isFinite(const glm::dvec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
 
 double angleBetweenDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   // atan2 of |a x b| and a.b stays accurate near 0 and 180 degrees, unlike acos.

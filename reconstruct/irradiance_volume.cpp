@@ -14,6 +14,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "reconstruct/finite.h"
 #include "reconstruct/sampling.h"
 
 namespace relume {
@@ -55,10 +56,6 @@ SplitMix64 pointRng(uint64_t seed, int64_t index) {
   const uint64_t a = mix.next();
   SplitMix64 mix_index{a ^ static_cast<uint64_t>(index) * 0xD1B54A32D192ED03ull};
   return SplitMix64{mix_index.next()};
-}
-
-bool finite(const glm::dvec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
 std::string str(const glm::dvec3& v) {
@@ -294,7 +291,7 @@ glm::vec3 IrradianceVolume::irradiance(const glm::dvec3& point_in_world, const g
       nx >= 1 && ny >= 1 && nz >= 1 &&
           set.size() == static_cast<size_t>(nx) * static_cast<size_t>(ny) * static_cast<size_t>(nz),
       "the volume's grid and its coefficients disagree (or it is empty)");
-  RELUME_REQUIRE(finite(point_in_world) && finite(normal), "non-finite point or normal");
+  RELUME_REQUIRE(isFinite(point_in_world) && isFinite(normal), "non-finite point or normal");
   // Continuous grid coordinates, clamped to the grid's box: a lookup outside reads the nearest
   // face of the box (the volume spans the room, so that is the nearest wall's inset).
   const glm::ivec3 n(nx, ny, nz);
@@ -360,11 +357,11 @@ Expected<IrradianceVolume> computeIrradianceVolume(
                  " important-light flags for " + std::to_string(radiosity.size()) + " patches"};
   }
   for (size_t s = 0; s < radiosity.size(); ++s) {
-    if (!finite(radiosity[s])) {
+    if (!isFinite(radiosity[s])) {
       return Error{"irradiance volume: patch " + std::to_string(s) + " has a non-finite radiosity"};
     }
   }
-  if (!finite(bounds_min) || !finite(bounds_max)) {
+  if (!isFinite(bounds_min) || !isFinite(bounds_max)) {
     return Error{"irradiance volume: non-finite bounds " + str(bounds_min) + " .. " +
                  str(bounds_max)};
   }

@@ -19,6 +19,8 @@
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 
+#include "reconstruct/finite.h"
+
 namespace relume {
 namespace {
 
@@ -31,10 +33,6 @@ constexpr double kPlanarRelative = 1e-9;
 constexpr double kDegenerateRelative = 1e-12;
 // The largest material or primitive id a PLY face may carry.
 constexpr double kMaxFaceId = double(1 << 20);
-// How far from the origin a room mesh's point may lie, in metres after the import transform:
-// beyond this it is not a room in metres (wrong units, or a corrupt file), and float geometry on
-// the GPU would lose its millimetres.
-constexpr double kMaxCoordinateMetres = 1e5;
 
 // A number for a message ("1e+308", "0.5", "nan").
 std::string formatNumber(double x) {
@@ -722,15 +720,15 @@ Expected<RoomMesh> buildMesh(const std::string& file, const RawMesh& raw,
   for (const RawFace& face : raw.faces) {
     for (const int index : face.vertices) {
       const glm::dvec3& p = world[static_cast<size_t>(index)];
-      const bool finite = std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+      const bool finite = isFinite(p);
       const double reach = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
-      if (finite && reach <= kMaxCoordinateMetres) continue;
+      if (finite && reach <= kMaxRoomCoordinateMetres) continue;
       const std::string at =
           "(" + formatNumber(p.x) + ", " + formatNumber(p.y) + ", " + formatNumber(p.z) + ") m";
       if (!finite)
         return Error{file + ": " + face.where + ": a vertex at " + at + " is not finite"};
       return Error{file + ": " + face.where + ": a vertex at " + at + " is more than " +
-                   formatNumber(kMaxCoordinateMetres / 1000.0) +
+                   formatNumber(kMaxRoomCoordinateMetres / 1000.0) +
                    " km from the origin: not a room in metres (check the units)"};
     }
   }

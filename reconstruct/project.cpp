@@ -16,6 +16,7 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "reconstruct/finite.h"
 #include "reconstruct/hdr_io.h"
 
 namespace relume {
@@ -275,7 +276,7 @@ class Reader {
       mesh.probe_centre_m = {number((*x)[0], c), number((*x)[1], c), number((*x)[2], c)};
       // As for the mesh's own points (mesh_import.cpp): a room in metres is within 100 km.
       for (int k = 0; k < 3; ++k) {
-        range(std::abs(mesh.probe_centre_m[k]) <= 1e5, c,
+        range(std::abs(mesh.probe_centre_m[k]) <= kMaxRoomCoordinateMetres, c,
               "more than 100 km from the origin: not a room in metres");
       }
     }

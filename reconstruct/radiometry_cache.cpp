@@ -13,6 +13,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "reconstruct/finite.h"
 #include "reconstruct/hdr_io.h"
 
 namespace relume {
@@ -373,9 +374,6 @@ bool consistent(const Radiometry& r) {
   // role, the bool inside the patch record (read as a byte: any value but 0 or 1 is malformed),
   // every iteration's table and every light's material.
   const size_t materials = r.reflectance.materials.size();
-  const auto finite = [](const glm::dvec3& v) {
-    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-  };
   for (const Patch& p : r.observed.patches.patches) {
     if ((p.corner_count != 3 && p.corner_count != 4) || p.material < 0 ||
         static_cast<size_t>(p.material) >= materials) {
@@ -383,9 +381,9 @@ bool consistent(const Radiometry& r) {
     }
     // The geometry the ray scene is rebuilt from: a damaged coordinate would reach Embree.
     for (int c = 0; c < p.corner_count; ++c) {
-      if (!finite(p.corners[static_cast<size_t>(c)])) return false;
+      if (!isFinite(p.corners[static_cast<size_t>(c)])) return false;
     }
-    if (!finite(p.centre) || !finite(p.normal) || !std::isfinite(p.area_m2)) return false;
+    if (!isFinite(p.centre) || !isFinite(p.normal) || !std::isfinite(p.area_m2)) return false;
   }
   for (const PatchRadiometry& p : r.reflectance.patches) {
     uint8_t voted = 0;
@@ -411,8 +409,8 @@ bool consistent(const Radiometry& r) {
       if (side < 1 || side > kMaxSide) return false;
     }
     // The grid's frame, which every lookup turns into indices.
-    if (!finite(v.origin) || !finite(v.spacing) || !(v.spacing.x > 0.0) || !(v.spacing.y > 0.0) ||
-        !(v.spacing.z > 0.0)) {
+    if (!isFinite(v.origin) || !isFinite(v.spacing) || !(v.spacing.x > 0.0) ||
+        !(v.spacing.y > 0.0) || !(v.spacing.z > 0.0)) {
       return false;
     }
     const int64_t points = int64_t(v.nx) * v.ny * v.nz;

@@ -45,6 +45,7 @@
 #include <utility>
 #include <vector>
 
+#include "reconstruct/finite.h"
 #include "reconstruct/result.h"
 
 namespace relume {
@@ -62,10 +63,6 @@ constexpr double kMadToSigma = 1.4826;      // MAD -> standard deviation (normal
 constexpr double kMeanAbsToSigma = 1.2533;  // mean absolute deviation -> standard deviation
 
 double luminance(const glm::dvec3& c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
-
-bool finite3(const glm::dvec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
 
 std::string format(const char* fmt, auto... args) {
   char buffer[512];
@@ -229,7 +226,7 @@ void Estimator::classify() {
   for (size_t i = 0; i < n_; ++i) {
     const PatchObservation& o = observation_.patches[i];
     if (!(o.visible_fraction >= options_.min_observed_fraction) || o.pixels <= 0) continue;
-    if (!finite3(o.radiance)) {
+    if (!isFinite(o.radiance)) {
       ++non_finite;  // treated as hidden: a NaN in the photograph must not spread
       continue;
     }
@@ -599,7 +596,7 @@ bool ReflectanceOptions::check() const {
          min_vote_irradiance >= 0.0 && std::isfinite(emitter_reflectance) &&
          emitter_reflectance > 0.0 && std::isfinite(huber_k) && huber_k > 0.0 &&
          std::isfinite(tolerance) && tolerance >= 0.0 && max_iterations >= 1 &&
-         finite3(unknown_reflectance) && unknown_reflectance.r >= 0.0 &&
+         isFinite(unknown_reflectance) && unknown_reflectance.r >= 0.0 &&
          unknown_reflectance.g >= 0.0 && unknown_reflectance.b >= 0.0;
 }
 

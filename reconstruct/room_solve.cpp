@@ -38,6 +38,8 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "reconstruct/finite.h"
+
 // Relume's Eigen allocates as Debian's Ceres does (glibc's malloc, already 16-byte aligned): the
 // allocation functions are inline and merged across both, so a mismatch frees memory the wrong
 // way (cmake/relume_policy.cmake, issue 9).
@@ -78,10 +80,6 @@ glm::dmat3 toGlm(const Mat3& m) {
     for (int r = 0; r < 3; ++r) out[c][r] = m(r, c);
   }
   return out;
-}
-
-bool isFinite(const glm::dvec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
 std::string format(const char* pattern, double value) {

@@ -5,7 +5,6 @@
 #   relume_fuzz         with RELUME_FUZZ (clang, sanitizer build): the libFuzzer binary that
 #                       scripts/fuzz.sh runs for a bounded time, the target named by
 #                       RELUME_FUZZ_TARGET.
-set(relume_fuzz_names exr radiance_hdr pfm ldr obj ply project project_solve cache)
 
 add_library(relume_fuzz_targets STATIC ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_targets.cpp)
 target_link_libraries(relume_fuzz_targets PUBLIC relume_reconstruct relume_policy)
@@ -21,8 +20,13 @@ if(RELUME_FUZZ)
   target_link_options(relume_fuzz PRIVATE -fsanitize=fuzzer)
 endif()
 
-foreach(name ${relume_fuzz_names})
-  set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+# One replay test per seed corpus: the folders under corpus/ are the targets (a folder without
+# a target fails its replay, and a target without a folder fails scripts/fuzz.sh).
+file(GLOB relume_fuzz_corpora LIST_DIRECTORIES true CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/corpus/*)
+foreach(corpus ${relume_fuzz_corpora})
+  get_filename_component(name ${corpus} NAME)
+  set(inputs ${corpus})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
     list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
   endif()
