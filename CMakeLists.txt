@@ -3,7 +3,8 @@ project(Relume VERSION 0.1.0 LANGUAGES C CXX)
 
 # Relume: one HDR light probe -> an editable, relightable room. Layers (DESIGN.md section 3):
 #   relume_reconstruct  <-  relume_render  <-  relume_ui  <-  app (relume)
-# Each layer is one target that links only the ones below it.
+# Each layer links only the ones below it; reconstruct/ is six domain libraries of its own
+# (reconstruct/CMakeLists.txt). The include direction is checked on every build.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,6 +21,22 @@ option(RELUME_BUILD_TOOLS "Build the tools that make the samples (tools/sample_p
 
 include(cmake/relume_policy.cmake)
 include(cmake/relume_deps.cmake)
+
+# The layer check (cmake/check_layers.cmake): re-run whenever a source file changes; every
+# library of reconstruct/ depends on it, so a wrong include fails the build before it compiles.
+file(GLOB_RECURSE relume_layer_sources CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/reconstruct/*.h ${PROJECT_SOURCE_DIR}/reconstruct/*.cpp
+     ${PROJECT_SOURCE_DIR}/render/*.h ${PROJECT_SOURCE_DIR}/render/*.cpp
+     ${PROJECT_SOURCE_DIR}/ui/*.h ${PROJECT_SOURCE_DIR}/ui/*.cpp
+     ${PROJECT_SOURCE_DIR}/app/*.h ${PROJECT_SOURCE_DIR}/app/*.cpp)
+add_custom_command(
+  OUTPUT ${CMAKE_BINARY_DIR}/layer_check.stamp
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DSTAMP=${CMAKE_BINARY_DIR}/layer_check.stamp
+          -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake
+  DEPENDS ${relume_layer_sources} ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake
+  COMMENT "Checking the include direction of the layers"
+  VERBATIM)
+add_custom_target(relume_layer_check DEPENDS ${CMAKE_BINARY_DIR}/layer_check.stamp)
 
 add_subdirectory(reconstruct)
 add_subdirectory(render)

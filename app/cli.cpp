@@ -17,11 +17,12 @@
 #include "app/cli_estimate.h"
 #include "app/cli_probe.h"
 #include "app/cli_solve.h"
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/image.h"
-#include "reconstruct/probe_mapping.h"
-#include "reconstruct/tonemap.h"
-#include "reconstruct/view_camera.h"
+#include "reconstruct/base/file_io.h"
+#include "reconstruct/base/image.h"
+#include "reconstruct/base/tonemap.h"
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/probe/probe_mapping.h"
+#include "reconstruct/probe/view_camera.h"
 
 namespace relume::cli {
 
@@ -53,10 +54,14 @@ With no command, relume opens the window. Commands (all headless, no display nee
 constexpr const char* kMappingUsage = R"(
 Probe mapping options:
   --mapping M        equirect | mirrorball | mirrorball-perspective | angular | cubecross
-                     (default: equirect when the image is 2:1, else mirrorball with
-                     --detect-circle, falling back to the inscribed circle)
-  --circle CX,CY,R   the ball's (or angular map's) circle in pixels, y down
-  --detect-circle    find the ball's circle in the image
+                     (default: guessed from the shape: 2:1 is equirect, exactly 4:3 a cube
+                     cross, anything else a mirror ball)
+  --circle C         the ball's (or angular map's) circle: CX,CY,R in pixels (y down),
+                     detect (the default for a mirror ball: found in the image, else the
+                     inscribed circle) or inscribed (the largest centred disc; the only
+                     choice besides CX,CY,R for an angular map)
+  --detect-circle    the same as --circle detect
+  --camera-fov DEG   mirrorball-perspective: the camera's vertical field of view (default 20)
   --blind-spot DEG   half-angle of the invalid cone behind a mirror ball (default 20)
   --rotate Y,P,R     the probe's orientation in degrees: probe_from_mapping =
                      Rz(-yaw) * Rx(pitch) * Ry(roll); applied to a direction, first roll
@@ -74,7 +79,6 @@ Options:
   --width W          lat-long width (default: the input's width for an equirect, twice the
                      ball's diameter for a mirror ball or angular map)
   --height H         lat-long height (default W / 2)
-  --fov DEG          mirrorball-perspective: the camera's vertical field of view (default 20)
   --confidence F     write the confidence (0 = unseen, 1 = well seen) to F
   --sharpened F      also write a Laplacian-sharpened copy for display to F (paper, sec. 3)
   --sharpen AMOUNT   sharpening amount for --sharpened (default 0.5)
@@ -99,7 +103,6 @@ Options:
   --srgb             PNG: sRGB transfer curve (the default)
   --gamma G          PNG: a plain 1/G power curve instead of sRGB
   --cpu              render with the CPU reference renderer
-  --camera-fov DEG   mirrorball-perspective: the camera's vertical field of view (default 20)
 )";
 
 constexpr const char* kInfoUsage = R"(usage: relume info IN [--json]
@@ -124,7 +127,6 @@ Options:
   --fov DEG          vertical field of view of the views (default 90)
   --exposure STOPS   PNG exposure (default 0)
   --cpu              render with the CPU reference renderer
-  --camera-fov DEG   mirrorball-perspective: the camera's vertical field of view
 )";
 
 const char* usageOf(const std::string& command) {
@@ -147,13 +149,6 @@ void printUsage(std::ostream& out, const std::string& command) {
 
 bool isHelpFlag(const std::string& arg) { return arg == "--help" || arg == "-h"; }
 
-std::string lowerExtension(const fs::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
-
 // Empty when writeImage can write `path`, else the usage error.
 std::string checkOutputPath(const std::string& what, const fs::path& path) {
   const std::string ext = lowerExtension(path);
@@ -173,7 +168,7 @@ std::string elapsedSince(std::chrono::steady_clock::time_point start) {
 
 // Prints what loading the probe found: the read, how the mapping was chosen, repairs, and the
 // 8-bit warning (on stderr, so that it is seen even when stdout is piped away).
-void reportProbe(const std::string& command, const Probe& probe) {
+void reportProbe(const std::string& command, const ProbeImage& probe) {
   std::cout << describeRead(probe) << "\n";
   for (const std::string& note : probe.notes) std::cout << note << "\n";
   if (probe.loaded.repairs.total() > 0) std::cout << probe.loaded.repairs.summary() << "\n";
@@ -195,7 +190,7 @@ Image confidenceAsImage(const ScalarImage& confidence) {
 struct ConvertArgs {
   bool help = false;
   fs::path input, output;
-  MappingOptions mapping;
+  ProbeArgs probe;
   std::optional<int> width, height;
   std::optional<fs::path> confidence, sharpened;
   std::optional<float> sharpen;  // amount; default 0.5 when --sharpened is given
@@ -209,7 +204,9 @@ struct ConvertArgs {
       const std::string arg = args.next();
       if (isHelpFlag(arg)) {
         a.help = true;
-      } else if (a.mapping.parse(arg, args, "--fov")) {
+      } else if (a.probe.parse(arg, args)) {
+      } else if (arg == "--fov") {
+        throw UsageError("--fov is a view's field of view; the ball camera's is --camera-fov");
       } else if (arg == "--width") {
         a.width = parsePositiveInt(arg, args.value(arg));
       } else if (arg == "--height") {
@@ -241,7 +238,7 @@ struct ConvertArgs {
   }
 
   std::string check() const {
-    if (std::string problem = mapping.check(); !problem.empty()) return problem;
+    if (std::string problem = probe.check(); !problem.empty()) return problem;
     if (std::string problem = checkOutputPath("OUT", output); !problem.empty()) return problem;
     if (confidence) {
       if (std::string p = checkOutputPath("--confidence", *confidence); !p.empty()) return p;
@@ -280,16 +277,17 @@ Image reprojected(const Image& latlong, ProbeMapping to, std::optional<int> face
 }
 
 int runConvert(const ConvertArgs& a) {
-  Expected<Probe> probe = loadProbe(a.input, a.mapping);
+  ProbeSource source = a.probe.source;
+  source.path = a.input;
+  source.latlong_width = a.width.value_or(0);
+  source.latlong_height = a.height.value_or(0);
+  Expected<ProbeImage> probe = readProbe(source);
   if (!probe) return commandFailure("convert", probe.error().message);
   reportProbe("convert", *probe);
-
-  int width = a.width.value_or(defaultLatLongWidth(probe->geometry));
-  if (!a.width && a.height) width = 2 * *a.height;
-  const int height = a.height.value_or(std::max(1, width / 2));
+  const auto [width, height] = latLongSize(source, probe->geometry);
 
   const auto start = std::chrono::steady_clock::now();
-  Expected<EnvironmentMap> map = toLatLong(*probe, width, height);
+  Expected<EnvironmentMap> map = convertProbe(*probe, source);
   if (!map) return commandFailure("convert", map.error().message);
   std::cout << "converted to a " << width << " x " << height << " lat-long map in "
             << elapsedSince(start) << "\n";
@@ -334,7 +332,7 @@ int runConvert(const ConvertArgs& a) {
 struct ViewArgs {
   bool help = false;
   fs::path input, output;
-  MappingOptions mapping;
+  ProbeArgs probe;
   ViewCamera camera;
   glm::ivec2 size{960, 540};
   ToneMap tone;
@@ -348,7 +346,7 @@ struct ViewArgs {
       const std::string arg = args.next();
       if (isHelpFlag(arg)) {
         a.help = true;
-      } else if (a.mapping.parse(arg, args, "--camera-fov")) {
+      } else if (a.probe.parse(arg, args)) {
       } else if (arg == "--yaw") {
         a.camera.yaw_deg = parseFloat(arg, args.value(arg));
       } else if (arg == "--pitch") {
@@ -381,7 +379,7 @@ struct ViewArgs {
   }
 
   std::string check() const {
-    if (std::string problem = mapping.check(); !problem.empty()) return problem;
+    if (std::string problem = probe.check(); !problem.empty()) return problem;
     if (std::string problem = checkOutputPath("OUT", output); !problem.empty()) return problem;
     if (gamma_given && srgb_given) return "--gamma and --srgb exclude each other";
     if (!(camera.fov_y_deg >= 1.0f && camera.fov_y_deg <= 170.0f)) {
@@ -396,10 +394,12 @@ struct ViewArgs {
 };
 
 int runView(const ViewArgs& a) {
-  Expected<Probe> probe = loadProbe(a.input, a.mapping);
+  ProbeSource source = a.probe.source;
+  source.path = a.input;
+  Expected<ProbeImage> probe = readProbe(source);
   if (!probe) return commandFailure("view", probe.error().message);
   reportProbe("view", *probe);
-  Expected<EnvironmentMap> map = toLatLong(*probe, defaultLatLongWidth(probe->geometry), 0);
+  Expected<EnvironmentMap> map = convertProbe(*probe, source);
   if (!map) return commandFailure("view", map.error().message);
 
   const auto start = std::chrono::steady_clock::now();
@@ -449,7 +449,9 @@ struct InfoArgs {
 };
 
 int runInfo(const InfoArgs& a) {
-  Expected<Probe> probe = loadProbe(a.input, MappingOptions{});
+  ProbeSource source;
+  source.path = a.input;
+  Expected<ProbeImage> probe = readProbe(source);
   if (!probe) return commandFailure("info", probe.error().message);
   const LoadedImage& loaded = probe->loaded;
   const ImageStats stats = computeStats(loaded.image);
@@ -522,7 +524,7 @@ int runInfo(const InfoArgs& a) {
 struct ViewsArgs {
   bool help = false;
   fs::path folder, input;  // input empty: the bundled sample
-  MappingOptions mapping;
+  ProbeArgs probe;
   glm::ivec2 size{960, 540};
   float fov_deg = 90.0f;
   ToneMap tone;
@@ -535,7 +537,7 @@ struct ViewsArgs {
       const std::string arg = args.next();
       if (isHelpFlag(arg)) {
         a.help = true;
-      } else if (a.mapping.parse(arg, args, "--camera-fov")) {
+      } else if (a.probe.parse(arg, args)) {
       } else if (arg == "--size") {
         a.size = parseSize(arg, args.value(arg));
       } else if (arg == "--fov") {
@@ -557,7 +559,7 @@ struct ViewsArgs {
   }
 
   std::string check() const {
-    if (std::string problem = mapping.check(); !problem.empty()) return problem;
+    if (std::string problem = probe.check(); !problem.empty()) return problem;
     if (!(fov_deg >= 1.0f && fov_deg <= 170.0f)) return "--fov: must be in [1, 170] degrees";
     if (size.x > 16384 || size.y > 16384) return "--size: at most 16384 x 16384";
     return {};
@@ -608,10 +610,12 @@ int runViews(const ViewsArgs& a) {
       return commandFailure("views", message + "\ngive one: relume views OUTDIR IN");
     }
   }
-  Expected<Probe> probe = loadProbe(input, a.mapping);
+  ProbeSource source = a.probe.source;
+  source.path = input;
+  Expected<ProbeImage> probe = readProbe(source);
   if (!probe) return commandFailure("views", probe.error().message);
   reportProbe("views", *probe);
-  Expected<EnvironmentMap> map = toLatLong(*probe, defaultLatLongWidth(probe->geometry), 0);
+  Expected<EnvironmentMap> map = convertProbe(*probe, source);
   if (!map) return commandFailure("views", map.error().message);
 
   std::error_code ec;

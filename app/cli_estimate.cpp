@@ -3,10 +3,12 @@
 #include <iostream>
 #include <string>
 
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/project.h"
-#include "reconstruct/radiometry.h"
-#include "reconstruct/radiometry_cache.h"
+#include "reconstruct/base/file_io.h"
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/radiometry/radiometry.h"
+#include "reconstruct/radiometry/radiometry_cache.h"
+#include "reconstruct/scene/project.h"
+#include "reconstruct/scene/project_room.h"
 
 namespace relume::cli {
 

@@ -1,7 +1,7 @@
 #pragma once
 // `relume estimate PROJECT [--report OUT.json] [options]`: the radiometry of a saved scene
-// project headless (reconstruct/radiometry.h): per-material reflectances, emitters, important
-// lights, the hole-filling iterations and the irradiance volume, with their times.
+// project headless (reconstruct/radiometry/radiometry.h): per-material reflectances, emitters,
+// important lights, the hole-filling iterations and the irradiance volume, with their times.
 #include <filesystem>
 #include <optional>
 #include <string>

@@ -15,178 +15,68 @@
 
 namespace relume::cli {
 
-namespace {
-
-bool isDiscMapping(ProbeMapping mapping) {
-  return mapping == ProbeMapping::kMirrorBallOrthographic ||
-         mapping == ProbeMapping::kMirrorBallPerspective || mapping == ProbeMapping::kAngularMap;
-}
-
-std::string describeCircle(const BallCircle& circle) {
-  std::ostringstream out;
-  out.precision(1);
-  out << std::fixed << "centre (" << circle.centre.x << ", " << circle.centre.y << "), radius "
-      << circle.radius;
-  return out.str();
-}
-
-// A rotation by `angle` radians about a unit axis, as a 3x3 matrix.
-}  // namespace
-
-std::string MappingOptions::check() const {
-  if (circle && detect_circle) return "--circle and --detect-circle exclude each other";
-  if (circle && circle->radius <= 0.0f) return "--circle: the radius must be positive";
-  if (mapping && !isDiscMapping(*mapping) && (circle || detect_circle)) {
+std::string ProbeArgs::check() const {
+  if (circle_given && detect_given)
+    return "--circle CX,CY,R and --detect-circle exclude each other";
+  const ProbeSource& s = source;
+  if (s.circle && s.circle->radius <= 0.0f) return "--circle: the radius must be positive";
+  if (s.mapping && !isDiscMapping(*s.mapping) && (circle_given || detect_given)) {
     return std::string("--circle/--detect-circle apply to mirror balls and angular maps, not ") +
-           mappingName(*mapping);
+           mappingName(*s.mapping);
   }
-  if (!(camera_fov_deg > 0.0f && camera_fov_deg < 180.0f)) {
-    return "camera field of view must be in (0, 180) degrees";
+  if (!(s.camera_fov_y_deg > 0.0f && s.camera_fov_y_deg < 180.0f)) {
+    return "--camera-fov: the ball camera's field of view must be in (0, 180) degrees";
   }
-  if (!(blind_spot_deg >= 0.0f && blind_spot_deg < 180.0f)) {
+  if (!(s.blind_spot_deg >= 0.0f && s.blind_spot_deg < 180.0f)) {
     return "--blind-spot must be in [0, 180) degrees";
   }
   return {};
 }
 
-bool MappingOptions::parse(const std::string& option, ArgCursor& args,
-                           const std::string& camera_fov_option) {
+bool ProbeArgs::parse(const std::string& option, ArgCursor& args) {
   if (option == "--mapping") {
     const std::string name = args.value(option);
-    mapping = parseMapping(name);
-    if (!mapping) {
+    source.mapping = parseMapping(name);
+    if (!source.mapping) {
       throw UsageError(
           "--mapping: expected equirect, mirrorball, mirrorball-perspective, angular or "
           "cubecross, got '" +
           name + "'");
     }
   } else if (option == "--circle") {
-    const std::vector<float> v = parseFloatList(option, args.value(option), 3);
-    circle = BallCircle{{v[0], v[1]}, v[2]};
+    const std::string value = args.value(option);
+    if (value == "detect") {
+      detect_given = true;
+      source.circle.reset();
+      source.detect_circle = true;
+    } else if (value == "inscribed") {
+      source.circle.reset();
+      source.detect_circle = false;
+    } else {
+      const std::vector<float> v = parseFloatList(option, value, 3);
+      circle_given = true;
+      source.circle = BallCircle{{v[0], v[1]}, v[2]};
+    }
   } else if (option == "--detect-circle") {
     args.noValue(option);
-    detect_circle = true;
-  } else if (option == camera_fov_option) {
-    camera_fov_deg = parsePositiveFloat(option, args.value(option));
+    detect_given = true;
+    source.detect_circle = true;
+  } else if (option == "--camera-fov") {
+    source.camera_fov_y_deg = parsePositiveFloat(option, args.value(option));
   } else if (option == "--blind-spot") {
-    blind_spot_deg = parseFloat(option, args.value(option));
+    source.blind_spot_deg = parseFloat(option, args.value(option));
   } else if (option == "--rotate") {
     const std::vector<float> v = parseFloatList(option, args.value(option), 3);
-    rotate_deg = glm::vec3(v[0], v[1], v[2]);
+    source.yaw_deg = v[0];
+    source.pitch_deg = v[1];
+    source.roll_deg = v[2];
   } else {
     return false;
   }
   return true;
 }
 
-Expected<Probe> loadProbe(const std::filesystem::path& path, const MappingOptions& options) {
-  Expected<LoadedImage> loaded = readImage(path);
-  if (!loaded) return loaded.error();
-  Probe probe;
-  probe.path = path;
-  probe.loaded = std::move(loaded).value();
-  const int width = probe.loaded.image.width;
-  const int height = probe.loaded.image.height;
-  const std::string file = path.string();
-
-  ProbeGeometry& geometry = probe.geometry;
-  geometry.width = width;
-  geometry.height = height;
-  geometry.camera_fov_y_deg = options.camera_fov_deg;
-  geometry.blind_spot_deg = options.blind_spot_deg;
-  geometry.probe_from_mapping =
-      probeFromMappingAngles(options.rotate_deg.x, options.rotate_deg.y, options.rotate_deg.z);
-
-  bool detect = options.detect_circle;
-  if (options.mapping) {
-    geometry.mapping = *options.mapping;
-    probe.notes.push_back(std::string("mapping: ") + mappingName(geometry.mapping));
-  } else {
-    geometry.mapping = guessMapping(width, height);
-    const char* why = geometry.mapping == ProbeMapping::kEquirect ? "the image is 2:1"
-                      : geometry.mapping == ProbeMapping::kCubeCross
-                          ? "the image is 4:3"
-                          : "the image is not 2:1 or 4:3";
-    probe.notes.push_back(std::string("mapping: ") + mappingName(geometry.mapping) +
-                          " (guessed: " + why + ")");
-    detect = isDiscMapping(geometry.mapping) && !options.circle;
-  }
-
-  if (!isDiscMapping(geometry.mapping)) {
-    if (options.circle || options.detect_circle) {
-      return Error{file + ": --circle/--detect-circle need a mirror ball or angular map, but the " +
-                   std::to_string(width) + " x " + std::to_string(height) + " image is read as " +
-                   mappingName(geometry.mapping) + " (give --mapping mirrorball)"};
-    }
-    if (geometry.mapping == ProbeMapping::kCubeCross && width * 3 != height * 4) {
-      return Error{file + ": a cube cross must be 4:3 (4 faces wide, 3 tall), not " +
-                   std::to_string(width) + " x " + std::to_string(height)};
-    }
-  } else if (options.circle) {
-    const BallCircle& c = *options.circle;
-    const bool centre_inside = c.centre.x >= 0.0f && c.centre.y >= 0.0f &&
-                               c.centre.x <= static_cast<float>(width) &&
-                               c.centre.y <= static_cast<float>(height);
-    if (!centre_inside || c.radius <= 0.0f ||
-        c.radius > static_cast<float>(std::max(width, height))) {
-      return Error{file + ": the circle (" + describeCircle(c) + ") lies outside the " +
-                   std::to_string(width) + " x " + std::to_string(height) + " image"};
-    }
-    geometry.circle = c;
-    probe.notes.push_back("circle: " + describeCircle(c) + " (given)");
-  } else if (detect) {
-    if (std::optional<BallCircle> found = detectBallCircle(probe.loaded.image)) {
-      geometry.circle = *found;
-      probe.notes.push_back("circle: " + describeCircle(*found) + " (detected)");
-    } else {
-      probe.notes.push_back("circle: " + describeCircle(geometry.effectiveCircle()) +
-                            " (no ball detected: using the inscribed circle)");
-    }
-  } else {
-    probe.notes.push_back("circle: " + describeCircle(geometry.effectiveCircle()) +
-                          " (the inscribed circle)");
-  }
-
-  if (const std::string problem = geometry.check(); !problem.empty()) {
-    return Error{file + ": " + problem};
-  }
-  return probe;
-}
-
-int defaultLatLongWidth(const ProbeGeometry& geometry) {
-  int width = geometry.width;
-  if (isDiscMapping(geometry.mapping)) {
-    width = static_cast<int>(std::lround(4.0f * geometry.effectiveCircle().radius));
-  }
-  return std::clamp(width + (width & 1), 64, 8192);
-}
-
-Expected<EnvironmentMap> toLatLong(const Probe& probe, int width, int height) {
-  const Image& image = probe.loaded.image;
-  const int out_height = height > 0 ? height : std::max(1, width / 2);
-  EnvironmentMap map;
-  if (probe.geometry.mapping == ProbeMapping::kEquirect &&
-      probe.geometry.probe_from_mapping == glm::mat3(1.0f) && width == image.width &&
-      out_height == image.height) {
-    map.radiance = image;
-    map.confidence = ScalarImage(width, out_height, 1.0f);
-  } else {
-    ConvertOptions options;
-    options.width = width;
-    options.height = out_height;
-    Expected<EnvironmentMap> converted = convertToLatLong(image, probe.geometry, options);
-    if (!converted) {
-      const std::string file = probe.path.string();
-      const std::string& message = converted.error().message;
-      return Error{message.find(file) == std::string::npos ? file + ": " + message : message};
-    }
-    map = std::move(converted).value();
-  }
-  map.low_dynamic_range = probe.loaded.low_dynamic_range;
-  return map;
-}
-
-std::string describeRead(const Probe& probe) {
+std::string describeRead(const ProbeImage& probe) {
   std::ostringstream out;
   out << "read " << probe.path.string() << ": " << formatName(probe.loaded.format);
   if (!probe.loaded.details.empty()) out << " (" << probe.loaded.details << ")";

@@ -8,10 +8,11 @@
 
 #include <glm/mat3x3.hpp>
 
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/project.h"
-#include "reconstruct/room_mesh.h"
-#include "reconstruct/room_solve.h"
+#include "reconstruct/base/file_io.h"
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/model/room_mesh.h"
+#include "reconstruct/model/room_solve.h"
+#include "reconstruct/scene/project.h"
 
 namespace relume::cli {
 
@@ -35,13 +36,6 @@ Exit status: 0 solved, 1 the project does not load or solve or an output cannot 
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string lowerExtension(const fs::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
 
 std::string withSigma(const Dimension& d) {
   return fixed(d.metres) + " +- " + fixed(d.sigma_m) + " m";
@@ -192,7 +186,7 @@ int runSolve(const SolveArgs& a) {
   std::cout << a.project.string() << ": " << project->lines.size() << " lines, "
             << project->primitives.size() << " primitives\n";
 
-  Expected<RoomSolution> solved = solveRoom(*project);
+  Expected<RoomSolution> solved = solveRoom(project->roomInputs());
   if (!solved) return fail(a.project.string() + ": " + solved.error().message);
   const RoomSolution& solution = *solved;
   printSummary(*project, solution);
@@ -218,7 +212,8 @@ int runSolve(const SolveArgs& a) {
     }
   }
   if (a.report) {
-    if (Status s = writeFileAtomically(*a.report, roomReportJson(solution, *project)); !s) {
+    if (Status s = writeFileAtomically(*a.report, roomReportJson(solution, project->roomInputs()));
+        !s) {
       return fail(s.message());
     }
     std::cout << "report: " << a.report->string() << "\n";

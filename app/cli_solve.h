@@ -1,7 +1,7 @@
 #pragma once
 // `relume solve PROJECT [--mesh OUT.obj|.ply]... [--report OUT.json]`: re-solves a saved scene
-// project headless (reconstruct/room_solve.h), writes the room mesh (reconstruct/room_mesh.h)
-// and the solve report, and prints a short summary.
+// project headless (reconstruct/model/room_solve.h), writes the room mesh
+// (reconstruct/model/room_mesh.h) and the solve report, and prints a short summary.
 #include <filesystem>
 #include <optional>
 #include <string>

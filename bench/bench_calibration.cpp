@@ -31,10 +31,10 @@
 
 #include "bench_report.h"
 #include "benchmarks.h"
-#include "reconstruct/calibration.h"
-#include "reconstruct/project.h"
-#include "reconstruct/room_solve.h"
-#include "reconstruct/synthetic_room.h"
+#include "reconstruct/model/calibration.h"
+#include "reconstruct/model/room_solve.h"
+#include "reconstruct/scene/project.h"
+#include "reconstruct/scene/synthetic_room.h"
 
 namespace relume::bench {
 namespace {
@@ -389,8 +389,8 @@ std::string benchCalibration(const BenchContext& context) {
               makePicker(room, noise_levels[ni], 5000u * r + static_cast<unsigned>(ni));
           std::mt19937 pick_rng(77u * r + static_cast<unsigned>(ni));
           const Project project = roomProject(room, lines, pick_noise, pick_rng);
-          const std::optional<RoomSolution> result =
-              timedSolve<RoomSolution>([&] { return solveRoom(project); }, 1, room, sample);
+          const std::optional<RoomSolution> result = timedSolve<RoomSolution>(
+              [&] { return solveRoom(project.roomInputs()); }, 1, room, sample);
           if (!result) continue;
           const glm::dvec3 truth = room.hi - room.lo;
           const double dims[3] = {result->room.width.metres, result->room.length.metres,
@@ -477,7 +477,7 @@ std::string benchCalibration(const BenchContext& context) {
   if (auto sample = loadProject(context.source_dir / "samples/projects/hotel-room.relume.json")) {
     std::vector<double> wall, cpu;
     for (int r = 0; r < (context.quick ? 5 : 50); ++r) {
-      const Timing t = timeMicros([&] { (void)solveRoom(*sample); }, 1);
+      const Timing t = timeMicros([&] { (void)solveRoom(sample->roomInputs()); }, 1);
       wall.push_back(t.wall_us);
       cpu.push_back(t.cpu_us);
     }
@@ -485,7 +485,8 @@ std::string benchCalibration(const BenchContext& context) {
     no_uncertainties.uncertainties = false;
     std::vector<double> cpu_fast;
     for (int r = 0; r < (context.quick ? 5 : 50); ++r)
-      cpu_fast.push_back(timeMicros([&] { (void)solveRoom(*sample, no_uncertainties); }, 1).cpu_us);
+      cpu_fast.push_back(
+          timeMicros([&] { (void)solveRoom(sample->roomInputs(), no_uncertainties); }, 1).cpu_us);
     std::ostringstream out;
     out << "\nThe sample hotel room (samples/projects/hotel-room.relume.json: "
         << sample->lines.size() << " lines, " << sample->primitives.size()
@@ -508,8 +509,9 @@ std::string benchCalibration(const BenchContext& context) {
      << "gets the same noisy lines: the first n of each axis. Baseline: fSpy's method (two "
      << "vanishing points, each the intersection of exactly two lines, the third axis from "
      << "orthogonality; the first two lines of X and Y). `calibrate` is Relume's vanishing-"
-     << "direction solve (reconstruct/calibration.h); `solveRoom` the global refinement "
-     << "(reconstruct/room_solve.h) with floor, ceiling and four walls (two floor-edge and one "
+     << "direction solve (reconstruct/model/calibration.h); `solveRoom` the global refinement "
+     << "(reconstruct/model/room_solve.h) with floor, ceiling and four walls (two floor-edge and "
+        "one "
      << "ceiling-edge pick each, same noise) and the probe height known; its dimension error is "
      << "the largest of the width, length and height errors of each room. Times: median per "
      << "room, one thread; ratios are against fSpy's method at the same noise.\n\n"

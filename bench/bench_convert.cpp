@@ -22,9 +22,9 @@
 
 #include "bench_report.h"
 #include "benchmarks.h"
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/latlong.h"
-#include "reconstruct/probe_mapping.h"
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/probe/latlong.h"
+#include "reconstruct/probe/probe_mapping.h"
 
 namespace relume::bench {
 namespace {

@@ -2,7 +2,7 @@
 // iterations, and the irradiance volume's time against its error (issue 4, "Speed against
 // error"; DESIGN.md section 5). Ground truth: the Blender test room (tests/fixtures/blender/
 // radiometry_room, rendered by Cycles from tools/blender/make_radiometry_room.py), with the
-// exact mesh imported, as tests/reconstruct/radiometry_blender_test.cpp loads it.
+// exact mesh imported, as tests/reconstruct/radiometry/radiometry_blender_test.cpp loads it.
 //
 // The peer in the same run is the paper's own method (section 3.2, Table 1) on the same probe and
 // mesh: patches by area threshold only (no refinement), every form factor from hemisphere rays
@@ -29,9 +29,9 @@
 
 #include "bench_report.h"
 #include "benchmarks.h"
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/mesh_import.h"
-#include "reconstruct/radiometry.h"
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/model/mesh_import.h"
+#include "reconstruct/radiometry/radiometry.h"
 
 namespace relume::bench {
 namespace {

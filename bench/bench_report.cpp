@@ -10,7 +10,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "reconstruct/hdr_io.h"
+#include "reconstruct/base/file_io.h"
+#include "reconstruct/io/hdr_io.h"
 
 namespace relume::bench {
 

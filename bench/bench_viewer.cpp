@@ -11,8 +11,8 @@
 
 #include "bench_report.h"
 #include "benchmarks.h"
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/view_camera.h"
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/probe/view_camera.h"
 #include "render/gl_context.h"
 #include "render/panorama_renderer.h"
 #include "render/render_target.h"
@@ -83,7 +83,7 @@ std::string benchViewer(const BenchContext& context) {
   md << "### Panorama viewer, 1280x720\n\n"
      << "Device: " << device << ". GL: frames drawn back to back into an RGBA8 target and "
      << "finished (glFinish), median of 3 batches. Peer: the CPU reference renderer of the same "
-     << "view (reconstruct/view_camera.h, 2x2 supersampled bilinear, one thread). The "
+     << "view (reconstruct/probe/view_camera.h, 2x2 supersampled bilinear, one thread). The "
      << "error compares a float frame of the GL pass with the CPU reference.\n\n"
      << table.markdown();
   return md.str();

@@ -4,7 +4,7 @@
 
 #include <epoxy/gl.h>
 
-#include "reconstruct/result.h"
+#include "reconstruct/base/result.h"
 
 namespace relume {
 

@@ -7,7 +7,7 @@
 
 #include <glm/vec2.hpp>
 
-#include "reconstruct/result.h"
+#include "reconstruct/base/result.h"
 
 struct GLFWwindow;
 

@@ -7,7 +7,7 @@
 
 #include <epoxy/gl.h>
 
-#include "reconstruct/result.h"
+#include "reconstruct/base/result.h"
 
 namespace relume::gl {
 namespace {

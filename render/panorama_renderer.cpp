@@ -24,7 +24,7 @@ void main() {
 )glsl";
 
 // The view ray is ViewCamera::rayDirection, the (u, v) latlong::uvFromDirection, the curve
-// toneMapChannel (reconstruct/view_camera.cpp, latlong.cpp, tonemap.cpp); tests compare.
+// toneMapChannel (reconstruct/probe/view_camera.cpp, latlong.cpp, tonemap.cpp); tests compare.
 //
 // Texture gradients are analytic, from the derivative of (longitude, latitude) with respect to
 // the ray, rather than dFdx/dFdy of uv: the u jump at the seam then never reaches the LOD
@@ -231,7 +231,7 @@ void PanoramaRenderer::draw(const PanoramaView& view, int width, int height) con
   glGetTextureParameterfv(texture_, GL_TEXTURE_MAX_ANISOTROPY, &anisotropy);
   glProgramUniform1f(program_, kMaxStretch, std::max(anisotropy, 1.0f));
 
-  // The same numbers toneMapChannel uses (reconstruct/tonemap.cpp).
+  // The same numbers toneMapChannel uses (reconstruct/base/tonemap.cpp).
   const ToneMap& tone = view.tone;
   glProgramUniform1i(program_, kToneMapOn, view.tone_map ? 1 : 0);
   glProgramUniform1f(program_, kExposure, std::exp2(tone.exposure_stops));

@@ -2,13 +2,13 @@
 // The panorama viewer's pass: a perspective view from the probe centre drawn by a fragment
 // shader from a float lat-long texture, with exposure and sRGB/gamma tone mapping in the shader,
 // seam- and pole-correct filtering (analytic texture gradients) and mip-mapped minification.
-// The view math is reconstruct/view_camera.h's; the tone curve reconstruct/tonemap.h's.
+// The view math is reconstruct/probe/view_camera.h's; the tone curve reconstruct/base/tonemap.h's.
 #include <cstdint>
 
-#include "reconstruct/image.h"
-#include "reconstruct/result.h"
-#include "reconstruct/tonemap.h"
-#include "reconstruct/view_camera.h"
+#include "reconstruct/base/image.h"
+#include "reconstruct/base/result.h"
+#include "reconstruct/base/tonemap.h"
+#include "reconstruct/probe/view_camera.h"
 
 namespace relume {
 

@@ -3,8 +3,8 @@
 // float read-back into an Image.
 #include <cstdint>
 
-#include "reconstruct/image.h"
-#include "reconstruct/result.h"
+#include "reconstruct/base/image.h"
+#include "reconstruct/base/result.h"
 
 namespace relume {
 

@@ -8,12 +8,12 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
-#include "reconstruct/result.h"
+#include "reconstruct/base/result.h"
 
 namespace relume {
 namespace {
 
-// ViewCamera's limits (reconstruct/view_camera.cpp).
+// ViewCamera's limits (reconstruct/probe/view_camera.cpp).
 constexpr float kMaxPitchDeg = 89.9f;
 constexpr float kMinFovDeg = 1.0f, kMaxFovDeg = 170.0f;
 

@@ -17,7 +17,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include "reconstruct/view_camera.h"
+#include "reconstruct/probe/view_camera.h"
 #include "render/panorama_renderer.h"
 #include "render/render_target.h"
 

@@ -9,14 +9,17 @@ set(RELUME_SAMPLES ${PROJECT_SOURCE_DIR}/samples)
 # The shared helpers, compiled once (not once per test executable): fixture paths, output
 # folders, image comparison.
 add_library(relume_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
-target_link_libraries(relume_test_support PUBLIC relume_reconstruct GTest::gtest relume_policy)
+target_link_libraries(relume_test_support PUBLIC relume_io GTest::gtest relume_policy)
 target_include_directories(relume_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(relume_test_support PRIVATE
   RELUME_FIXTURES="${RELUME_FIXTURES}" RELUME_SAMPLES="${RELUME_SAMPLES}"
   RELUME_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output")
 
+# relume_add_tests(FOLDER LIBS...): one executable per FOLDER/*_test.cpp, linking LIBS; labelled
+# with the layer (the first part of FOLDER).
 function(relume_add_tests folder)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  string(REGEX REPLACE "/.*" "" layer ${folder})
   foreach(source ${test_sources})
     get_filename_component(name ${source} NAME_WE)
     add_executable(${name} ${source})
@@ -27,25 +30,45 @@ function(relume_add_tests folder)
       RELUME_FIXTURES="${RELUME_FIXTURES}" RELUME_SAMPLES="${RELUME_SAMPLES}"
       RELUME_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output"
       RELUME_BINARY="$<TARGET_FILE:relume>")
-    if(folder STREQUAL "app" OR folder STREQUAL "ui")
+    if(layer STREQUAL "app" OR layer STREQUAL "ui")
       add_dependencies(${name} relume)  # these run the real executable
     endif()
     set(test_environment "RELUME_TEST_RUN=1")
-    if(RELUME_SANITIZE AND NOT folder STREQUAL "reconstruct")
+    if(RELUME_SANITIZE AND NOT layer STREQUAL "reconstruct")
       # Mesa's driver, unloaded by eglTerminate, leaves allocations LeakSanitizer cannot attribute
       # (an "unknown module", so no suppression matches): leak checking covers reconstruct/,
       # which holds no GL; ASan and UBSan still check every test for memory errors.
       set(test_environment "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
     endif()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-      PROPERTIES LABELS ${folder} ENVIRONMENT "${test_environment}")
+      PROPERTIES LABELS ${layer} ENVIRONMENT "${test_environment}")
   endforeach()
 endfunction()
 
-relume_add_tests(reconstruct relume_reconstruct)
+# Each domain's tests link that domain only (a lat-long test links no Ceres); the model and
+# radiometry tests build their rooms with scene/synthetic_room.h.
+relume_add_tests(reconstruct/base relume_base)
+relume_add_tests(reconstruct/io relume_io)
+relume_add_tests(reconstruct/probe relume_probe)
+relume_add_tests(reconstruct/model relume_scene)
+relume_add_tests(reconstruct/radiometry relume_scene)
+relume_add_tests(reconstruct/scene relume_scene)
 relume_add_tests(render relume_render)
 relume_add_tests(app relume_cli)
 relume_add_tests(ui relume_ui)
+
+# The layer check itself: the source tree passes, and a tree with an upward include fails,
+# naming the file and the layer it must not include.
+add_test(NAME layer_check.source_tree
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+add_test(NAME layer_check.refuses_an_upward_include
+         COMMAND ${CMAKE_COMMAND} -DROOT=${RELUME_FIXTURES}/layer_violation
+                 -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+set_tests_properties(layer_check.refuses_an_upward_include PROPERTIES
+  PASS_REGULAR_EXPRESSION
+  "reconstruct/probe/mapping_helper.h: #include \"reconstruct/model/room_solve.h\" \\(reconstruct/probe must not include reconstruct/model")
+set_tests_properties(layer_check.source_tree layer_check.refuses_an_upward_include
+  PROPERTIES LABELS layers)
 
 # Fuzz targets: replay tests in every build, libFuzzer binaries with RELUME_FUZZ.
 add_subdirectory(fuzz)

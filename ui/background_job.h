@@ -9,10 +9,12 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <utility>
 
-#include "reconstruct/result.h"
+#include "reconstruct/base/progress.h"
+#include "reconstruct/base/result.h"
 
 namespace relume {
 
@@ -33,6 +35,15 @@ class JobControl {
   bool cancelled() const { return cancel_.load(); }
   /// For APIs that take a cancel flag (ConvertOptions::cancel).
   const std::atomic<bool>* cancelFlag() const { return &cancel_; }
+  /// For APIs that report through a ProgressFn (reconstruct/base/progress.h): sets the phase and
+  /// the fraction, and asks to stop once cancelled.
+  ProgressFn progressFn() {
+    return [this](double fraction, std::string_view stage) {
+      setPhase(std::string(stage));
+      setProgress(static_cast<float>(fraction));
+      return !cancelled();
+    };
+  }
 
  private:
   std::atomic<float> progress_{0.0f};

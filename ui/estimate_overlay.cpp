@@ -59,7 +59,7 @@ struct ViewTransform {
 
   glm::dvec3 view(const glm::dvec3& p) const { return view_from_world * (p - centre); }
   glm::vec2 pixel(const glm::dvec3& v) const {
-    // View frame looks along -Z (reconstruct/view_camera.h): depth is -z, > 0 after clipping.
+    // View frame looks along -Z (reconstruct/probe/view_camera.h): depth is -z, > 0 after clipping.
     const double depth = -v.z;
     return glm::vec2(static_cast<float>(0.5 * width + focal * v.x / depth),
                      static_cast<float>(0.5 * height - focal * v.y / depth));

@@ -20,11 +20,11 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include "reconstruct/important_lights.h"
-#include "reconstruct/patches.h"
-#include "reconstruct/reflectance.h"
-#include "reconstruct/tonemap.h"
-#include "reconstruct/view_camera.h"
+#include "reconstruct/base/tonemap.h"
+#include "reconstruct/probe/view_camera.h"
+#include "reconstruct/radiometry/important_lights.h"
+#include "reconstruct/radiometry/patches.h"
+#include "reconstruct/radiometry/reflectance.h"
 #include "ui/overlay_shapes.h"
 
 struct ImDrawList;

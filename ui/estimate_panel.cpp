@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "reconstruct/tonemap.h"
+#include "reconstruct/base/tonemap.h"
 #include "ui/panel_message.h"
 
 namespace relume {

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <limits>
 
-#include "reconstruct/radiometry_cache.h"
-#include "ui/probe_loader.h"
+#include "reconstruct/probe/probe_source.h"
+#include "reconstruct/radiometry/radiometry_cache.h"
 
 namespace relume {
 
@@ -58,7 +58,7 @@ std::string estimateBlocker(const DocumentState& doc, const LoadedProbe* shown) 
   if (doc.settings.probe.path.empty() || !shown) {
     return "no probe loaded: open the project's probe (File > Open probe) first";
   }
-  if (!(shown->selection == doc.settings.probe)) {
+  if (!(shown->source == doc.settings.probe)) {
     return "the probe is still loading: estimate once it is shown";
   }
   if (!doc.model.room_mesh && doc.model.primitives.empty()) {
@@ -77,10 +77,10 @@ void Estimator::start(const Project& project, const DocumentState& doc, const Lo
   job_.stop();
   // One copy of the map per probe (tens of MB, milliseconds), shared with the job, so a probe
   // the viewer drops while the job runs stays alive for it.
-  if (!map_ || map_source_ != &shown || !(map_probe_ == shown.selection)) {
-    map_ = std::make_shared<const EnvironmentMap>(shown.env);
+  if (!map_ || map_source_ != &shown || !(map_probe_ == shown.source)) {
+    map_ = std::make_shared<const EnvironmentMap>(shown.map);
     map_source_ = &shown;
-    map_probe_ = shown.selection;
+    map_probe_ = shown.source;
   }
   EstimateRequest request{project, map_, doc.model, doc.settings.probe, project_file};
   job_.start([request = std::move(request)](JobControl& control) {

@@ -5,16 +5,17 @@
 // the model, its settings or the probe change, and the panel says so.
 //
 // Headless: the viewer and the tests call these; the work is buildProjectRoom then
-// estimateRadiometry (reconstruct/radiometry.h) on the lat-long map the viewer already holds
-// (the probe is not read again).
+// estimateRadiometry (reconstruct/radiometry/radiometry.h) on the lat-long map the viewer already
+// holds (the probe is not read again).
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "reconstruct/mesh_import.h"
-#include "reconstruct/radiometry.h"
+#include "reconstruct/model/mesh_import.h"
+#include "reconstruct/radiometry/radiometry.h"
+#include "reconstruct/scene/project_room.h"
 #include "ui/background_job.h"
 #include "ui/modelling_document.h"
 #include "ui/viewer_settings.h"
@@ -28,7 +29,7 @@ struct EstimateResult {
   ProjectRoom room;                // the mesh, the probe pose and the bounds it used
   Radiometry radiometry;           // patches, reflectances, lights, volume, timings, notes
   ModelState model;                // the model and settings it was computed for
-  ProbeSelection probe;            // and the probe
+  ProbeSource probe;               // and the probe
   double seconds = 0.0;            // wall time of the whole step (room and radiometry)
   bool from_cache = false;         // read from the project's cache (radiometry_cache.h)
   std::vector<std::string> notes;  // the room's notes, then the radiometry's
@@ -43,9 +44,9 @@ struct EstimateRequest {
   Project project;
   std::shared_ptr<const EnvironmentMap> map;
   ModelState model;
-  ProbeSelection probe;
+  ProbeSource probe;
   /// The project's file: the estimate is cached beside it and read back when its inputs match
-  /// (reconstruct/radiometry_cache.h). Empty (an untitled project): no cache.
+  /// (reconstruct/radiometry/radiometry_cache.h). Empty (an untitled project): no cache.
   std::filesystem::path project_file;
 };
 
@@ -90,7 +91,7 @@ class Estimator {
   BackgroundJob<std::shared_ptr<const EstimateResult>> job_;
   std::shared_ptr<const EstimateResult> last_;
   std::shared_ptr<const EnvironmentMap> map_;  // the copy of the shown map, reused
-  ProbeSelection map_probe_;
+  ProbeSource map_probe_;
   const void* map_source_ = nullptr;
 };
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "reconstruct/result.h"
+#include "reconstruct/base/result.h"
 
 namespace relume {
 

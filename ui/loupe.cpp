@@ -11,7 +11,7 @@
 #include <glm/matrix.hpp>
 #include <glm/trigonometric.hpp>
 
-#include "reconstruct/result.h"
+#include "reconstruct/base/result.h"
 
 namespace relume {
 namespace {
@@ -177,7 +177,7 @@ void DrawLoupe(const PanoramaRenderer& renderer, const PanoramaView& view, glm::
   list->PopClipRect();
   list->AddRect(im(p0), im(p1), IM_COL32(200, 200, 210, 255));
 
-  // The pick's direction in the lat-long convention (reconstruct/latlong.h): azimuth from +Y
+  // The pick's direction in the lat-long convention (reconstruct/probe/latlong.h): azimuth from +Y
   // towards +X, elevation above the horizon.
   const glm::vec3 d = frame.pick_dir;
   char label[96];

@@ -31,7 +31,7 @@ Project projectWithModel(Project base, const ModelState& model) {
 
 int nextLineId(const ModelState& model) {
   int id = 0;
-  for (const ProjectLine& line : model.lines) id = std::max(id, line.id + 1);
+  for (const ModelLine& line : model.lines) id = std::max(id, line.id + 1);
   return id;
 }
 
@@ -136,7 +136,7 @@ std::string deletePrimitive(ModelState& model, int id) {
 }
 
 bool deleteLine(ModelState& model, int id) {
-  return std::erase_if(model.lines, [id](const ProjectLine& l) { return l.id == id; }) > 0;
+  return std::erase_if(model.lines, [id](const ModelLine& l) { return l.id == id; }) > 0;
 }
 
 void deleteMaterial(ModelState& model, int index) {
@@ -159,7 +159,7 @@ namespace {
 // Before the first calibration, a friendlier message than the solver's first complaint.
 std::string missingCalibration(const ModelState& model) {
   std::array<int, 3> per_axis{};
-  for (const ProjectLine& line : model.lines) ++per_axis[static_cast<int>(line.axis)];
+  for (const ModelLine& line : model.lines) ++per_axis[static_cast<int>(line.axis)];
   int axes = 0;
   for (int n : per_axis) axes += n >= 2 ? 1 : 0;
   if (axes >= 2) return {};
@@ -170,7 +170,7 @@ std::string missingCalibration(const ModelState& model) {
 
 }  // namespace
 
-const RoomSolution* ModelSolver::update(const ModelState& model_in, const ProjectProbe& probe) {
+const RoomSolution* ModelSolver::update(const ModelState& model_in) {
   // The Estimate step's settings and an imported mesh do not change the solve: editing them
   // (a slider held for many frames) does not re-solve.
   ModelState model = model_in;
@@ -181,12 +181,10 @@ const RoomSolution* ModelSolver::update(const ModelState& model_in, const Projec
   solution_.reset();
   error_ = missingCalibration(model);
   if (!error_.empty()) return nullptr;
-  Project project;
-  project.probe = probe;
-  project = projectWithModel(std::move(project), model);
   const auto start = std::chrono::steady_clock::now();
   try {
-    Expected<RoomSolution> solved = solveRoom(project);
+    Expected<RoomSolution> solved =
+        solveRoom(RoomInputs{model.lines, model.primitives, model.scale});
     if (solved) {
       solution_ = std::move(solved).value();
     } else {

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "reconstruct/project.h"
-#include "reconstruct/result.h"
-#include "reconstruct/room_model.h"
-#include "reconstruct/room_solve.h"
+#include "reconstruct/base/result.h"
+#include "reconstruct/model/room_model.h"
+#include "reconstruct/model/room_solve.h"
+#include "reconstruct/scene/project.h"
 #include "ui/viewer_settings.h"
 
 namespace relume {
@@ -19,7 +19,7 @@ namespace relume {
 /// The modelling part of a Project, with what the Estimate step reads (its settings and an
 /// imported room mesh), so that editing them is undoable and saved like any other edit.
 struct ModelState {
-  std::vector<ProjectLine> lines;
+  std::vector<ModelLine> lines;
   std::vector<Primitive> primitives;
   std::optional<KnownDistance> scale;
   std::vector<MaterialGroup> materials = defaultMaterialGroups();
@@ -74,8 +74,8 @@ std::string primitiveLabel(const Primitive& primitive);
 class ModelSolver {
  public:
   /// The solution for `model` (solved now if it differs from the last one), or null with the
-  /// error in error(). `probe` fills the rest of the project solveRoom sees.
-  const RoomSolution* update(const ModelState& model, const ProjectProbe& probe = {});
+  /// error in error().
+  const RoomSolution* update(const ModelState& model);
   const RoomSolution* solution() const { return solution_ ? &*solution_ : nullptr; }
   const std::string& error() const { return error_; }
   /// Time of the last solve, milliseconds.

@@ -8,8 +8,8 @@
 
 #include <glm/vec3.hpp>
 
-#include "reconstruct/room_model.h"
-#include "reconstruct/room_solve.h"
+#include "reconstruct/model/room_model.h"
+#include "reconstruct/model/room_solve.h"
 
 namespace relume {
 

@@ -77,7 +77,7 @@ void DrawLines(ModelState& model, Selection& selection, const RoomSolution* solu
   ImGui::TableHeadersRow();
   int remove = -1;
   for (size_t i = 0; i < model.lines.size(); ++i) {
-    ProjectLine& line = model.lines[i];
+    ModelLine& line = model.lines[i];
     ImGui::PushID(line.id);
     ImGui::TableNextRow();
     ImGui::TableSetColumnIndex(0);

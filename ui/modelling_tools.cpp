@@ -98,7 +98,7 @@ struct Context {
 std::optional<std::pair<int, int>> lineEndAt(const Context& c, glm::vec2 pixel) {
   float best = kHandleRadiusPx;
   std::optional<std::pair<int, int>> found;
-  for (const ProjectLine& line : c.model.lines) {
+  for (const ModelLine& line : c.model.lines) {
     for (int end = 0; end < 2; ++end) {
       const std::optional<glm::vec2> p = c.pixelOf(end == 0 ? line.a : line.b);
       if (!p) continue;
@@ -113,7 +113,7 @@ std::optional<std::pair<int, int>> lineEndAt(const Context& c, glm::vec2 pixel) 
 int lineAt(const Context& c, glm::vec2 pixel) {
   float best = kEdgePickPx;
   int found = -1;
-  for (const ProjectLine& line : c.model.lines) {
+  for (const ModelLine& line : c.model.lines) {
     const std::optional<ScreenSegment> s =
         projectEdge(c.camera, c.width, c.height, line.a, line.b, 1e-3, 0.5f);
     if (!s) continue;
@@ -482,7 +482,7 @@ void move(Context& c, glm::vec2 pixel) {
   if (s.drag == ToolState::Drag::kLineEnd) {
     const int index = findLine(c.model, s.drag_id);
     if (index < 0) return;
-    ProjectLine& line = c.model.lines[index];
+    ModelLine& line = c.model.lines[index];
     (s.drag_index == 0 ? line.a : line.b) = c.dirAt(pixel);
     c.out.edited = true;
     c.out.merge_key = "line-end-" + std::to_string(s.gesture);
@@ -505,7 +505,7 @@ void release(Context& c, glm::vec2 pixel) {
       // A click: select the line under it (or nothing).
       c.selection = {lineAt(c, pixel), -1};
     } else {
-      ProjectLine line;
+      ModelLine line;
       line.id = nextLineId(c.model);
       line.axis = c.options.line_axis;
       line.a = s.clicks[0];

@@ -32,8 +32,8 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include "reconstruct/room_solve.h"
-#include "reconstruct/view_camera.h"
+#include "reconstruct/model/room_solve.h"
+#include "reconstruct/probe/view_camera.h"
 #include "ui/modelling_document.h"
 #include "ui/view_input.h"
 #include "ui/window_input.h"

@@ -3,6 +3,7 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "ui/panel_message.h"
@@ -18,40 +19,51 @@ constexpr ProbeMapping kMappings[] = {
     ProbeMapping::kEquirect, ProbeMapping::kMirrorBallOrthographic,
     ProbeMapping::kMirrorBallPerspective, ProbeMapping::kAngularMap, ProbeMapping::kCubeCross};
 
-void drawMappingOptions(MappingOptions& m) {
+void drawMappingOptions(ProbeSource& m) {
   int kind = 0;
-  if (!m.auto_mapping) {
-    for (int i = 0; i < 5; ++i) {
-      if (kMappings[i] == m.mapping) kind = i + 1;
-    }
+  for (int i = 0; i < 5; ++i) {
+    if (m.mapping && kMappings[i] == *m.mapping) kind = i + 1;
   }
   if (ImGui::Combo("mapping", &kind, kMappingLabels, IM_ARRAYSIZE(kMappingLabels))) {
-    m.auto_mapping = kind == 0;
+    m.mapping.reset();
     if (kind > 0) m.mapping = kMappings[kind - 1];
   }
-  const bool disc = !m.auto_mapping && (m.mapping == ProbeMapping::kMirrorBallOrthographic ||
-                                        m.mapping == ProbeMapping::kMirrorBallPerspective ||
-                                        m.mapping == ProbeMapping::kAngularMap);
-  if (m.auto_mapping || disc) {
-    ImGui::Checkbox("auto-detect circle", &m.auto_circle);
-    if (!m.auto_circle) {
-      ImGui::InputFloat("centre x", &m.circle.centre.x, 1.0f, 10.0f, "%.1f px");
-      ImGui::InputFloat("centre y", &m.circle.centre.y, 1.0f, 10.0f, "%.1f px");
-      ImGui::InputFloat("radius", &m.circle.radius, 1.0f, 10.0f, "%.1f px");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip(
+        "auto: 2:1 is an equirect panorama, exactly 4:3 a cube cross, anything else a "
+        "mirror ball");
+  const bool disc = !m.mapping || isDiscMapping(*m.mapping);
+  if (disc) {
+    bool given = m.circle.has_value();
+    if (ImGui::Checkbox("give the circle", &given)) {
+      if (given) {
+        m.circle = BallCircle{};
+      } else {
+        m.circle.reset();
+      }
+    }
+    if (m.circle) {
+      ImGui::InputFloat("centre x", &m.circle->centre.x, 1.0f, 10.0f, "%.1f px");
+      ImGui::InputFloat("centre y", &m.circle->centre.y, 1.0f, 10.0f, "%.1f px");
+      ImGui::InputFloat("radius", &m.circle->radius, 1.0f, 10.0f, "%.1f px");
+    } else if (m.mapping != ProbeMapping::kAngularMap) {
+      ImGui::Checkbox("detect the ball", &m.detect_circle);
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip(
+            "find the ball's circle in the photograph; off: the largest centred disc");
     }
   }
-  if (!m.auto_mapping && m.mapping == ProbeMapping::kMirrorBallPerspective) {
+  if (m.mapping == ProbeMapping::kMirrorBallPerspective) {
     ImGui::SliderFloat("camera fov", &m.camera_fov_y_deg, 1.0f, 90.0f, "%.1f deg");
   }
-  if (m.auto_mapping || disc) {
+  if (disc) {
     ImGui::SliderFloat("blind spot", &m.blind_spot_deg, 0.0f, 60.0f, "%.1f deg");
   }
   ImGui::SliderFloat("probe yaw", &m.yaw_deg, -180.0f, 180.0f, "%.1f deg");
   ImGui::SliderFloat("probe pitch", &m.pitch_deg, -90.0f, 90.0f, "%.1f deg");
   ImGui::SliderFloat("probe roll", &m.roll_deg, -180.0f, 180.0f, "%.1f deg");
-  ImGui::InputInt("lat-long width", &m.output_width, 256, 1024);
-  if (m.output_width < 0) m.output_width = 0;
-  if (m.output_width > 16384) m.output_width = 16384;
+  ImGui::InputInt("lat-long width", &m.latlong_width, 256, 1024);
+  m.latlong_width = std::clamp(m.latlong_width, 0, 16384);
   ImGui::TextDisabled("(width 0: automatic)");
 }
 

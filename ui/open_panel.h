@@ -9,8 +9,8 @@
 namespace relume {
 
 struct OpenPanelState {
-  std::string path;        // the file to open
-  MappingOptions mapping;  // options for the next open
+  std::string path;     // the file to open
+  ProbeSource mapping;  // how to read the next file opened (its path is `path`)
   FileBrowserState browser;
   bool focus_path = false;  // Ctrl+O: focus the path field on the next draw
   std::string message;      // last failure (or note), shown in the panel

@@ -11,7 +11,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include "reconstruct/view_camera.h"
+#include "reconstruct/probe/view_camera.h"
 
 namespace relume {
 

@@ -79,7 +79,7 @@ void drawLines(Painter& paint) {
   const ModelState& model = *paint.in.model;
   const RoomSolution* sol = paint.in.solution;
   for (size_t i = 0; i < model.lines.size(); ++i) {
-    const ProjectLine& line = model.lines[i];
+    const ModelLine& line = model.lines[i];
     const bool selected = line.id == paint.in.selection.line_id;
     const bool flagged =
         sol && i < sol->calibration.lines.size() && sol->calibration.lines[i].likely_misassigned;

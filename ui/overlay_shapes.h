@@ -11,8 +11,8 @@
 
 #include <glm/vec2.hpp>
 
-#include "reconstruct/room_solve.h"
-#include "reconstruct/view_camera.h"
+#include "reconstruct/model/room_solve.h"
+#include "reconstruct/probe/view_camera.h"
 #include "ui/modelling_document.h"
 #include "ui/modelling_tools.h"
 

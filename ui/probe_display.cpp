@@ -4,11 +4,11 @@
 
 namespace relume {
 
-void ProbeDisplay::requestLoad(const ProbeSelection& selection, Intent intent) {
-  loading_ = selection;
+void ProbeDisplay::requestLoad(const ProbeSource& source, Intent intent) {
+  loading_ = source;
   loading_intent_ = intent;
-  load_job_.start([selection](JobControl& control) -> Expected<std::shared_ptr<const LoadedProbe>> {
-    Expected<LoadedProbe> loaded = loadProbe(selection, &control);
+  load_job_.start([source](JobControl& control) -> Expected<std::shared_ptr<const LoadedProbe>> {
+    Expected<LoadedProbe> loaded = loadProbe(source, control.progressFn(), control.cancelFlag());
     if (!loaded) return loaded.error();
     return std::shared_ptr<const LoadedProbe>(
         std::make_shared<LoadedProbe>(std::move(loaded.value())));
@@ -30,12 +30,12 @@ std::optional<ProbeDisplay::Finished> ProbeDisplay::poll() {
   std::optional<Expected<std::shared_ptr<const LoadedProbe>>> result = load_job_.take();
   if (!result) return std::nullopt;
   Finished finished;
-  finished.selection = loading_;
+  finished.source = loading_;
   finished.intent = loading_intent_;
   if (result->ok()) {
     finished.probe = result->value();
     kept_.erase(std::remove_if(kept_.begin(), kept_.end(),
-                               [&](const auto& p) { return p->selection == loading_; }),
+                               [&](const auto& p) { return p->source == loading_; }),
                 kept_.end());
     kept_.push_back(finished.probe);
     if (kept_.size() > kKeptProbes) kept_.erase(kept_.begin());
@@ -47,9 +47,9 @@ std::optional<ProbeDisplay::Finished> ProbeDisplay::poll() {
   return finished;
 }
 
-std::shared_ptr<const LoadedProbe> ProbeDisplay::find(const ProbeSelection& selection) const {
+std::shared_ptr<const LoadedProbe> ProbeDisplay::find(const ProbeSource& source) const {
   for (const auto& p : kept_) {
-    if (p->selection == selection) return p;
+    if (p->source == source) return p;
   }
   return nullptr;
 }
@@ -81,7 +81,7 @@ std::string ProbeDisplay::sync(const ViewerSettings& settings, PanoramaRenderer&
               auto s = std::make_shared<Sharpened>();
               s->probe = probe;
               s->amount = amount;
-              s->image = laplacianSharpen(probe->env.radiance, amount);
+              s->image = laplacianSharpen(probe->map.radiance, amount);
               return std::shared_ptr<const Sharpened>(std::move(s));
             });
       }
@@ -90,7 +90,7 @@ std::string ProbeDisplay::sync(const ViewerSettings& settings, PanoramaRenderer&
     }
   }
   if (uploaded_probe_ == shown_ && uploaded_sharpened_ == want_sharpened) return "";
-  const Image& image = want_sharpened ? want_sharpened->image : shown_->env.radiance;
+  const Image& image = want_sharpened ? want_sharpened->image : shown_->map.radiance;
   Status status = renderer.setEnvironment(image);
   uploaded_probe_ = shown_;
   uploaded_sharpened_ = want_sharpened;

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "reconstruct/probe/probe_source.h"
 #include "render/panorama_renderer.h"
 #include "ui/background_job.h"
 #include "ui/open_panel.h"
-#include "ui/probe_loader.h"
 #include "ui/viewer_settings.h"
 
 namespace relume {
@@ -23,14 +23,14 @@ class ProbeDisplay {
     kRestore,  // undo/redo went back to a probe no longer in memory
   };
   struct Finished {
-    ProbeSelection selection;
+    ProbeSource source;
     Intent intent = Intent::kOpen;
     std::shared_ptr<const LoadedProbe> probe;  // null on failure
     std::string error;
   };
 
-  /// Loads `selection` in the background (a load still running is cancelled).
-  void requestLoad(const ProbeSelection& selection, Intent intent);
+  /// Loads `source` in the background (a load still running is cancelled).
+  void requestLoad(const ProbeSource& source, Intent intent);
   void cancelLoad() { load_job_.cancel(); }
   LoadProgress loadProgress() const;
   bool sharpenBusy() const { return sharpen_job_.active(); }
@@ -56,15 +56,15 @@ class ProbeDisplay {
     float amount = 0.0f;
     Image image;
   };
-  std::shared_ptr<const LoadedProbe> find(const ProbeSelection& selection) const;
+  std::shared_ptr<const LoadedProbe> find(const ProbeSource& source) const;
 
   static constexpr size_t kKeptProbes = 4;
   std::vector<std::shared_ptr<const LoadedProbe>> kept_;  // most recent last
   std::shared_ptr<const LoadedProbe> shown_;
-  std::optional<ProbeSelection> failed_;  // do not retry a restore that failed
+  std::optional<ProbeSource> failed_;  // do not retry a restore that failed
 
   BackgroundJob<std::shared_ptr<const LoadedProbe>> load_job_;
-  ProbeSelection loading_;
+  ProbeSource loading_;
   Intent loading_intent_ = Intent::kOpen;
 
   BackgroundJob<std::shared_ptr<const Sharpened>> sharpen_job_;

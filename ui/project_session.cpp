@@ -2,7 +2,7 @@
 
 #include <system_error>
 
-#include "ui/probe_loader.h"
+#include "reconstruct/probe/probe_source.h"
 
 namespace relume {
 
@@ -32,40 +32,17 @@ std::string windowTitle(const ProjectSession& session, const DocumentState& doc,
   return title;
 }
 
-MappingOptions mappingOptionsOf(const ProjectProbe& probe) {
-  MappingOptions m;
-  m.auto_mapping = false;
-  m.mapping = probe.mapping;
-  m.auto_circle = !probe.circle.has_value();
-  if (probe.circle) m.circle = *probe.circle;
-  m.camera_fov_y_deg = probe.camera_fov_y_deg;
-  m.blind_spot_deg = probe.blind_spot_deg;
-  m.yaw_deg = probe.yaw_deg;
-  m.pitch_deg = probe.pitch_deg;
-  m.roll_deg = probe.roll_deg;
-  m.output_width = probe.latlong_width;
-  return m;
-}
-
-ProjectProbe projectProbeOf(const ProbeSelection& selection, const LoadedProbe* loaded) {
-  ProjectProbe p;
-  std::error_code ec;
-  p.path = selection.path.empty() ? fs::path() : fs::absolute(selection.path, ec);
-  const MappingOptions& m = selection.mapping;
-  p.mapping = m.mapping;
-  if (!m.auto_circle) p.circle = m.circle;
-  p.camera_fov_y_deg = m.camera_fov_y_deg;
-  p.blind_spot_deg = m.blind_spot_deg;
-  p.yaw_deg = m.yaw_deg;
-  p.pitch_deg = m.pitch_deg;
-  p.roll_deg = m.roll_deg;
-  if (m.output_width > 0) p.latlong_width = m.output_width;
-  if (loaded) {
-    // What the auto options resolved to, so reopening needs no detection and cannot differ.
-    p.mapping = loaded->geometry.mapping;
-    if (loaded->geometry.circle) p.circle = loaded->geometry.circle;
-    if (loaded->env.radiance.width > 0) p.latlong_width = loaded->env.radiance.width;
+ProbeSource projectProbeOf(const ProbeSource& source, const LoadedProbe* loaded) {
+  ProbeSource p = loaded ? resolvedSource(*loaded) : source;
+  if (!loaded) {
+    // Nothing to resolve against: what format 1 assumes for a field it does not hold.
+    const ProbeSource defaults = defaultProjectProbe();
+    if (!p.mapping) p.mapping = defaults.mapping;
+    if (!p.circle) p.detect_circle = defaults.detect_circle;
+    if (p.latlong_width == 0) p.latlong_width = defaults.latlong_width;
   }
+  std::error_code ec;
+  p.path = source.path.empty() ? fs::path() : fs::absolute(source.path, ec);
   return p;
 }
 
@@ -76,9 +53,9 @@ Project projectOf(const ProjectSession& session, const DocumentState& doc) {
   return project;
 }
 
-ProjectSession newProjectSession(const ProbeSelection& selection, const LoadedProbe* loaded) {
+ProjectSession newProjectSession(const ProbeSource& source, const LoadedProbe* loaded) {
   ProjectSession session;
-  session.base.probe = projectProbeOf(selection, loaded);
+  session.base.probe = projectProbeOf(source, loaded);
   session.saved_model = ModelState{};
   return session;
 }
@@ -108,8 +85,7 @@ Expected<OpenedProject> openProjectFile(const fs::path& path, const ViewerSettin
   opened.doc.settings = current;
   opened.doc.settings.camera = project.view.camera;
   opened.doc.settings.tone = project.view.tone;
-  opened.doc.settings.probe.path = project.probe.path.string();
-  opened.doc.settings.probe.mapping = mappingOptionsOf(project.probe);
+  opened.doc.settings.probe = project.probe;
   return opened;
 }
 

@@ -1,15 +1,15 @@
 #pragma once
 // The scene project open in the window (the window half of "Scene projects"): its file, what was
 // last saved (so the title can say "*" when there are unsaved changes), the autosave schedule,
-// and the conversions between the project's probe and the viewer's probe selection. Headless: the
+// and the probe a project stores for the one the viewer shows. Headless: the
 // viewer calls these and shows their messages.
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "reconstruct/project.h"
-#include "reconstruct/result.h"
+#include "reconstruct/base/result.h"
+#include "reconstruct/scene/project.h"
 #include "ui/modelling_document.h"
 #include "ui/viewer_settings.h"
 
@@ -39,16 +39,16 @@ bool hasUnsavedChanges(const ProjectSession& session, const DocumentState& doc);
 std::string windowTitle(const ProjectSession& session, const DocumentState& doc,
                         const std::string& probe_file_name);
 
-/// The viewer's mapping options for a project's probe (nothing left to auto-detect), and back
-/// from a probe the viewer loaded (the options as resolved).
-MappingOptions mappingOptionsOf(const ProjectProbe& probe);
-ProjectProbe projectProbeOf(const ProbeSelection& selection, const LoadedProbe* loaded);
+/// The probe a project stores for the probe the viewer shows: `loaded`'s source as it resolved
+/// (resolvedSource: nothing left to guess or detect on reopening), else `source` itself; the path
+/// made absolute.
+ProbeSource projectProbeOf(const ProbeSource& source, const LoadedProbe* loaded);
 
 /// The project as it would be written now: base + the document's model, probe and view.
 Project projectOf(const ProjectSession& session, const DocumentState& doc);
 
-/// A new untitled project for the probe shown (`loaded` may be null: the selection alone).
-ProjectSession newProjectSession(const ProbeSelection& selection, const LoadedProbe* loaded);
+/// A new untitled project for the probe shown (`loaded` may be null: the source alone).
+ProjectSession newProjectSession(const ProbeSource& source, const LoadedProbe* loaded);
 
 struct OpenedProject {
   ProjectSession session;

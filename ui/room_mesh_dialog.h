@@ -1,12 +1,12 @@
 #pragma once
 // File > Import room mesh...: a path field, a small browser of folders and OBJ/PLY files, the
-// file's units and a face flip. The viewer reads the file (reconstruct/mesh_import.h) when the
-// user confirms and makes it the document's room mesh (one undo step); errors come back here.
+// file's units and a face flip. The viewer reads the file (reconstruct/model/mesh_import.h) when
+// the user confirms and makes it the document's room mesh (one undo step); errors come back here.
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include "reconstruct/result.h"
+#include "reconstruct/base/result.h"
 #include "ui/file_browser.h"
 
 namespace relume {

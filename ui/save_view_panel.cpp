@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "reconstruct/hdr_io.h"
+#include "reconstruct/io/hdr_io.h"
 #include "render/panorama_renderer.h"
 #include "render/render_target.h"
 #include "ui/panel_message.h"

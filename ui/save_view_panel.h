@@ -4,10 +4,10 @@
 // (.png tone-mapped 8-bit, .exr/.hdr/.pfm linear).
 #include <string>
 
-#include "reconstruct/probe_mapping.h"
-#include "reconstruct/result.h"
-#include "reconstruct/tonemap.h"
-#include "reconstruct/view_camera.h"
+#include "reconstruct/base/result.h"
+#include "reconstruct/base/tonemap.h"
+#include "reconstruct/probe/probe_mapping.h"
+#include "reconstruct/probe/view_camera.h"
 
 namespace relume {
 

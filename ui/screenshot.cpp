@@ -3,8 +3,8 @@
 #include <array>
 #include <cstdio>
 
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/tonemap.h"
+#include "reconstruct/base/tonemap.h"
+#include "reconstruct/io/hdr_io.h"
 
 namespace relume {
 

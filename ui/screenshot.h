@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "reconstruct/image.h"
-#include "reconstruct/result.h"
+#include "reconstruct/base/image.h"
+#include "reconstruct/base/result.h"
 
 namespace relume {
 

@@ -5,17 +5,17 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "ui/probe_loader.h"
+#include "reconstruct/probe/probe_source.h"
 
 namespace relume {
 
 std::string probeSummary(const LoadedProbe& p) {
   char buf[512];
   std::snprintf(buf, sizeof buf, "%s | %s%s%s | %dx%d %s -> lat-long %dx%d | %.1f stops",
-                std::filesystem::path(p.selection.path).filename().string().c_str(),
-                formatName(p.format), p.details.empty() ? "" : ", ", p.details.c_str(),
-                p.probe_width, p.probe_height, mappingName(p.geometry.mapping),
-                p.env.radiance.width, p.env.radiance.height, p.stats.robust_range_stops);
+                p.source.path.filename().string().c_str(), formatName(p.format),
+                p.details.empty() ? "" : ", ", p.details.c_str(), p.image_width, p.image_height,
+                mappingName(p.geometry.mapping), p.map.radiance.width, p.map.radiance.height,
+                p.stats.robust_range_stops);
   std::string line = buf;
   // The repairs, short: only the kinds that occurred (RepairReport::summary() has them all).
   const RepairReport& r = p.repairs;

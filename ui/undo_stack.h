@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "reconstruct/result.h"
+#include "reconstruct/base/result.h"
 
 namespace relume {
 

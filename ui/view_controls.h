@@ -3,7 +3,7 @@
 // the feel is tested without a window.
 #include <glm/vec2.hpp>
 
-#include "reconstruct/view_camera.h"
+#include "reconstruct/probe/view_camera.h"
 
 namespace relume {
 

@@ -6,7 +6,7 @@
 
 #include <glm/vec2.hpp>
 
-#include "reconstruct/view_camera.h"
+#include "reconstruct/probe/view_camera.h"
 #include "ui/window_input.h"
 
 namespace relume {

@@ -16,8 +16,8 @@
 #include <memory>
 #include <vector>
 
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/mesh_import.h"
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/model/mesh_import.h"
 #include "render/frame.h"
 #include "render/gl_context.h"
 #include "render/panorama_renderer.h"
@@ -55,6 +55,12 @@ using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// The open panel's options for the file at `path`.
+ProbeSource sourceAt(ProbeSource options, const std::string& path) {
+  options.path = path;
+  return options;
 }
 
 // Dear ImGui's context and back-ends for one window; shut down in reverse order.
@@ -321,8 +327,8 @@ Expected<int> runViewer(const ViewerOptions& options) {
     estimating.announced_stale.reset();
     modelling.selection = {};
     modelling.state = ToolState{};
-    panels.open.path = doc.settings.probe.path;
-    panels.open.mapping = doc.settings.probe.mapping;
+    panels.open.path = doc.settings.probe.path.string();
+    panels.open.mapping = doc.settings.probe;
     if (!doc.settings.probe.path.empty()) {
       display.requestLoad(doc.settings.probe, ProbeDisplay::Intent::kInitial);
     }
@@ -364,7 +370,8 @@ Expected<int> runViewer(const ViewerOptions& options) {
   if (!opened_project && !options.probe_path.empty()) {
     panels.open.path = options.probe_path;
     panels.open.browser.enter(std::filesystem::path(options.probe_path).parent_path());
-    display.requestLoad({options.probe_path, panels.open.mapping}, ProbeDisplay::Intent::kInitial);
+    display.requestLoad(sourceAt(panels.open.mapping, options.probe_path),
+                        ProbeDisplay::Intent::kInitial);
   }
 
   Clock::time_point last_scroll = Clock::now() - std::chrono::seconds(10);
@@ -403,12 +410,12 @@ Expected<int> runViewer(const ViewerOptions& options) {
     // Background work that finished: keep the probe, make opening it one undo step.
     if (std::optional<ProbeDisplay::Finished> done = display.poll()) {
       if (done->probe) {
-        const std::string name = std::filesystem::path(done->selection.path).filename().string();
+        const std::string name = done->source.path.filename().string();
         if (done->intent != ProbeDisplay::Intent::kRestore) {
-          doc.settings.probe = done->selection;
+          doc.settings.probe = done->source;
           // The project keeps the mapping as resolved, so reopening it detects nothing again.
           if (session.path.empty() || done->intent == ProbeDisplay::Intent::kOpen) {
-            session.base.probe = projectProbeOf(done->selection, done->probe.get());
+            session.base.probe = projectProbeOf(done->source, done->probe.get());
           }
           if (done->intent == ProbeDisplay::Intent::kInitial) {
             undo = UndoStack<DocumentState>(doc);
@@ -416,12 +423,12 @@ Expected<int> runViewer(const ViewerOptions& options) {
             undo.push(doc);
             undo.endMerge();
           }
-          announce("loaded " + done->selection.path);
+          announce("loaded " + done->source.path.string());
         }
         char line[256];
         std::snprintf(line, sizeof line, "loaded %s in %.2f s", name.c_str(), done->probe->seconds);
-        panels.open.message =
-            done->probe->notes.empty() ? line : line + std::string("; ") + done->probe->notes;
+        panels.open.message = line;
+        for (const std::string& note : done->probe->notes) panels.open.message += "; " + note;
         panels.open.message_is_error = false;
         status.set(line, false);
       } else {
@@ -456,7 +463,7 @@ Expected<int> runViewer(const ViewerOptions& options) {
     for (const std::string& dropped : input.takeDrops()) {
       panels.open.path = dropped;
       panels.visible.open_panel = true;
-      display.requestLoad({dropped, panels.open.mapping}, ProbeDisplay::Intent::kOpen);
+      display.requestLoad(sourceAt(panels.open.mapping, dropped), ProbeDisplay::Intent::kOpen);
     }
 
     // The view's own input (outside ImGui's windows), then the panels, all on a copy of the
@@ -526,9 +533,7 @@ Expected<int> runViewer(const ViewerOptions& options) {
       estimating.announced_stale.reset();
       modelling.selection = {};
       modelling.state = ToolState{};
-      status.set(
-          "new project for " + std::filesystem::path(doc.settings.probe.path).filename().string(),
-          false);
+      status.set("new project for " + doc.settings.probe.path.filename().string(), false);
       announce("new project");
     }
     if (menu.open_project) showProjectDialog(ProjectDialogState::Mode::kOpen);
@@ -668,13 +673,14 @@ Expected<int> runViewer(const ViewerOptions& options) {
       if (open.cancel) display.cancelLoad();
       if (open.open && !panels.open.path.empty()) {
         panels.open.message.clear();
-        display.requestLoad({panels.open.path, panels.open.mapping}, ProbeDisplay::Intent::kOpen);
+        display.requestLoad(sourceAt(panels.open.mapping, panels.open.path),
+                            ProbeDisplay::Intent::kOpen);
       }
     }
     if (panels.visible.save_view &&
         DrawSaveViewPanel("Save as", &panels.visible.save_view, panels.save)) {
       const Status saved =
-          saveRequested(panels.save, display.shown() ? &display.shown()->env : nullptr, *renderer,
+          saveRequested(panels.save, display.shown() ? &display.shown()->map : nullptr, *renderer,
                         edited.camera, edited.tone, fb.x, fb.y);
       panels.save.message = saved.ok() ? "saved " + panels.save.path : saved.message();
       panels.save.message_is_error = !saved.ok();
@@ -709,13 +715,13 @@ Expected<int> runViewer(const ViewerOptions& options) {
       modelling.selection = validSelection(modelling.selection, doc.model);
       // The open panel shows the mapping of the probe that undo went back to.
       if (!doc.settings.probe.path.empty()) {
-        panels.open.path = doc.settings.probe.path;
-        panels.open.mapping = doc.settings.probe.mapping;
+        panels.open.path = doc.settings.probe.path.string();
+        panels.open.mapping = doc.settings.probe;
       }
     }
 
     // Re-solve when the model changed (well under a frame for a small room).
-    modelling.solver.update(doc.model, session.base.probe);
+    modelling.solver.update(doc.model);
     if (!gesture_open) {
       const std::string solve_line = oneLineSolve(modelling.solver);
       if (solve_line != modelling.announced_solve && !doc.model.lines.empty()) {
@@ -738,8 +744,7 @@ Expected<int> runViewer(const ViewerOptions& options) {
     const std::string upload_error = display.sync(doc.settings, *renderer);
     if (!upload_error.empty()) status.set(upload_error, true);
     const std::string probe_name =
-        display.shown() ? std::filesystem::path(display.shown()->selection.path).filename().string()
-                        : std::string();
+        display.shown() ? display.shown()->source.path.filename().string() : std::string();
     const std::string title = windowTitle(session, doc, probe_name);
     if (title != shown_title) {
       shown_title = title;

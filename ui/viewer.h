@@ -4,7 +4,7 @@
 // the probe display together. Each piece keeps its own state; this owns only their lifetimes.
 #include <string>
 
-#include "reconstruct/result.h"
+#include "reconstruct/base/result.h"
 
 namespace relume {
 

@@ -10,9 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli.h"
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/project.h"
-#include "reconstruct/room_mesh.h"
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/model/room_mesh.h"
+#include "reconstruct/scene/project.h"
 #include "support/radiometry_rooms.h"
 #include "support/run_cli.h"
 #include "support/test_support.h"

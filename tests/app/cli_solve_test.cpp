@@ -13,9 +13,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli.h"
-#include "reconstruct/project.h"
-#include "reconstruct/room_mesh.h"
-#include "reconstruct/synthetic_room.h"
+#include "reconstruct/model/room_mesh.h"
+#include "reconstruct/scene/project.h"
+#include "reconstruct/scene/synthetic_room.h"
 #include "support/run_cli.h"
 #include "support/test_support.h"
 
@@ -28,8 +28,9 @@ using test::runBinary;
 using test::runCli;
 using test::RunResult;
 
-// The synthetic room of reconstruct/synthetic_room.h (4.2 x 3.6 x 2.6 m, a bed snapped to a wall, a
-// table with a crate on it, a door and a picture), picked with 0.5 px of noise, saved as a project.
+// The synthetic room of reconstruct/scene/synthetic_room.h (4.2 x 3.6 x 2.6 m, a bed snapped to a
+// wall, a table with a crate on it, a door and a picture), picked with 0.5 px of noise, saved as a
+// project.
 fs::path saveSyntheticProject(const fs::path& dir, double noise_px = 0.5) {
   synthetic::SyntheticOptions options;
   options.noise_px = noise_px;

@@ -18,10 +18,10 @@
 
 #include "app/cli_args.h"
 #include "app/cli_probe.h"
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/latlong.h"
-#include "reconstruct/probe_mapping.h"
-#include "reconstruct/view_camera.h"
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/probe/latlong.h"
+#include "reconstruct/probe/probe_mapping.h"
+#include "reconstruct/probe/view_camera.h"
 #include "support/run_cli.h"
 #include "support/test_support.h"
 
@@ -154,6 +154,31 @@ TEST(CliConvert, MirrorBallBackToLatLongOutsideTheBlindSpot) {
   const glm::vec2 facing = latlong::pixelFromDirection({0, -1, 0.01f}, 128, 64);
   EXPECT_LT(c.image.at(int(behind.x), int(behind.y)).x, 0.01f);
   EXPECT_GT(c.image.at(int(facing.x) % 128, int(facing.y)).x, 0.5f);
+}
+
+// The circle: detected by default, also when the mapping is given (as the window does), or the
+// inscribed disc on request.
+TEST(CliConvert, TheCircleIsDetectedUnlessInscribedIsAsked) {
+  const fs::path dir = test::outputDir();
+  ProbeGeometry ball;
+  ball.mapping = ProbeMapping::kMirrorBallOrthographic;
+  ball.width = ball.height = 256;
+  ball.circle = BallCircle{{128.0f, 128.0f}, 100.0f};
+  const fs::path in = writeFixture(dir / "ball.exr", latLongToProbe(makeLatLong(512, 256), ball));
+  const RunResult detected =
+      runCli({"convert", str(in), str(dir / "a.exr"), "--mapping", "mirrorball"});
+  ASSERT_EQ(detected.code, 0) << detected.err;
+  EXPECT_NE(detected.out.find("(detected)"), std::string::npos) << detected.out;
+  // The map is twice the detected ball's diameter wide (400 for r = 100; detection within 2 px).
+  const size_t at = detected.out.find("converted to a ");
+  ASSERT_NE(at, std::string::npos) << detected.out;
+  const int width = std::stoi(detected.out.substr(at + 15));
+  EXPECT_NEAR(width, 400, 8) << detected.out;
+  const RunResult inscribed = runCli(
+      {"convert", str(in), str(dir / "b.exr"), "--mapping", "mirrorball", "--circle", "inscribed"});
+  ASSERT_EQ(inscribed.code, 0) << inscribed.err;
+  EXPECT_NE(inscribed.out.find("radius 128.0 (the inscribed circle)"), std::string::npos)
+      << inscribed.out;
 }
 
 TEST(CliConvert, RotationTurnsTheMapByYaw) {
@@ -506,6 +531,10 @@ TEST(CliErrors, ExitCodesAndMessagesNameTheProblem) {
       {{"convert", "IN"}, 2, "missing arguments: expected IN OUT"},
       {{"convert", "IN", d + "/o.exr", "extra"}, 2, "unexpected argument 'extra'"},
       {{"convert", "IN", d + "/o.exr", "--detect-circle=yes"}, 2, "--detect-circle: takes no"},
+      // --fov is a view's everywhere; the ball camera's is --camera-fov, convert included.
+      {{"convert", "IN", d + "/o.exr", "--fov", "20"}, 2, "the ball camera's is --camera-fov"},
+      {{"convert", "IN", d + "/o.exr", "--camera-fov", "0"}, 2, "--camera-fov: expected a"},
+      {{"convert", "IN", d + "/o.exr", "--circle", "1,1,1", "--circle", "detect"}, 2, "exclude"},
       {{"view", "IN", d + "/v.png", "--size", "10y5"}, 2, "--size: expected WIDTHxHEIGHT"},
       {{"view", "IN", d + "/v.png", "--yaw", "left"}, 2, "--yaw: expected a number, got 'left'"},
       {{"view", "IN", d + "/v.png", "--fov", "0"}, 2, "--fov: expected a positive number"},

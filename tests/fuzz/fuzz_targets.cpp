@@ -13,12 +13,12 @@
 
 #include <unistd.h>
 
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/mesh_import.h"
-#include "reconstruct/project.h"
-#include "reconstruct/radiometry_cache.h"
-#include "reconstruct/room_mesh.h"
-#include "reconstruct/room_solve.h"
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/model/mesh_import.h"
+#include "reconstruct/model/room_mesh.h"
+#include "reconstruct/model/room_solve.h"
+#include "reconstruct/radiometry/radiometry_cache.h"
+#include "reconstruct/scene/project.h"
 
 namespace relume::fuzz {
 namespace {
@@ -89,9 +89,9 @@ void project(const uint8_t* data, size_t size) {
 void projectSolve(const uint8_t* data, size_t size) {
   const auto loaded = loadProject(writeInput(data, size, ".relume.json"));
   if (!loaded) return;
-  const auto solution = solveRoom(*loaded);
+  const auto solution = solveRoom(loaded->roomInputs());
   if (!solution) return;
-  (void)roomReportJson(*solution, *loaded);
+  (void)roomReportJson(*solution, loaded->roomInputs());
   const auto room = buildRoomMesh(*solution, loaded->primitives, loaded->materials);
   if (room) (void)checkRoomMesh(*room);
 }

@@ -18,10 +18,10 @@
 #include <ImfTiledOutputFile.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/project.h"
-#include "reconstruct/radiometry_cache.h"
-#include "reconstruct/synthetic_room.h"
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/radiometry/radiometry_cache.h"
+#include "reconstruct/scene/project.h"
+#include "reconstruct/scene/synthetic_room.h"
 #include "support/radiometry_rooms.h"
 
 namespace fs = std::filesystem;

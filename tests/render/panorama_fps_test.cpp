@@ -12,8 +12,8 @@
 #include <epoxy/gl.h>
 #include <gtest/gtest.h>
 
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/latlong.h"
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/probe/latlong.h"
 #include "render/gl_context.h"
 #include "render/panorama_renderer.h"
 #include "render/render_target.h"

@@ -1,5 +1,5 @@
 // The panorama viewer's pass (render/panorama_renderer.h) against the CPU reference
-// renderViewCpu (reconstruct/view_camera.h) and the tone curve of reconstruct/tonemap.h.
+// renderViewCpu (reconstruct/probe/view_camera.h) and the tone curve of reconstruct/base/tonemap.h.
 #include "render/panorama_renderer.h"
 
 #include <algorithm>
@@ -12,7 +12,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
-#include "reconstruct/latlong.h"
+#include "reconstruct/probe/latlong.h"
 #include "render/gl_context.h"
 #include "render/render_target.h"
 #include "support/renderer_fixture.h"

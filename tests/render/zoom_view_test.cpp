@@ -18,7 +18,7 @@
 #include <glm/gtc/constants.hpp>
 #include <glm/trigonometric.hpp>
 
-#include "reconstruct/latlong.h"
+#include "reconstruct/probe/latlong.h"
 #include "render/gl_context.h"
 #include "support/renderer_fixture.h"
 #include "support/test_support.h"

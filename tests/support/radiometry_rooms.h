@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 #include <glm/vec3.hpp>
 
-#include "reconstruct/room_mesh.h"
+#include "reconstruct/model/room_mesh.h"
 
 namespace relume::test {
 

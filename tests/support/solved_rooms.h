@@ -6,7 +6,7 @@
 
 #include <glm/vec3.hpp>
 
-#include "reconstruct/room_mesh.h"
+#include "reconstruct/model/room_mesh.h"
 
 namespace relume::test {
 

@@ -9,7 +9,7 @@
 
 #include <glm/common.hpp>
 
-#include "reconstruct/hdr_io.h"
+#include "reconstruct/io/hdr_io.h"
 
 namespace relume::test {
 

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "reconstruct/image.h"
+#include "reconstruct/base/image.h"
 
 namespace relume::test {
 

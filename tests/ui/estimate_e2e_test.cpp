@@ -18,9 +18,9 @@
 
 #include <glm/geometric.hpp>
 
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/latlong.h"
-#include "reconstruct/project.h"
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/probe/latlong.h"
+#include "reconstruct/scene/project.h"
 #include "support/test_support.h"
 #include "support/ui_harness.h"
 
@@ -45,7 +45,7 @@ const glm::dvec3 kWindowRadiance(8.0, 8.0, 9.0);
 const glm::dvec3 kWall(0.7, 0.65, 0.55), kFloor(0.4, 0.3, 0.2), kCeiling(0.8, 0.8, 0.78),
     kBox(0.25, 0.35, 0.55);
 
-// The OBJ: shell faces point into the room, box faces out (as reconstruct/mesh_import.h takes
+// The OBJ: shell faces point into the room, box faces out (as reconstruct/model/mesh_import.h takes
 // them); the far wall is a 3 x 3 grid whose middle cell is the window.
 void writeRoom(const fs::path& obj) {
   std::ofstream mtl(obj.parent_path() / "room.mtl");

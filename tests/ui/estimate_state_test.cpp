@@ -11,10 +11,10 @@
 
 #include <glm/geometric.hpp>
 
-#include "reconstruct/latlong.h"
+#include "reconstruct/probe/latlong.h"
+#include "reconstruct/probe/probe_source.h"
 #include "support/test_support.h"
 #include "ui/estimate_state.h"
-#include "ui/probe_loader.h"
 
 namespace relume {
 namespace {
@@ -113,7 +113,7 @@ TEST(EstimateState, BlockersSayWhatIsMissing) {
   DocumentState doc;
   EXPECT_NE(estimateBlocker(doc, nullptr).find("no probe loaded"), std::string::npos);
   LoadedProbe shown;
-  shown.selection.path = "a.exr";
+  shown.source.path = "a.exr";
   doc.settings.probe.path = "b.exr";
   EXPECT_NE(estimateBlocker(doc, &shown).find("still loading"), std::string::npos);
   doc.settings.probe.path = "a.exr";
@@ -129,8 +129,8 @@ TEST(EstimateState, EstimatesAnImportedRoomInTheBackgroundAndGoesStale) {
   doc.model = modelOfProject(project);
   doc.settings.probe.path = project.probe.path.string();
   LoadedProbe shown;
-  shown.selection = doc.settings.probe;
-  shown.env = *roomMap();
+  shown.source = doc.settings.probe;
+  shown.map = *roomMap();
   ASSERT_EQ(estimateBlocker(doc, &shown), "");
 
   Estimator estimator;

@@ -21,8 +21,8 @@ void ImGui_ImplOpenGL3_Shutdown();
 void ImGui_ImplOpenGL3_NewFrame();
 void ImGui_ImplOpenGL3_RenderDrawData(ImDrawData* draw_data);
 
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/latlong.h"
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/probe/latlong.h"
 #include "render/gl_context.h"
 #include "render/render_target.h"
 #include "support/test_support.h"

@@ -17,10 +17,10 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/latlong.h"
-#include "reconstruct/project.h"
-#include "reconstruct/room_solve.h"
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/model/room_solve.h"
+#include "reconstruct/probe/latlong.h"
+#include "reconstruct/scene/project.h"
 #include "support/test_support.h"
 #include "support/ui_harness.h"
 #include "ui/view_controls.h"
@@ -269,7 +269,7 @@ TEST_F(ModellingE2E, DrawLinesPlaceABoxSaveAndReopen) {
   ASSERT_TRUE(project.ok()) << project.error().message;
   ASSERT_EQ(project->lines.size(), 7u);
   int per_axis[3] = {0, 0, 0};
-  for (const ProjectLine& l : project->lines) ++per_axis[static_cast<int>(l.axis)];
+  for (const ModelLine& l : project->lines) ++per_axis[static_cast<int>(l.axis)];
   EXPECT_EQ(per_axis[0], 2);
   EXPECT_EQ(per_axis[1], 2);
   EXPECT_EQ(per_axis[2], 3);
@@ -297,7 +297,7 @@ TEST_F(ModellingE2E, DrawLinesPlaceABoxSaveAndReopen) {
   ASSERT_TRUE(project->scale.has_value());
   EXPECT_EQ(project->scale->kind, ScaleKind::kTwoPoints);
   // Solved as saved, the room comes out its true size (within 3 cm).
-  Expected<RoomSolution> solved = solveRoom(*project);
+  Expected<RoomSolution> solved = solveRoom(project->roomInputs());
   ASSERT_TRUE(solved.ok()) << solved.error().message;
   ASSERT_EQ(solved->primitives.size(), 4u);
   const glm::dvec3 size = solved->primitives[1].max - solved->primitives[1].min;

@@ -30,7 +30,7 @@ const glm::dvec3 kCentre(0.0, 0.0, kProbeHeight);
 // at (0, 0, 1.5), so a world point's direction is normalize(p - centre).
 glm::dvec3 dirTo(const glm::dvec3& p) { return glm::normalize(p - kCentre); }
 
-ProjectLine line(int id, Axis axis, glm::dvec3 a, glm::dvec3 b) {
+ModelLine line(int id, Axis axis, glm::dvec3 a, glm::dvec3 b) {
   return {id, axis, dirTo(a), dirTo(b)};
 }
 
@@ -127,7 +127,7 @@ TEST(ModellingTools, LineDragDrawsOneLineOnTheChosenAxisAsOneUndoStep) {
   const glm::vec2 from(300, 400), to(700, 380);
   s.drag(from, to);
   ASSERT_EQ(s.doc.model.lines.size(), 1u);
-  const ProjectLine& l = s.doc.model.lines[0];
+  const ModelLine& l = s.doc.model.lines[0];
   EXPECT_EQ(l.axis, Axis::kY);
   // The picks are the camera's rays through the press and release pixels.
   EXPECT_LT(angleDeg(l.a, glm::dvec3(s.camera.rayDirection(from, kW, kH))), 1e-4);

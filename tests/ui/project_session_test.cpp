@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 DocumentState documentWithALine() {
   DocumentState doc;
-  doc.settings.probe.path = test::samplePath("probes/interior.exr").string();
+  doc.settings.probe.path = test::samplePath("probes/interior.exr");
   doc.model.lines.push_back({0, Axis::kX, {0.0, 1.0, 0.0}, {0.6, 0.8, 0.0}});
   return doc;
 }
@@ -36,19 +36,27 @@ TEST(ProjectSession, TitleShowsTheNameAndTheUnsavedMark) {
   EXPECT_FALSE(hasUnsavedChanges(session, doc)) << "turning the view is not unsaved work";
 }
 
-TEST(ProjectSession, MappingOptionsRoundTrip) {
-  ProjectProbe probe;
-  probe.path = "/p/ball.exr";
-  probe.mapping = ProbeMapping::kMirrorBallOrthographic;
-  probe.circle = BallCircle{{100.0f, 120.0f}, 90.0f};
-  probe.yaw_deg = 12.0f;
-  probe.latlong_width = 1024;
-  const MappingOptions options = mappingOptionsOf(probe);
-  EXPECT_FALSE(options.auto_mapping);
-  EXPECT_FALSE(options.auto_circle);
-  EXPECT_EQ(options.output_width, 1024);
-  const ProjectProbe back = projectProbeOf({probe.path.string(), options}, nullptr);
-  EXPECT_EQ(back, probe);
+// A project stores the probe as it resolved when shown, so reopening it detects nothing.
+TEST(ProjectSession, TheProjectKeepsTheProbeAsResolved) {
+  ProbeSource shown_source;
+  shown_source.path = "ball.exr";  // relative, auto mapping, circle to detect
+  LoadedProbe loaded;
+  loaded.source = shown_source;
+  loaded.geometry.mapping = ProbeMapping::kMirrorBallOrthographic;
+  loaded.geometry.circle = BallCircle{{100.0f, 120.0f}, 90.0f};
+  loaded.map.radiance = Image(360, 180);
+  const ProbeSource stored = projectProbeOf(shown_source, &loaded);
+  EXPECT_TRUE(stored.path.is_absolute());
+  EXPECT_EQ(stored.path.filename(), "ball.exr");
+  EXPECT_EQ(stored.mapping, ProbeMapping::kMirrorBallOrthographic);
+  EXPECT_EQ(stored.circle, loaded.geometry.circle);
+  EXPECT_FALSE(stored.detect_circle);
+  EXPECT_EQ(stored.latlong_width, 360);
+  // Nothing loaded: what a format-1 project assumes for what is still open.
+  const ProbeSource unresolved = projectProbeOf(shown_source, nullptr);
+  EXPECT_EQ(unresolved.mapping, defaultProjectProbe().mapping);
+  EXPECT_FALSE(unresolved.detect_circle);
+  EXPECT_EQ(unresolved.latlong_width, defaultProjectProbe().latlong_width);
 }
 
 TEST(ProjectSession, SaveThenOpenRestoresTheDocument) {

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "reconstruct/hdr_io.h"
+#include "reconstruct/io/hdr_io.h"
 #include "render/gl_context.h"
 #include "render/panorama_renderer.h"
 #include "support/test_support.h"

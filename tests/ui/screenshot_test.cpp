@@ -4,7 +4,7 @@
 
 #include <fstream>
 
-#include "reconstruct/tonemap.h"
+#include "reconstruct/base/tonemap.h"
 #include "support/test_support.h"
 
 namespace relume {

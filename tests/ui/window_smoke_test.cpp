@@ -19,8 +19,8 @@
 #include <thread>
 #include <vector>
 
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/tonemap.h"
+#include "reconstruct/base/tonemap.h"
+#include "reconstruct/io/hdr_io.h"
 #include "support/test_support.h"
 #include "support/ui_harness.h"
 

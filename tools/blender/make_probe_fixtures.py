@@ -11,7 +11,7 @@ plus probe_fixtures.json, a sidecar with every parameter the test needs.
 Frames (measured with markers at known world directions, see README.md): Cycles' equirect
 camera shows its view direction (local -Z) at the centre column, its local +X at u = 0.75 and
 its local +Y at the top row. Rotated to look along world +Y with +Z up, it renders exactly
-Relume's lat-long map (reconstruct/latlong.h) with probe frame == Blender world frame.
+Relume's lat-long map (reconstruct/probe/latlong.h) with probe frame == Blender world frame.
 
 Run headless (takes a few minutes on 2 cores):
   blender -b --factory-startup -P tools/blender/make_probe_fixtures.py -- \
@@ -382,7 +382,7 @@ def main():
         "units": "metres; Blender world frame, Z up",
         "frames": {
             "probe_from_world": [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
-            "note": ("The probe frame of reconstruct/latlong.h is Blender's world frame: "
+            "note": ("The probe frame of reconstruct/probe/latlong.h is Blender's world frame: "
                      "equirect.exr is directly a Relume lat-long map (centre column +Y, "
                      "u = 0.75 is +X, top row +Z)."),
             "mirror_ball_native_axes_in_probe": {

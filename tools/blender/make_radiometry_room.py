@@ -122,7 +122,7 @@ def parse_args():
 # --- Geometry: axis-aligned sheets cut into a T-junction-free grid of quads ------------------
 
 def in_plane_axes(axis):
-    # Relume's labelling (reconstruct/room_model.h): wall x = d: (u, v) = (y, z); wall y = d:
+    # Relume's labelling (reconstruct/model/room_model.h): wall x = d: (u, v) = (y, z); wall y = d:
     # (x, z); floor, ceiling, box top: (x, y).
     return {0: (1, 2), 1: (0, 2), 2: (0, 1)}[axis]
 
@@ -593,7 +593,7 @@ class LatLong:
         img.pixels.foreach_get(self.px)  # RGBA, bottom row first
         bpy.data.images.remove(img)
 
-    def get(self, x, y):  # y from the top row, as in reconstruct/latlong.h
+    def get(self, x, y):  # y from the top row, as in reconstruct/probe/latlong.h
         i = ((self.h - 1 - y) * self.w + x) * 4
         return self.px[i], self.px[i + 1], self.px[i + 2]
 
@@ -801,7 +801,7 @@ def main():
         "frames": {
             "probe_from_world": [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
             "note": ("Every probe's frame is the world frame (no rotation): each probe*.exr is "
-                     "directly a Relume lat-long map (reconstruct/latlong.h: centre column +Y, "
+                     "directly a Relume lat-long map (reconstruct/probe/latlong.h: centre column +Y, "
                      "u = 0.75 is +X, top row +Z), taken at its probe's position."),
         },
         "probes": probes_out,

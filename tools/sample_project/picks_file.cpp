@@ -98,7 +98,7 @@ Expected<PicksFile> readPicksFile(const std::filesystem::path& path,
       if (f.size() != 7 || !axis || !number(3, &x1) || !number(4, &y1) || !number(5, &x2) ||
           !number(6, &y2))
         return fail("expected: line X|Y|Z VIEW X1 Y1 X2 Y2");
-      ProjectLine line;
+      ModelLine line;
       line.id = next_line_id++;
       line.axis = *axis;
       const std::string label = "L" + std::to_string(line.id) + axisName(*axis);

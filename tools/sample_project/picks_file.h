@@ -21,9 +21,9 @@
 
 #include <glm/vec2.hpp>
 
-#include "reconstruct/project.h"
-#include "reconstruct/result.h"
-#include "reconstruct/view_camera.h"
+#include "reconstruct/base/result.h"
+#include "reconstruct/probe/view_camera.h"
+#include "reconstruct/scene/project.h"
 
 namespace relume::sample {
 

@@ -21,11 +21,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "picks_file.h"
-#include "reconstruct/hdr_io.h"
-#include "reconstruct/project.h"
-#include "reconstruct/room_solve.h"
-#include "reconstruct/tonemap.h"
-#include "reconstruct/view_camera.h"
+#include "reconstruct/base/tonemap.h"
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/model/room_solve.h"
+#include "reconstruct/probe/view_camera.h"
+#include "reconstruct/scene/project.h"
 
 namespace relume::sample {
 namespace {
@@ -255,7 +255,7 @@ int commandOverlay(const std::vector<std::string>& a) {
     std::cerr << file.error().message << "\n";
     return 1;
   }
-  auto solution = solveRoom(*project);
+  auto solution = solveRoom(project->roomInputs());
   if (!solution) {
     std::cerr << "solve: " << solution.error().message << "\n";
     return 1;
