@@ -39,18 +39,6 @@ constexpr const char* kLdrWarning =
 // ---------------------------------------------------------------------------------------------
 // Usage texts
 
-constexpr const char* kMainUsage = R"(usage: relume [COMMAND [ARGS...]]
-
-With no command, relume opens the window. Commands (all headless, no display needed):
-  convert IN OUT    convert a light probe to a lat-long environment map (or a cube cross)
-  view IN OUT       render a perspective view of a probe to EXR (linear) or PNG
-  info IN           describe an image: format, size, dynamic range, repairs, likely mapping
-  views OUTDIR [IN] render the standard views of a probe (default: the bundled sample)
-  solve PROJECT     re-solve a scene project: room dimensions, mesh (OBJ/PLY), report (JSON)
-  estimate PROJECT  estimate a project's radiometry: reflectances, lights, irradiance volume
-  help [COMMAND]    this text, or a command's usage ('relume COMMAND --help' too)
-)";
-
 constexpr const char* kMappingUsage = R"(
 Probe mapping options:
   --mapping M        equirect | mirrorball | mirrorball-perspective | angular | cubecross
@@ -129,20 +117,11 @@ Options:
   --cpu              render with the CPU reference renderer
 )";
 
-const char* usageOf(const std::string& command) {
-  if (command == "convert") return kConvertUsage;
-  if (command == "view") return kViewUsage;
-  if (command == "info") return kInfoUsage;
-  if (command == "views") return kViewsUsage;
-  if (command == "solve") return kSolveUsage;
-  if (command == "estimate") return kEstimateUsage;
-  return nullptr;
-}
-
-void printUsage(std::ostream& out, const std::string& command) {
-  out << usageOf(command);
-  if (command == "convert" || command == "view" || command == "views") out << kMappingUsage;
-}
+// The command table's lookups (defined with the table, after the commands).
+struct Command;
+const Command* findCommand(const std::string& name);
+void printUsage(std::ostream& out, const Command& command);
+std::string mainUsage();
 
 // ---------------------------------------------------------------------------------------------
 // Shared helpers
@@ -659,24 +638,9 @@ int runViews(const ViewsArgs& a) {
 // ---------------------------------------------------------------------------------------------
 // Dispatch
 
-int runHelp(const std::vector<std::string>& rest) {
-  if (rest.empty()) {
-    std::cout << kMainUsage;
-    return 0;
-  }
-  if (rest.size() > 1) throw UsageError("unexpected argument '" + rest[1] + "'");
-  if (!usageOf(rest[0])) {
-    throw UsageError("unknown command '" + rest[0] +
-                     "' (commands: convert, view, info, views, solve, estimate)");
-  }
-  printUsage(std::cout, rest[0]);
-  return 0;
-}
-
 // Parses, checks and runs one command's arguments with its Args type.
-template <class Args>
-int parseAndRun(const std::string& command, const std::vector<std::string>& rest,
-                int (*run)(const Args&)) {
+template <class Args, int (*Run)(const Args&)>
+int parseAndRun(const Command& command, const std::vector<std::string>& rest) {
   ArgCursor cursor(rest);
   const Args args = Args::parse(cursor);
   if (args.help) {
@@ -684,40 +648,156 @@ int parseAndRun(const std::string& command, const std::vector<std::string>& rest
     return 0;
   }
   if (const std::string problem = args.check(); !problem.empty()) throw UsageError(problem);
-  return run(args);
+  return Run(args);
 }
 
-int dispatch(const std::string& command, const std::vector<std::string>& rest) {
-  if (command == "help" || isHelpFlag(command)) return runHelp(rest);
-  if (command == "convert") return parseAndRun<ConvertArgs>(command, rest, runConvert);
-  if (command == "view") return parseAndRun<ViewArgs>(command, rest, runView);
-  if (command == "info") return parseAndRun<InfoArgs>(command, rest, runInfo);
-  if (command == "views") return parseAndRun<ViewsArgs>(command, rest, runViews);
-  if (command == "solve") return parseAndRun<SolveArgs>(command, rest, runSolve);
-  if (command == "estimate") return parseAndRun<EstimateArgs>(command, rest, runEstimate);
-  throw UsageError("unknown command '" + command +
-                   "' (commands: convert, view, info, views, solve, estimate)");
+int runHelp(const Command&, const std::vector<std::string>& rest);
+
+// The subcommands: dispatch, `relume help`, every usage text and the unknown-command message
+// come from this one table.
+struct Command {
+  const char* name;
+  const char* synopsis;  // as `relume help` lists it
+  const char* summary;
+  const char* usage;   // `relume help NAME`
+  bool probe_options;  // the usage ends with the probe options (kMappingUsage)
+  int (*run)(const Command& command, const std::vector<std::string>& rest);
+};
+
+constexpr Command kCommands[] = {
+    {"convert", "convert IN OUT",
+     "convert a light probe to a lat-long environment map (or a cube cross)", kConvertUsage, true,
+     parseAndRun<ConvertArgs, runConvert>},
+    {"view", "view IN OUT", "render a perspective view of a probe to EXR (linear) or PNG",
+     kViewUsage, true, parseAndRun<ViewArgs, runView>},
+    {"info", "info IN", "describe an image: format, size, dynamic range, repairs, likely mapping",
+     kInfoUsage, false, parseAndRun<InfoArgs, runInfo>},
+    {"views", "views OUTDIR [IN]",
+     "render the standard views of a probe (default: the bundled sample)", kViewsUsage, true,
+     parseAndRun<ViewsArgs, runViews>},
+    {"solve", "solve PROJECT",
+     "re-solve a scene project: room dimensions, mesh (OBJ/PLY), report (JSON)", nullptr, false,
+     parseAndRun<SolveArgs, runSolve>},
+    {"estimate", "estimate PROJECT",
+     "estimate a project's radiometry: reflectances, lights, irradiance volume", nullptr, false,
+     parseAndRun<EstimateArgs, runEstimate>},
+    {"help", "help [COMMAND]", "this text, or a command's usage ('relume COMMAND --help' too)",
+     nullptr, false, runHelp},
+};
+
+const char* usageText(const Command& command) {
+  // solve's and estimate's texts live beside their commands (cli_solve.cpp, cli_estimate.cpp).
+  if (command.usage) return command.usage;
+  if (std::string(command.name) == "solve") return kSolveUsage;
+  if (std::string(command.name) == "estimate") return kEstimateUsage;
+  return "";
+}
+
+const Command* findCommand(const std::string& name) {
+  for (const Command& c : kCommands) {
+    if (name == c.name) return &c;
+  }
+  return nullptr;
+}
+
+void printUsage(std::ostream& out, const Command& command) {
+  if (std::string(command.name) == "help") {
+    out << mainUsage();
+    return;
+  }
+  out << usageText(command);
+  if (command.probe_options) out << kMappingUsage;
+}
+
+std::string commandList() {
+  std::string out;
+  for (const Command& c : kCommands) {
+    if (std::string(c.name) == "help") continue;
+    out += (out.empty() ? "" : ", ") + std::string(c.name);
+  }
+  return out;
+}
+
+std::string mainUsage() {
+  std::ostringstream out;
+  out << "usage: relume [COMMAND [ARGS...]]\n\n"
+         "With no command, relume opens the window. Commands (all headless, no display needed):\n";
+  for (const Command& c : kCommands) {
+    out << "  " << std::left << std::setw(18) << c.synopsis << c.summary << "\n";
+  }
+  return out.str();
+}
+
+// The unknown-command message, with the nearest command when one is close.
+std::string unknownCommand(const std::string& name) {
+  std::string message = "unknown command '" + name + "'";
+  if (const std::string near = nearestCommand(name); !near.empty()) {
+    message += " (did you mean '" + near + "'?)";
+  }
+  return message + "; commands: " + commandList();
+}
+
+int runHelp(const Command&, const std::vector<std::string>& rest) {
+  if (rest.empty()) {
+    std::cout << mainUsage();
+    return 0;
+  }
+  if (rest.size() > 1) throw UsageError("unexpected argument '" + rest[1] + "'");
+  const Command* command = findCommand(rest[0]);
+  if (!command) throw UsageError(unknownCommand(rest[0]));
+  printUsage(std::cout, *command);
+  return 0;
 }
 
 }  // namespace
 
-bool isCommand(const std::string& name) {
-  return name == "convert" || name == "view" || name == "info" || name == "views" ||
-         name == "solve" || name == "estimate" || name == "help" || isHelpFlag(name);
+bool isCommand(const std::string& name) { return findCommand(name) || isHelpFlag(name); }
+
+std::string nearestCommand(const std::string& name) {
+  // Levenshtein distance, with a swap of two neighbours counting as one edit ("veiw").
+  const auto distance = [](const std::string& a, const std::string& b) {
+    std::vector<std::vector<int>> d(a.size() + 1, std::vector<int>(b.size() + 1));
+    for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = static_cast<int>(i);
+    for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = static_cast<int>(j);
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        d[i][j] = std::min(
+            {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+          d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+        }
+      }
+    }
+    return d[a.size()][b.size()];
+  };
+  std::string best;
+  int best_distance = 3;  // at most two edits away
+  for (const Command& c : kCommands) {
+    const int dist = distance(name, c.name);
+    if (dist < best_distance) {
+      best = c.name;
+      best_distance = dist;
+    }
+  }
+  return best;
 }
 
 int runCommand(const std::vector<std::string>& args) {
   if (args.empty()) {
-    std::cerr << kMainUsage;
+    std::cerr << mainUsage();
     return kExitUsage;
   }
-  const std::string& command = args[0];
-  const std::string label = isHelpFlag(command) ? "help" : command;
+  const Command* command = findCommand(isHelpFlag(args[0]) ? "help" : args[0]);
+  if (!command) {
+    std::cerr << "relume: " << unknownCommand(args[0]) << "\nrun 'relume help' for usage\n";
+    return kExitUsage;
+  }
+  const std::string label = command->name;
   try {
-    return dispatch(command, std::vector<std::string>(args.begin() + 1, args.end()));
+    return command->run(*command, std::vector<std::string>(args.begin() + 1, args.end()));
   } catch (const UsageError& e) {
     std::cerr << "relume " << label << ": " << e.what() << "\n";
-    std::cerr << "run 'relume help" << (usageOf(command) ? " " + command : std::string())
+    std::cerr << "run 'relume help" << (label == "help" ? std::string() : " " + label)
               << "' for usage\n";
     return kExitUsage;
   } catch (const std::exception& e) {

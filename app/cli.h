@@ -7,8 +7,12 @@
 
 namespace relume::cli {
 
-/// True when `name` is a subcommand (convert, view, info, views, solve, help).
+/// True when `name` is a subcommand (convert, view, info, views, solve, estimate, help) or a
+/// help flag.
 bool isCommand(const std::string& name);
+/// The subcommand nearest `name` by edit distance (a swap of neighbours is one edit), when at
+/// most two edits away, else "".
+std::string nearestCommand(const std::string& name);
 /// Runs a subcommand; args[0] is its name. Prints results to stdout and errors (naming the file
 /// and what is wrong) to stderr. Returns the process exit code (0 on success).
 int runCommand(const std::vector<std::string>& args);

@@ -1,12 +1,15 @@
 // relume: the panorama viewer window, or a command-line subcommand (app/cli.h).
 //   relume                      open the window on the bundled sample probe; without a display,
 //                               render the sample's standard views headless instead
-//   relume PROBEFILE [options]  open the window on a probe
+//   relume PROBEFILE [options]  open the window on a probe; without a display, render its
+//                               standard views headless instead
 //   relume --project FILE       open the window on a scene project (its probe, view and model)
 //   relume <command> ...        convert, view, info, views, help (no window)
 // Window options: --size WxH, --frames N (quit after N frames; GL errors then fail the run),
 // --screenshot PATH (save the last frame as PNG), --continuous (redraw without waiting for
 // input, to measure frame times). F12 saves a screenshot at any time.
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -72,11 +75,24 @@ bool parseSize(const std::string& text, int* width, int* height) {
   return true;
 }
 
+// A first word that is no command, no option and no file, and reads like a command ("veiw"),
+// is a mistyped command, not a probe to open.
+bool looksLikeCommand(const std::string& word) {
+  std::error_code ec;
+  if (word.empty() || word[0] == '-' || fs::exists(word, ec)) return false;
+  return std::all_of(word.begin(), word.end(),
+                     [](unsigned char c) { return std::islower(c) || c == '-'; });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (!args.empty() && relume::cli::isCommand(args[0])) return relume::cli::runCommand(args);
+  if (!args.empty() && looksLikeCommand(args[0])) {
+    // runCommand says "unknown command", with the nearest one, and exits 2.
+    return relume::cli::runCommand(args);
+  }
 
   relume::ViewerOptions options;
   bool explicit_probe = false;
@@ -152,10 +168,17 @@ int main(int argc, char** argv) {
     if (ran) return ran.value();
     why_no_window = ran.error().message;
   }
-  if (explicit_probe || !options.project_path.empty() || !args.empty()) {
+  if (!options.project_path.empty() || (!args.empty() && !explicit_probe)) {
     std::cerr << "relume: cannot open the window: " << why_no_window
               << "\n(use `relume view` or `relume convert` to work without one)\n";
     return 1;
+  }
+  if (explicit_probe) {
+    // As for the sample: the probe's views, rendered headless.
+    std::cerr << "relume: cannot open the window: " << why_no_window << "\n";
+    std::cout << "relume: rendering the views of " << options.probe_path
+              << " headless into relume-views/\n";
+    return relume::cli::renderSampleViews(options.probe_path, "relume-views");
   }
   // The main job without a display: the sample's views, rendered headless.
   std::cerr << "relume: cannot open the window: " << why_no_window << "\n";

@@ -4,7 +4,10 @@
 // Everything runs headless (EGL surfaceless or the CPU fallback); no DISPLAY is needed.
 #include "app/cli.h"
 
+#include <sys/wait.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -598,6 +601,54 @@ TEST(CliArgs, NumberParsersAreStrict) {
   EXPECT_TRUE(cli::looksLikeOption("--width"));
   EXPECT_FALSE(cli::looksLikeOption("-30"));
   EXPECT_FALSE(cli::looksLikeOption("in.exr"));
+}
+
+// The executable as a new user runs it, in `dir`, without a display.
+RunResult runWithoutDisplay(const std::vector<std::string>& args, const fs::path& dir) {
+  std::string command = "cd '" + dir.string() + "' && env -u DISPLAY -u WAYLAND_DISPLAY '" +
+                        std::string(RELUME_BINARY) + "'";
+  for (const std::string& a : args) command += " '" + a + "'";
+  command += " >stdout.txt 2>stderr.txt";
+  RunResult r;
+  const int status = std::system(command.c_str());
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = test::readBytes(dir / "stdout.txt");
+  r.err = test::readBytes(dir / "stderr.txt");
+  return r;
+}
+
+// A mistyped command is named as one (exit 2, with the nearest command), not opened as a probe.
+TEST(CliMain, AMistypedCommandIsAnUnknownCommand) {
+  const fs::path dir = test::outputDir();
+  const RunResult r = runWithoutDisplay({"veiw", "in.exr", "out.png"}, dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("unknown command 'veiw' (did you mean 'view'?)"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("cannot open the window"), std::string::npos) << r.err;
+  EXPECT_EQ(cli::nearestCommand("covnert"), "convert");
+  EXPECT_EQ(cli::nearestCommand("estimat"), "estimate");
+  EXPECT_EQ(cli::nearestCommand("frobnicate"), "");
+  // `relume help` lists every command of the table.
+  const RunResult help = runCli({"help"});
+  for (const char* name : {"convert", "view", "info", "views", "solve", "estimate", "help"}) {
+    EXPECT_NE(help.out.find(std::string("  ") + name + " "), std::string::npos) << name;
+  }
+}
+
+// `relume PROBE` without a display renders PROBE's standard views, as plain `relume` does for
+// the sample, instead of only saying that there is no window.
+TEST(CliMain, AProbeWithoutADisplayRendersItsViews) {
+  const fs::path dir = test::outputDir();
+  const RunResult r = runWithoutDisplay({test::samplePath("probes/interior.exr").string()}, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("cannot open the window"), std::string::npos) << r.err;
+  for (const char* view : {"front", "right", "back", "left", "up", "down", "latlong"}) {
+    EXPECT_TRUE(fs::exists(dir / "relume-views" / (std::string(view) + ".png"))) << view;
+  }
+  // A probe that does not open is an error naming it.
+  const RunResult missing = runWithoutDisplay({(dir / "missing.exr").string()}, dir);
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.err.find("missing.exr"), std::string::npos) << missing.err;
 }
 
 }  // namespace
