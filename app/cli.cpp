@@ -149,7 +149,13 @@ std::string elapsedSince(std::chrono::steady_clock::time_point start) {
 // 8-bit warning (on stderr, so that it is seen even when stdout is piped away).
 void reportProbe(const std::string& command, const ProbeImage& probe) {
   std::cout << describeRead(probe) << "\n";
-  for (const std::string& note : probe.notes) std::cout << note << "\n";
+  for (const std::string& note : probe.notes) {
+    if (note.starts_with("warning: ")) {
+      std::cerr << "relume " << command << ": " << note << "\n";  // the reader's warnings
+    } else {
+      std::cout << note << "\n";
+    }
+  }
   if (probe.loaded.repairs.total() > 0) std::cout << probe.loaded.repairs.summary() << "\n";
   if (probe.loaded.low_dynamic_range) {
     std::cerr << "relume " << command << ": warning: " << kLdrWarning << "\n";
@@ -433,7 +439,7 @@ int runInfo(const InfoArgs& a) {
   Expected<ProbeImage> probe = readProbe(source);
   if (!probe) return commandFailure("info", probe.error().message);
   const LoadedImage& loaded = probe->loaded;
-  const ImageStats stats = computeStats(loaded.image);
+  const ImageStats stats = computeStats(loaded.image, loaded.low_dynamic_range);
   const ProbeGeometry& geometry = probe->geometry;
   const bool equirect = geometry.mapping == ProbeMapping::kEquirect;
   const bool detected = geometry.circle.has_value();
@@ -477,22 +483,22 @@ int runInfo(const InfoArgs& a) {
   out << std::setprecision(4) << "luminance: min " << stats.min_luminance << ", max "
       << stats.max_luminance << ", mean " << stats.mean_luminance << "\n";
   out << "dynamic range: " << stats.dynamic_range << " (" << std::fixed << std::setprecision(1)
-      << stats.dynamic_range_stops << " stops), " << stats.black_pixels << " black pixels\n";
+      << stats.dynamic_range_stops << " stops), " << stats.black_pixels
+      << (loaded.low_dynamic_range ? " pixels darker than 8 bits resolve\n" : " black pixels\n");
+  if (loaded.low_dynamic_range) {
+    out << "  (8-bit: counted from " << std::setprecision(4) << ldrResolvedFloor()
+        << ", where one code step is a tenth of the value; at most " << std::setprecision(1)
+        << std::log2(1.0 / ldrResolvedFloor()) << " stops)\n";
+  }
   out << "robust range: " << stats.robust_range_stops
       << " stops (0.1st to 99.9th percentile of luminance)\n";
   out.unsetf(std::ios::fixed);
   out << "repairs: " << (loaded.repairs.total() ? loaded.repairs.summary() : "none") << "\n";
   out << "low dynamic range: "
       << (loaded.low_dynamic_range ? std::string("yes (") + kLdrWarning + ")" : "no") << "\n";
-  out << std::setprecision(1) << std::fixed << "guessed mapping: ";
-  if (equirect) {
-    out << "equirect (the image is 2:1)\n";
-  } else {
-    out << mappingName(geometry.mapping)
-        << (detected ? " (ball detected: centre ("
-                     : " (no ball detected; inscribed circle: centre (")
-        << circle.centre.x << ", " << circle.centre.y << "), radius " << circle.radius << ")\n";
-  }
+  // How a probe source would read it (readProbe's notes): the mapping guessed from the shape
+  // (2:1 equirect, exactly 4:3 a cube cross, else a mirror ball) and a ball's circle.
+  for (const std::string& note : probe->notes) out << note << "\n";
   std::cout << out.str();
   return 0;
 }

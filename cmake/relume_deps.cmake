@@ -4,6 +4,7 @@ find_package(Threads REQUIRED)
 find_package(glm REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(OpenEXR 3 REQUIRED)
+find_package(JPEG REQUIRED)  # libjpeg-turbo: whether a JPEG's scan data is complete
 find_package(nlohmann_json 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

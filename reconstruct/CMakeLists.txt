@@ -25,8 +25,8 @@ endfunction()
 
 # Results, progress, images, tone mapping, atomic file writes: GLM only.
 relume_reconstruct_domain(base PUBLIC glm::glm)
-# Image files (EXR, Radiance HDR, PFM, PNG/JPEG).
-relume_reconstruct_domain(io PUBLIC relume_base PRIVATE ${OpenCV_LIBS} OpenEXR::OpenEXR)
+# Image files (EXR, Radiance HDR, PFM, PNG/JPEG; libjpeg checks a JPEG without its end marker).
+relume_reconstruct_domain(io PUBLIC relume_base PRIVATE ${OpenCV_LIBS} OpenEXR::OpenEXR JPEG::JPEG)
 target_include_directories(relume_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # Lat-long convention, probe mappings and conversion, ball detection, perspective views, the
 # probe source (one probe description -> its lat-long map).

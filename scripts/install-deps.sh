@@ -9,7 +9,7 @@ packages=(
   clang libclang-rt-14-dev llvm
   libglfw3-dev libglm-dev libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libgles-dev
   libimgui-dev libstb-dev
-  libopencv-dev libopenexr-dev libimath-dev
+  libopencv-dev libopenexr-dev libimath-dev libjpeg-dev
   libopenmesh-dev libeigen3-dev libceres-dev libembree-dev libtbb-dev libtinyobjloader-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth xdotool x11-utils imagemagick pfstools

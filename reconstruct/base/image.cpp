@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include "reconstruct/base/tonemap.h"
+
 namespace relume {
 
 Image::Image(int w, int h, glm::vec3 fill)
@@ -46,6 +48,22 @@ ImageStats computeStats(const Image& image, float floor) {
     stats.robust_range_stops = std::log2(static_cast<double>(lit[high_rank]) / p_low);
   }
   return stats;
+}
+
+float ldrResolvedFloor() {
+  static const float floor = [] {
+    for (int code = 1; code < 255; ++code) {
+      const float value = srgbToLinear(code / 255.0f);
+      const float next = srgbToLinear((code + 1) / 255.0f);
+      if (next - value <= 0.1f * value) return value;
+    }
+    return 1.0f;
+  }();
+  return floor;
+}
+
+ImageStats computeStats(const Image& image, bool low_dynamic_range) {
+  return computeStats(image, low_dynamic_range ? ldrResolvedFloor() : 1e-6f);
 }
 
 glm::vec3 sampleBilinear(const Image& image, float px, float py, bool wrap_x) {

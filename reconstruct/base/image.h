@@ -58,6 +58,16 @@ struct ImageStats {
 };
 ImageStats computeStats(const Image& image, float floor = 1e-6f);
 
+/// The darkest linear value an 8-bit sRGB code resolves to within 10 % (one code step at most a
+/// tenth of the value: code 11 of 255, about 0.0033). An 8-bit photograph holds no measurable
+/// radiance below it, so its statistics count from here: its range is never reported above what
+/// 8 bits can hold (about 8.2 stops), however many codes of 1 its shadows have.
+float ldrResolvedFloor();
+
+/// computeStats with the floor an image of that kind resolves: ldrResolvedFloor() for an 8-bit
+/// source, 1e-6 otherwise.
+ImageStats computeStats(const Image& image, bool low_dynamic_range);
+
 /// Bilinear sample at continuous pixel coordinates (centre of pixel x is x + 0.5); clamps at the
 /// borders in y; in x wraps when `wrap_x` (lat-long maps), clamps otherwise.
 glm::vec3 sampleBilinear(const Image& image, float px, float py, bool wrap_x);

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "reconstruct/base/image.h"
 #include "reconstruct/base/result.h"
@@ -35,6 +36,8 @@ struct LoadedImage {
       false;            // 8-bit source: clipped highlights make light estimates unreliable
   std::string details;  // e.g. "half RGBA, DWAB compression" or "RLE"
   RepairReport repairs;
+  /// What was wrong but could be read, naming the file ("the JPEG has no end-of-image marker").
+  std::vector<std::string> warnings;
 };
 
 struct ReadOptions {

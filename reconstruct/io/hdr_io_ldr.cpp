@@ -1,11 +1,16 @@
 // PNG and JPEG through OpenCV: decoded from 8/16-bit sRGB to linear float (flagged as low
 // dynamic range), and the tone-mapped 8-bit PNG writer. The header's size is checked before
-// OpenCV decodes, and a JPEG without its end-of-image marker is reported as truncated because
-// libjpeg would otherwise fill the missing part with grey and succeed.
+// OpenCV decodes. A JPEG without its end-of-image marker opens with a warning, as other decoders
+// do, when its image data is complete; when the data ends inside the image (libjpeg would fill
+// the rest with grey and succeed), libjpeg itself is asked, and the file is reported truncated.
+#include <algorithm>
 #include <array>
+#include <csetjmp>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
+#include <jpeglib.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -34,9 +39,9 @@ std::optional<Error> checkPngHeader(const std::string& bytes, const std::string&
 }
 
 // JPEG: walk the marker segments to the frame header (SOFn) for the size, then to the first
-// start-of-scan, and require an end-of-image marker after it.
+// start-of-scan, and look for an end-of-image marker after it (*has_eoi).
 std::optional<Error> checkJpegStructure(const std::string& bytes, const std::string& file,
-                                        const ReadOptions& options) {
+                                        const ReadOptions& options, bool* has_eoi) {
   size_t at = 2;  // after SOI
   bool have_size = false;
   while (true) {
@@ -64,13 +69,53 @@ std::optional<Error> checkJpegStructure(const std::string& bytes, const std::str
       if (!have_size) return fileError(file, "corrupt JPEG file: scan before the frame header");
       // Inside entropy-coded data 0xff is always followed by 0x00 or a restart marker, so an
       // 0xff 0xd9 pair after the scan is the end-of-image marker.
-      if (bytes.find(std::string("\xff\xd9", 2), at + length) == std::string::npos) {
-        return fileError(file, "truncated JPEG file (no end-of-image marker)");
-      }
+      *has_eoi = bytes.find(std::string("\xff\xd9", 2), at + length) != std::string::npos;
       return std::nullopt;
     }
     at += length;
   }
+}
+
+// libjpeg's error manager for completeScan: errors jump back, warnings are counted.
+struct ScanCheck {
+  jpeg_error_mgr manager;
+  std::jmp_buf jump;
+  int data_warnings;  // the entropy-coded data ended early or was corrupt
+};
+
+void onJpegError(j_common_ptr info) {
+  std::longjmp(reinterpret_cast<ScanCheck*>(info->err)->jump, 1);
+}
+
+void onJpegMessage(j_common_ptr info, int level) {
+  if (level < 0) ++reinterpret_cast<ScanCheck*>(info->err)->data_warnings;  // a warning
+}
+
+// True when libjpeg decodes every scanline of `bytes` (which ends in an end-of-image marker)
+// without running out of data or meeting corrupt data; false when the data ends inside the
+// image (where libjpeg fills the rest with grey and warns).
+bool completeScan(const std::string& bytes) {
+  std::vector<JSAMPLE> row;
+  jpeg_decompress_struct info{};
+  ScanCheck check{};
+  info.err = jpeg_std_error(&check.manager);
+  check.manager.error_exit = onJpegError;
+  check.manager.emit_message = onJpegMessage;
+  if (setjmp(check.jump) != 0) {
+    jpeg_destroy_decompress(&info);
+    return false;
+  }
+  jpeg_create_decompress(&info);
+  jpeg_mem_src(&info, reinterpret_cast<const unsigned char*>(bytes.data()),
+               static_cast<unsigned long>(bytes.size()));
+  jpeg_read_header(&info, TRUE);
+  jpeg_start_decompress(&info);
+  row.resize(size_t(info.output_width) * size_t(info.output_components));
+  JSAMPROW rows[1] = {row.data()};
+  while (info.output_scanline < info.output_height) jpeg_read_scanlines(&info, rows, 1);
+  jpeg_finish_decompress(&info);
+  jpeg_destroy_decompress(&info);
+  return check.data_warnings == 0;
 }
 
 }  // namespace
@@ -78,17 +123,21 @@ std::optional<Error> checkJpegStructure(const std::string& bytes, const std::str
 Expected<LoadedImage> decodeLdr(const std::string& bytes, const std::string& file,
                                 ImageFormat format, const ReadOptions& options) {
   const char* name = format == ImageFormat::kPng ? "PNG" : "JPEG";
-  const std::optional<Error> header_error = format == ImageFormat::kPng
-                                                ? checkPngHeader(bytes, file, options)
-                                                : checkJpegStructure(bytes, file, options);
+  bool has_eoi = true;
+  const std::optional<Error> header_error =
+      format == ImageFormat::kPng ? checkPngHeader(bytes, file, options)
+                                  : checkJpegStructure(bytes, file, options, &has_eoi);
   if (header_error) return *header_error;
+  // A JPEG without its end marker is decoded with one appended (libjpeg would insert it).
+  const std::string completed = has_eoi ? std::string() : bytes + std::string("\xff\xd9", 2);
+  const std::string& data = has_eoi ? bytes : completed;
 
-  if (bytes.size() > size_t(std::numeric_limits<int>::max())) {
+  if (data.size() > size_t(std::numeric_limits<int>::max())) {
     return fileError(file, std::string(name) + " file too large to decode (over 2 GiB)");
   }
   cv::Mat decoded;
   try {
-    const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
+    const cv::Mat buffer(1, static_cast<int>(data.size()), CV_8U, const_cast<char*>(data.data()));
     decoded = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
   } catch (const std::exception& e) {
     return fileError(file, std::string("corrupt ") + name + " file: " + e.what());
@@ -98,6 +147,9 @@ Expected<LoadedImage> decodeLdr(const std::string& bytes, const std::string& fil
         file, std::string("truncated or corrupt ") + name + " file (OpenCV could not decode it)");
   }
   if (auto error = checkDimensions(file, decoded.cols, decoded.rows, options)) return *error;
+  if (!has_eoi && !completeScan(data)) {
+    return fileError(file, "truncated JPEG file (its data ends inside the image)");
+  }
   const int depth = decoded.depth();
   const int channels = decoded.channels();
   if ((depth != CV_8U && depth != CV_16U) || channels < 1 || channels > 4) {
@@ -132,6 +184,11 @@ Expected<LoadedImage> decodeLdr(const std::string& bytes, const std::string& fil
   static const char* const kLayouts[] = {"", "grey", "grey+alpha", "RGB", "RGBA"};
   loaded.details =
       std::string(sixteen ? "16-bit " : "8-bit ") + kLayouts[channels] + ", sRGB decoded to linear";
+  if (!has_eoi) {
+    loaded.warnings.push_back("'" + file +
+                              "': the JPEG has no end-of-image marker (the file may have been "
+                              "cut short; its image data is complete)");
+  }
   return loaded;
 }
 

@@ -84,6 +84,9 @@ Expected<ProbeImage> readProbe(const ProbeSource& source) {
   const int width = probe.loaded.image.width;
   const int height = probe.loaded.image.height;
 
+  for (const std::string& warning : probe.loaded.warnings) {
+    probe.notes.push_back("warning: " + warning);
+  }
   ProbeGeometry& geometry = probe.geometry;
   geometry.width = width;
   geometry.height = height;
@@ -231,7 +234,7 @@ Expected<LoadedProbe> loadProbe(const ProbeSource& source, const ProgressFn& pro
   out.geometry = probe.geometry;
   out.notes = probe.notes;
   out.map = std::move(map).value();
-  out.stats = computeStats(out.map.radiance);
+  out.stats = computeStats(out.map.radiance, out.low_dynamic_range);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

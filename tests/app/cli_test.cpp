@@ -326,7 +326,7 @@ TEST(CliInfo, TextNamesFormatSizeRangeRepairsAndMapping) {
   for (const char* expected :
        {"format: OpenEXR (float RGB", "size: 8 x 4", "max 8", "(4.0 stops)", "2 black pixels",
         "repaired 3 NaN, 0 Inf, 3 negative", "low dynamic range: no",
-        "guessed mapping: equirect (the image is 2:1)"}) {
+        "mapping: equirect (guessed: the image is 2:1)"}) {
     EXPECT_NE(r.out.find(expected), std::string::npos) << expected << "\n" << r.out;
   }
 }
@@ -378,7 +378,43 @@ TEST(CliInfo, SquareImageIsGuessedAMirrorBall) {
     EXPECT_NEAR(j["mapping"]["circle"]["radius"].get<double>(), 64.0, 1e-3);  // inscribed
   }
   const RunResult text = runCli({"info", str(in)});
-  EXPECT_NE(text.out.find("guessed mapping: mirrorball ("), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("mapping: mirrorball (guessed: the image is not 2:1 or 4:3)"),
+            std::string::npos)
+      << text.out;
+  EXPECT_NE(text.out.find("circle: centre"), std::string::npos) << text.out;
+}
+
+// The guesser as it is: exactly 4:3 is a cube cross, which has no circle.
+TEST(CliInfo, AFourByThreeImageIsACubeCross) {
+  const fs::path dir = test::outputDir();
+  const fs::path in = writeFixture(dir / "cross.exr", Image(64, 48, glm::vec3(0.5f)));
+  const RunResult r = runCli({"info", str(in)});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("mapping: cubecross (guessed: the image is 4:3)"), std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("circle"), std::string::npos) << r.out;
+}
+
+// An 8-bit photograph's range counts from what 8 bits resolve: never above a real HDR's. The
+// sample tone mapped to an 8-bit PNG once said 15.5 stops (codes of 1 in its shadows), more than
+// four of the five real HDR probes.
+TEST(CliInfo, AnEightBitImageIsNotReportedInMoreStopsThanEightBitsHold) {
+  const fs::path dir = test::outputDir();
+  const fs::path png = dir / "interior.png";
+  ASSERT_EQ(runCli({"convert", test::samplePath("probes/interior.exr").string(), str(png)}).code,
+            0);
+  const RunResult ldr = runCli({"info", str(png), "--json"});
+  ASSERT_EQ(ldr.code, 0) << ldr.err;
+  const nlohmann::json j = nlohmann::json::parse(ldr.out);
+  EXPECT_TRUE(j["low_dynamic_range"].get<bool>());
+  const double max_stops = std::log2(1.0 / ldrResolvedFloor());
+  EXPECT_NEAR(max_stops, 8.2, 0.1);
+  EXPECT_LE(j["dynamic_range_stops"].get<double>(), max_stops + 1e-6);
+  EXPECT_LE(j["robust_range_stops"].get<double>(), max_stops + 1e-6);
+  const RunResult hdr =
+      runCli({"info", test::samplePath("probes/interior.exr").string(), "--json"});
+  const nlohmann::json h = nlohmann::json::parse(hdr.out);
+  EXPECT_GT(h["robust_range_stops"].get<double>(), j["robust_range_stops"].get<double>() + 5.0);
 }
 
 // ---- views -----------------------------------------------------------------------------------

@@ -184,6 +184,13 @@ TEST(HdrIoBadInput, TruncatedAtManyLengths) {
       if (length == 0 || length >= size) continue;
       const fs::path path = dir / ("cut" + std::to_string(length) + "." + sample.name);
       writeBytes(path, sample.bytes.substr(0, length));
+      if (sample.format == ImageFormat::kJpeg && size - length <= 2) {
+        // Only (part of) the end-of-image marker is missing: it opens, with a warning.
+        const Expected<LoadedImage> loaded = readImage(path);
+        ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+        EXPECT_EQ(loaded->warnings.size(), 1u) << "cut to " << length << " of " << size;
+        continue;
+      }
       EXPECT_TRUE(failsNamingFile(path)) << sample.name << " cut to " << length << " of " << size;
     }
   }
@@ -199,12 +206,37 @@ TEST(HdrIoBadInput, TruncatedAtManyLengths) {
   writeBytes(dir / "cut.exr", exr.substr(0, exr.size() / 2));
   EXPECT_TRUE(contains(errorOf(dir / "cut.exr"), "truncated or corrupt"))
       << errorOf(dir / "cut.exr");
+  // A JPEG cut inside its image data is truncated (libjpeg would fill the rest with grey).
   const std::string jpeg(reinterpret_cast<const char*>(kJpeg), sizeof kJpeg);
-  writeBytes(dir / "cut.jpg", jpeg.substr(0, jpeg.size() - 2));
-  EXPECT_TRUE(contains(errorOf(dir / "cut.jpg"), "truncated JPEG")) << errorOf(dir / "cut.jpg");
+  const size_t scan = jpeg.find("\xff\xda");
+  ASSERT_NE(scan, std::string::npos);
+  const size_t scan_data =
+      scan + 2 + ((size_t(uint8_t(jpeg[scan + 2])) << 8) | uint8_t(jpeg[scan + 3]));
+  writeBytes(dir / "cut.jpg", jpeg.substr(0, scan_data + 1));
+  EXPECT_TRUE(contains(errorOf(dir / "cut.jpg"), "truncated JPEG file (its data ends inside"))
+      << errorOf(dir / "cut.jpg");
   const std::string pfm = validSamples(dir)[2].bytes;
   writeBytes(dir / "cut.pfm", pfm.substr(0, pfm.size() - 100));
   EXPECT_TRUE(contains(errorOf(dir / "cut.pfm"), "truncated PFM")) << errorOf(dir / "cut.pfm");
+}
+
+// A JPEG missing only its end-of-image marker opens with a warning naming the file, as other
+// decoders open it, with the same pixels as the complete file.
+TEST(HdrIoBadInput, AJpegWithoutItsEndMarkerOpensWithAWarning) {
+  const fs::path dir = test::outputDir();
+  const std::string jpeg(reinterpret_cast<const char*>(kJpeg), sizeof kJpeg);
+  ASSERT_EQ(jpeg.substr(jpeg.size() - 2), std::string("\xff\xd9", 2));
+  writeBytes(dir / "whole.jpg", jpeg);
+  writeBytes(dir / "no-eoi.jpg", jpeg.substr(0, jpeg.size() - 2));
+  const Expected<LoadedImage> whole = readImage(dir / "whole.jpg");
+  const Expected<LoadedImage> cut = readImage(dir / "no-eoi.jpg");
+  ASSERT_TRUE(whole.ok()) << whole.error().message;
+  ASSERT_TRUE(cut.ok()) << cut.error().message;
+  EXPECT_TRUE(whole->warnings.empty());
+  ASSERT_EQ(cut->warnings.size(), 1u);
+  EXPECT_TRUE(contains(cut->warnings[0], "no-eoi.jpg"));
+  EXPECT_TRUE(contains(cut->warnings[0], "no end-of-image marker"));
+  EXPECT_EQ(cut->image.pixels, whole->image.pixels);
 }
 
 TEST(HdrIoBadInput, WrongMagic) {
