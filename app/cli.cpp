@@ -17,6 +17,7 @@
 #include "app/cli_estimate.h"
 #include "app/cli_probe.h"
 #include "app/cli_solve.h"
+#include "reconstruct/base/exposure.h"
 #include "reconstruct/base/file_io.h"
 #include "reconstruct/base/image.h"
 #include "reconstruct/base/tonemap.h"
@@ -74,6 +75,8 @@ Options:
                      mirrorball or angular (for inspection; made from the lat-long map)
   --face N           with --to: cube face size N (the cross is 4N x 3N), or the side of the
                      ball/disc image (default: lat-long width / 4, or its height)
+  --exposure STOPS   a PNG OUT: multiply radiance by 2^STOPS (default auto: the map's key
+                     brought to middle grey)
 )";
 
 constexpr const char* kViewUsage = R"(usage: relume view IN OUT [options]
@@ -87,7 +90,8 @@ Options:
   --pitch DEG        tilt up (default 0)
   --fov DEG          vertical field of view of the view (default 70)
   --size WxH         image size (default 960x540)
-  --exposure STOPS   PNG: multiply radiance by 2^STOPS (default 0)
+  --exposure STOPS   PNG: multiply radiance by 2^STOPS (default auto: the view's key, its
+                     log-average luminance, brought to middle grey)
   --srgb             PNG: sRGB transfer curve (the default)
   --gamma G          PNG: a plain 1/G power curve instead of sRGB
   --cpu              render with the CPU reference renderer
@@ -113,7 +117,8 @@ lat-long map as latlong.png and latlong.exr; prints the folder and the files.
 Options:
   --size WxH         view size (default 960x540)
   --fov DEG          vertical field of view of the views (default 90)
-  --exposure STOPS   PNG exposure (default 0)
+  --exposure STOPS   PNG exposure (default auto: the panorama's key brought to middle grey,
+                     one exposure for all the views)
   --cpu              render with the CPU reference renderer
 )";
 
@@ -169,6 +174,32 @@ Image confidenceAsImage(const ScalarImage& confidence) {
   return image;
 }
 
+// --exposure STOPS or auto: unset means automatic.
+std::optional<float> parseExposure(const std::string& option, const std::string& value) {
+  if (value == "auto") return std::nullopt;
+  return parseFloat(option, value);
+}
+
+// The tone of an 8-bit output: `exposure` when given, else the automatic exposure of `image`
+// (autoExposure; a lat-long map weighted by solid angle), said on stdout.
+ToneMap toneFor(ToneMap tone, const std::optional<float>& exposure, const Image& image,
+                bool latlong, const char* of_what) {
+  if (exposure) {
+    tone.exposure_stops = *exposure;
+    return tone;
+  }
+  const AutoExposure automatic = autoExposure(image, latlong);
+  tone.exposure_stops = automatic.exposure_stops;
+  std::ostringstream out;
+  out << std::showpos << std::fixed << std::setprecision(2) << automatic.exposure_stops;
+  std::cout << "exposure: auto " << out.str() << " stops (the key of " << of_what << ", "
+            << std::setprecision(3) << automatic.key << ", to middle grey; " << std::setprecision(1)
+            << std::fixed << 100.0 * automatic.clipped_fraction
+            << " % clipped; --exposure overrides)\n";
+  std::cout.unsetf(std::ios::fixed);
+  return tone;
+}
+
 // ---------------------------------------------------------------------------------------------
 // relume convert
 
@@ -181,6 +212,7 @@ struct ConvertArgs {
   std::optional<float> sharpen;  // amount; default 0.5 when --sharpened is given
   std::optional<ProbeMapping> to;
   std::optional<int> face;
+  std::optional<float> exposure;  // 8-bit outputs; unset: automatic
 
   static ConvertArgs parse(ArgCursor& args) {
     ConvertArgs a;
@@ -211,6 +243,8 @@ struct ConvertArgs {
         }
       } else if (arg == "--face") {
         a.face = parsePositiveInt(arg, args.value(arg));
+      } else if (arg == "--exposure") {
+        a.exposure = parseExposure(arg, args.value(arg));
       } else {
         collectPositional(arg, &positionals);
       }
@@ -280,15 +314,18 @@ int runConvert(const ConvertArgs& a) {
   Status written;
   std::string what;
   Image out_image;
+  const bool eight_bit = lowerExtension(a.output) == ".png";
+  const ToneMap tone =
+      eight_bit ? toneFor({}, a.exposure, map->radiance, true, "the lat-long map") : ToneMap{};
   if (a.to && *a.to != ProbeMapping::kEquirect) {
     out_image = reprojected(map->radiance, *a.to, a.face, &what);
-    written = writeImage(a.output, out_image);
+    written = writeImage(a.output, out_image, tone);
   } else if (lowerExtension(a.output) == ".exr" && !a.confidence) {
     what = "lat-long map, confidence as alpha";
     written = writeExr(a.output, map->radiance, &map->confidence);
   } else {
     what = "lat-long map";
-    written = writeImage(a.output, map->radiance);
+    written = writeImage(a.output, map->radiance, tone);
   }
   if (!written) return commandFailure("convert", written.message());
   const Image& shown = out_image.empty() ? map->radiance : out_image;
@@ -321,6 +358,7 @@ struct ViewArgs {
   ViewCamera camera;
   glm::ivec2 size{960, 540};
   ToneMap tone;
+  std::optional<float> exposure;  // unset: automatic
   bool gamma_given = false, srgb_given = false;
   bool cpu = false;
 
@@ -341,7 +379,7 @@ struct ViewArgs {
       } else if (arg == "--size") {
         a.size = parseSize(arg, args.value(arg));
       } else if (arg == "--exposure") {
-        a.tone.exposure_stops = parseFloat(arg, args.value(arg));
+        a.exposure = parseExposure(arg, args.value(arg));
       } else if (arg == "--gamma") {
         a.tone.gamma = parsePositiveFloat(arg, args.value(arg));
         a.tone.srgb = false;
@@ -395,7 +433,9 @@ int runView(const ViewArgs& a) {
   if (!renderer.usingGl() && !a.cpu) std::cout << "note: ";
   std::cout << "renderer: " << renderer.note() << "\n";
 
-  if (Status s = writeImage(a.output, view, a.tone); !s) return commandFailure("view", s.message());
+  const bool eight_bit = lowerExtension(a.output) == ".png";
+  const ToneMap tone = eight_bit ? toneFor(a.tone, a.exposure, view, false, "the view") : a.tone;
+  if (Status s = writeImage(a.output, view, tone); !s) return commandFailure("view", s.message());
   std::cout << "wrote " << a.output.string() << ": " << view.width << " x " << view.height
             << " view (yaw " << a.camera.yaw_deg << ", pitch " << a.camera.pitch_deg << ", fov "
             << a.camera.fov_y_deg << ") rendered in " << elapsed << "\n";
@@ -513,6 +553,7 @@ struct ViewsArgs {
   glm::ivec2 size{960, 540};
   float fov_deg = 90.0f;
   ToneMap tone;
+  std::optional<float> exposure;  // unset: automatic, one for all the views
   bool cpu = false;
 
   static ViewsArgs parse(ArgCursor& args) {
@@ -528,7 +569,7 @@ struct ViewsArgs {
       } else if (arg == "--fov") {
         a.fov_deg = parsePositiveFloat(arg, args.value(arg));
       } else if (arg == "--exposure") {
-        a.tone.exposure_stops = parseFloat(arg, args.value(arg));
+        a.exposure = parseExposure(arg, args.value(arg));
       } else if (arg == "--cpu") {
         args.noValue(arg);
         a.cpu = true;
@@ -611,8 +652,10 @@ int runViews(const ViewsArgs& a) {
   }
 
   std::vector<fs::path> written;
+  // One exposure for every view, so that they match: the whole panorama's key.
+  const ToneMap tone = toneFor(a.tone, a.exposure, map->radiance, true, "the panorama");
   auto write = [&](const fs::path& path, const Image& image) {
-    Status s = writeImage(path, image, a.tone);
+    Status s = writeImage(path, image, tone);
     if (s) written.push_back(path);
     return s;
   };

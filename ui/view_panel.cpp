@@ -16,7 +16,7 @@ void noteActive(const char* key, ViewPanelResult& result) {
 }  // namespace
 
 ViewPanelResult DrawViewPanel(const char* title, bool* open, ViewerSettings& settings,
-                              bool sharpen_busy) {
+                              bool sharpen_busy, const AutoExposure* automatic) {
   ViewPanelResult result;
   const ImGuiViewport* viewport = ImGui::GetMainViewport();
   ImGui::SetNextWindowPos(ImVec2(viewport->Size.x - 310, 30), ImGuiCond_FirstUseEver);
@@ -30,6 +30,17 @@ ViewPanelResult DrawViewPanel(const char* title, bool* open, ViewerSettings& set
   ToneMap& tone = settings.tone;
   ImGui::SliderFloat("exposure", &tone.exposure_stops, -10.0f, 10.0f, "%+.2f stops");
   noteActive("exposure", result);
+  if (automatic) {
+    if (ImGui::Button("Auto")) tone.exposure_stops = automatic->exposure_stops;
+    if (ImGui::IsItemHovered()) {
+      ImGui::SetTooltip(
+          "the exposure that brings the panorama's key (its log-average luminance)\n"
+          "to middle grey, as the probe opened");
+    }
+    ImGui::SameLine();
+    ImGui::TextDisabled("auto %+.2f stops, %.1f %% clipped", automatic->exposure_stops,
+                        100.0 * automatic->clipped_fraction);
+  }
   int curve = tone.srgb ? 0 : 1;
   if (ImGui::Combo("curve", &curve, "sRGB\0gamma\0")) tone.srgb = curve == 0;
   if (!tone.srgb) {
@@ -56,7 +67,10 @@ ViewPanelResult DrawViewPanel(const char* title, bool* open, ViewerSettings& set
   }
   if (ImGui::Button("Reset view")) camera = ViewCamera{};
   ImGui::SameLine();
-  if (ImGui::Button("Reset tone")) tone = ToneMap{};
+  if (ImGui::Button("Reset tone")) {
+    tone = ToneMap{};
+    if (automatic) tone.exposure_stops = automatic->exposure_stops;
+  }
   camera = normalizedCamera(camera);
   ImGui::PopItemWidth();
   ImGui::End();

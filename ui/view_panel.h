@@ -1,8 +1,9 @@
 #pragma once
-// The view panel: exposure, tone curve, field of view, yaw/pitch readout, the sharpened display
-// copy (paper section 3) and reset.
+// The view panel: exposure (with the automatic one), tone curve, field of view, yaw/pitch readout,
+// the sharpened display copy (paper section 3) and reset.
 #include <string>
 
+#include "reconstruct/base/exposure.h"
 #include "ui/viewer_settings.h"
 
 namespace relume {
@@ -13,8 +14,9 @@ struct ViewPanelResult {
   std::string merge_key;
 };
 
-/// Edits `settings` in place. `sharpen_busy`: a sharpened copy is being computed.
+/// Edits `settings` in place. `sharpen_busy`: a sharpened copy is being computed. `automatic`:
+/// the shown probe's automatic exposure (null before one is shown), offered beside the slider.
 ViewPanelResult DrawViewPanel(const char* title, bool* open, ViewerSettings& settings,
-                              bool sharpen_busy);
+                              bool sharpen_busy, const AutoExposure* automatic = nullptr);
 
 }  // namespace relume

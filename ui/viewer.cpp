@@ -414,8 +414,10 @@ Expected<int> runViewer(const ViewerOptions& options) {
         if (done->intent != ProbeDisplay::Intent::kRestore) {
           doc.settings.probe = done->source;
           // The project keeps the mapping as resolved, so reopening it detects nothing again.
+          // A new probe starts at its automatic exposure; a project's keeps the saved one.
           if (session.path.empty() || done->intent == ProbeDisplay::Intent::kOpen) {
             session.base.probe = projectProbeOf(done->source, done->probe.get());
+            doc.settings.tone.exposure_stops = done->probe->auto_exposure.exposure_stops;
           }
           if (done->intent == ProbeDisplay::Intent::kInitial) {
             undo = UndoStack<DocumentState>(doc);
@@ -548,8 +550,8 @@ Expected<int> runViewer(const ViewerOptions& options) {
     }
     ViewPanelResult view_result;
     if (panels.visible.view_panel) {
-      view_result =
-          DrawViewPanel("View", &panels.visible.view_panel, edited, display.sharpenBusy());
+      view_result = DrawViewPanel("View", &panels.visible.view_panel, edited, display.sharpenBusy(),
+                                  display.shown() ? &display.shown()->auto_exposure : nullptr);
     }
     ModellingPanelResult modelling_result;
     if (panels.visible.modelling_panel) {

@@ -235,6 +235,7 @@ Expected<LoadedProbe> loadProbe(const ProbeSource& source, const ProgressFn& pro
   out.notes = probe.notes;
   out.map = std::move(map).value();
   out.stats = computeStats(out.map.radiance, out.low_dynamic_range);
+  out.auto_exposure = autoExposure(out.map.radiance, true);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "reconstruct/base/exposure.h"
 #include "reconstruct/base/image.h"
 #include "reconstruct/base/progress.h"
 #include "reconstruct/base/result.h"
@@ -97,7 +98,8 @@ struct LoadedProbe {
   ProbeGeometry geometry;          // what the source resolved to
   std::vector<std::string> notes;  // readProbe's
   EnvironmentMap map;
-  ImageStats stats;  // of the lat-long map
+  ImageStats stats;            // of the lat-long map
+  AutoExposure auto_exposure;  // of the lat-long map, weighted by solid angle
   double seconds = 0.0;
 };
 

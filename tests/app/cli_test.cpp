@@ -279,6 +279,23 @@ TEST(CliView, ConstantMapGivesAConstantExrAndAPngOfTheRightSize) {
   EXPECT_NEAR(p.image.at(5, 5).z, 1.0f, 1e-3f);  // 4.0 clips to white
 }
 
+// Without --exposure a PNG starts at the automatic exposure: the view's key to middle grey.
+TEST(CliView, APngStartsAtTheAutomaticExposure) {
+  const fs::path dir = test::outputDir();
+  const fs::path in = writeFixture(dir / "in.exr", Image(64, 32, glm::vec3(0.02f)));
+  const RunResult png = runCli({"view", str(in), str(dir / "v.png"), "--size", "24x12"});
+  ASSERT_EQ(png.code, 0) << png.err;
+  EXPECT_NE(png.out.find("exposure: auto +3.17 stops"), std::string::npos) << png.out;
+  const LoadedImage p = readBack(dir / "v.png");
+  EXPECT_NEAR(luminance(p.image.at(5, 5)), 0.18f, 0.01f);  // middle grey, +-1 code
+  // The views share one exposure: the panorama's.
+  const RunResult views = runCli({"views", str(dir / "views"), str(in), "--size", "16x16"});
+  ASSERT_EQ(views.code, 0) << views.err;
+  EXPECT_NE(views.out.find("exposure: auto +3.17 stops (the key of the panorama"),
+            std::string::npos)
+      << views.out;
+}
+
 TEST(CliView, GlAndCpuAgree) {
   const fs::path dir = test::outputDir();
   const fs::path in = writeFixture(dir / "in.exr", makeLatLong(256, 128));

@@ -329,9 +329,10 @@ TEST_F(WindowSmoke, PanelsWithRealInput) {
   const std::optional<Screen> before = screenshot(0);
   ASSERT_TRUE(before.has_value());
 
-  // The "sharpened display copy" checkbox of the View panel (top right, fixed layout).
+  // The "sharpened display copy" checkbox of the View panel (top right, fixed layout: below
+  // the exposure, its automatic value, the curve, the field of view and the yaw/pitch line).
   // Then a click in the view (no movement: no camera change) takes the focus off the panel.
-  xdotool({"mousemove", "--window", window,  "988", "153",       "sleep",    "0.2",
+  xdotool({"mousemove", "--window", window,  "988", "176",       "sleep",    "0.2",
            "click",     "1",        "sleep", "0.3", "mousemove", "--window", window,
            "640",       "400",      "sleep", "0.2", "click",     "1"});
   // The copy is computed in the background: look again until it is on screen.

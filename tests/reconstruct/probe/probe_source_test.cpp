@@ -102,6 +102,10 @@ TEST(ProbeSource, LoadsTheSampleAsIs) {
   EXPECT_GT(loaded->stats.dynamic_range_stops, 4.0);  // an HDR interior
   EXPECT_DOUBLE_EQ(last_fraction, 1.0);
   EXPECT_EQ(joined(loaded->notes), "mapping: equirect (guessed: the image is 2:1)\n");
+  // The window starts at this exposure: the panorama's key, weighted by solid angle.
+  EXPECT_EQ(loaded->auto_exposure.exposure_stops,
+            autoExposure(loaded->map.radiance, true).exposure_stops);
+  EXPECT_NEAR(loaded->auto_exposure.exposure_stops, -0.35f, 0.05f);
 }
 
 TEST(ProbeSource, CancelledLoadSaysSo) {
