@@ -2,6 +2,7 @@
 
 #include <imgui.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -32,9 +33,23 @@ std::string probeSummary(const LoadedProbe& p) {
   return line;
 }
 
+float StatusBarHeight(const StatusBarInfo& info, float width) {
+  const ImGuiStyle& style = ImGui::GetStyle();
+  const float padding = 4.0f;
+  float message = 0.0f;
+  if (!info.message.empty()) {
+    const float wrap = std::max(1.0f, width - 2.0f * 8.0f);
+    const float line = ImGui::GetTextLineHeight();
+    message = std::min(ImGui::CalcTextSize(info.message.c_str(), nullptr, false, wrap).y,
+                       kStatusMessageMaxLines * line) +
+              style.ItemSpacing.y;
+  }
+  return std::max(style.WindowMinSize.y, message + ImGui::GetFrameHeight() + 2.0f * padding);
+}
+
 void DrawStatusBar(const StatusBarInfo& info) {
   const ImGuiViewport* viewport = ImGui::GetMainViewport();
-  const float height = ImGui::GetFrameHeight() + 4.0f;
+  const float height = StatusBarHeight(info, viewport->Size.x);
   ImGui::SetNextWindowPos(ImVec2(viewport->Pos.x, viewport->Pos.y + viewport->Size.y - height));
   ImGui::SetNextWindowSize(ImVec2(viewport->Size.x, height));
   constexpr ImGuiWindowFlags kFlags =
@@ -43,10 +58,29 @@ void DrawStatusBar(const StatusBarInfo& info) {
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 4));
   ImGui::PushStyleVar(ImGuiStyleVar_WindowRounding, 0.0f);
   if (ImGui::Begin("##status", nullptr, kFlags)) {
+    // The message line first, the whole width, wrapped (at most kStatusMessageMaxLines lines;
+    // the full text in a tooltip): tool prompts, refusals, "saved", "restored the autosave".
+    if (!info.message.empty()) {
+      const ImVec4 colour =
+          info.message_is_error ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.7f, 0.85f, 0.7f, 1);
+      const float line = ImGui::GetTextLineHeight();
+      const float wrap = ImGui::GetContentRegionAvail().x;
+      const float text_height =
+          std::min(ImGui::CalcTextSize(info.message.c_str(), nullptr, false, wrap).y,
+                   kStatusMessageMaxLines * line);
+      if (ImGui::BeginChild("##message", ImVec2(0, text_height), false,
+                            ImGuiWindowFlags_NoScrollbar)) {
+        ImGui::PushStyleColor(ImGuiCol_Text, colour);
+        ImGui::TextWrapped("%s", info.message.c_str());
+        ImGui::PopStyleColor();
+      }
+      ImGui::EndChild();
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", info.message.c_str());
+    }
     char timing[64];
     const double fps = info.frame_ms > 0.0 ? 1000.0 / info.frame_ms : 0.0;
     std::snprintf(timing, sizeof timing, "%.1f ms (%.0f fps)", info.frame_ms, fps);
-    // Two columns: the probe line is clipped where the frame time starts.
+    // Below it two columns: the mode and the probe, clipped where the frame time starts.
     if (ImGui::BeginTable("##status_columns", 2, ImGuiTableFlags_SizingStretchProp)) {
       ImGui::TableSetupColumn("probe", ImGuiTableColumnFlags_WidthStretch);
       ImGui::TableSetupColumn("time", ImGuiTableColumnFlags_WidthFixed,
@@ -65,12 +99,6 @@ void DrawStatusBar(const StatusBarInfo& info) {
         ImGui::TextUnformatted(probeSummary(*info.probe).c_str());
       } else {
         ImGui::TextDisabled("no probe loaded");
-      }
-      if (!info.message.empty()) {
-        ImGui::SameLine();
-        const ImVec4 colour =
-            info.message_is_error ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.7f, 0.8f, 0.7f, 1);
-        ImGui::TextColored(colour, "| %s", info.message.c_str());
       }
       ImGui::TableSetColumnIndex(1);
       ImGui::TextUnformatted(timing);

@@ -432,7 +432,13 @@ Expected<int> runViewer(const ViewerOptions& options) {
         panels.open.message = line;
         for (const std::string& note : done->probe->notes) panels.open.message += "; " + note;
         panels.open.message_is_error = false;
-        status.set(line, false);
+        if (done->intent == ProbeDisplay::Intent::kInitial && !session.path.empty() &&
+            !status.text.empty()) {
+          // A project's own probe: keep what opening the project said (a restored autosave).
+          status.set(status.text + "; " + line, status.error);
+        } else {
+          status.set(line, false);
+        }
       } else {
         panels.open.message = done->error;
         panels.open.message_is_error = true;
