@@ -37,6 +37,7 @@
 #include "ui/probe_display.h"
 #include "ui/project_panel.h"
 #include "ui/project_session.h"
+#include "ui/quit_prompt.h"
 #include "ui/room_mesh_dialog.h"
 #include "ui/save_view_panel.h"
 #include "ui/screenshot.h"
@@ -380,7 +381,12 @@ Expected<int> runViewer(const ViewerOptions& options) {
   int frame_count = 0;
   Clock::time_point previous_frame = Clock::now();
   bool quit = false;
+  bool quit_prompt = false;  // asking before quitting with unsaved work
   int exit_code = 0;
+  auto askBeforeQuitting = [&] {
+    quit_prompt = true;
+    announce("unsaved changes: asking before quitting");
+  };
   while (true) {
     // Wait for input when nothing moves, so an idle viewer costs no CPU; keep drawing a few
     // frames after input so ImGui's hover and layout settle.
@@ -396,6 +402,11 @@ Expected<int> runViewer(const ViewerOptions& options) {
     previous_frame = frame_start;
     const std::vector<InputEvent> events = input.takeFrameEvents();
     frames_since_input = (!events.empty() || input.pending()) ? 0 : frames_since_input + 1;
+    // Closing the window with unsaved work asks first (as Ctrl+Q does).
+    if (window.shouldClose() && !quit && hasUnsavedChanges(session, doc)) {
+      glfwSetWindowShouldClose(window.glfw(), GLFW_FALSE);
+      if (!quit_prompt) askBeforeQuitting();
+    }
     const bool last_frame = quit || window.shouldClose() ||
                             (options.max_frames > 0 && frame_count + 1 >= options.max_frames);
 
@@ -553,6 +564,30 @@ Expected<int> runViewer(const ViewerOptions& options) {
       } else {
         saveProjectAt(session.path.string());
       }
+    }
+    bool enter_pressed = false, escape_pressed = false;
+    for (const InputEvent& e : events) {
+      if (e.kind != InputEvent::Kind::kKey || e.action != GLFW_PRESS) continue;
+      enter_pressed |= e.key == GLFW_KEY_ENTER || e.key == GLFW_KEY_KP_ENTER;
+      escape_pressed |= e.key == GLFW_KEY_ESCAPE;
+    }
+    switch (DrawQuitPrompt(&quit_prompt, projectName(session), enter_pressed, escape_pressed)) {
+      case QuitChoice::kSave:
+        if (session.path.empty()) {
+          showProjectDialog(ProjectDialogState::Mode::kSaveAs);
+          status.set("save the project, then quit", false);
+        } else if (saveProjectAt(session.path.string())) {
+          quit = true;
+        }
+        break;
+      case QuitChoice::kQuitWithoutSaving:
+        quit = true;
+        break;
+      case QuitChoice::kCancel:
+        announce("quit cancelled");
+        break;
+      case QuitChoice::kNone:
+        break;
     }
     ViewPanelResult view_result;
     if (panels.visible.view_panel) {
@@ -872,7 +907,14 @@ Expected<int> runViewer(const ViewerOptions& options) {
     }
     ++frame_count;
     if (last_frame) break;
-    if (commands.quit || menu.quit) quit = true;
+    if (commands.quit || menu.quit) {
+      // Ctrl+Q again while asking: quit without saving (the autosave keeps the work).
+      if (quit_prompt || !hasUnsavedChanges(session, doc)) {
+        quit = true;
+      } else {
+        askBeforeQuitting();
+      }
+    }
   }
   display.stop();
   estimating.estimator.stop();

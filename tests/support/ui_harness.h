@@ -277,12 +277,19 @@ class WindowTest : public ::testing::Test {
     x_->xdotool(a);
   }
 
-  /// Ctrl+Q (to the focused window), then the exit code must be 0 within `timeout`. Call it in
-  /// ASSERT_NO_FATAL_FAILURE, so that the test stops when relume does not quit.
+  /// Ctrl+Q (to the focused window), then the exit code must be 0 within `timeout`. With
+  /// unsaved work relume asks first: a second Ctrl+Q quits without saving (the work stays in the
+  /// autosave). Call it in ASSERT_NO_FATAL_FAILURE, so that the test stops when relume does not
+  /// quit.
   void quit(std::unique_ptr<Child>& child,
             std::chrono::milliseconds timeout = std::chrono::seconds(30)) {
+    const int asked_before = count("unsaved changes: asking before quitting");
     keys({"ctrl+q"});
-    const std::optional<int> rc = child->wait(timeout);
+    std::optional<int> rc = child->wait(std::chrono::milliseconds(1500));
+    if (!rc && count("unsaved changes: asking before quitting") > asked_before) {
+      keys({"ctrl+q"});
+    }
+    if (!rc) rc = child->wait(timeout);
     ASSERT_TRUE(rc.has_value()) << "relume did not quit on Ctrl+Q";
     EXPECT_EQ(*rc, 0) << readFile(err_);
   }

@@ -248,8 +248,17 @@ TEST_F(ModellingE2E, DrawLinesPlaceABoxSaveAndReopen) {
   // Unsaved work at quit goes to the autosave: delete the line just drawn (it is selected).
   keys({"Delete"});
   ASSERT_TRUE(waitLog("tool: deleted line 6"));
+  // Quitting with unsaved work asks first: Escape goes back to the project, still running.
+  keys({"ctrl+q"});
+  ASSERT_TRUE(waitLog("unsaved changes: asking before quitting"));
+  keys({"Escape"});
+  ASSERT_TRUE(waitLog("quit cancelled"));
+  EXPECT_FALSE(relume->wait(std::chrono::milliseconds(500)).has_value())
+      << "relume quit although the prompt was cancelled";
 
+  // Asked again, a second Ctrl+Q quits without saving.
   ASSERT_NO_FATAL_FAILURE(quit(relume));
+  EXPECT_EQ(count("unsaved changes: asking before quitting"), 2);
   const std::string out = log();
   std::smatch frame;
   if (std::regex_search(out, frame,
