@@ -13,7 +13,9 @@ std::string projectName(const ProjectSession& session) {
 }
 
 bool hasUnsavedChanges(const ProjectSession& session, const DocumentState& doc) {
-  return !(doc.model == session.saved_model);
+  // An untitled session's probe is whatever is shown; a saved project's is part of its file.
+  return !(doc.model == session.saved_model) ||
+         (!session.path.empty() && !(session.base.probe == session.saved_probe));
 }
 
 std::string windowTitle(const ProjectSession& session, const DocumentState& doc,
@@ -57,6 +59,7 @@ ProjectSession newProjectSession(const ProbeSource& source, const LoadedProbe* l
   ProjectSession session;
   session.base.probe = projectProbeOf(source, loaded);
   session.saved_model = ModelState{};
+  session.saved_probe = session.base.probe;
   return session;
 }
 
@@ -78,9 +81,12 @@ Expected<OpenedProject> openProjectFile(const fs::path& path, const ViewerSettin
   if (opened.from_autosave) {
     Expected<Project> on_disk = loadProject(path);
     opened.session.saved_model = on_disk ? modelOfProject(*on_disk) : ModelState{};
+    opened.session.saved_probe = on_disk ? on_disk->probe : project.probe;
     opened.session.autosaved = opened.doc.model;
+    opened.session.autosaved_probe = project.probe;
   } else {
     opened.session.saved_model = opened.doc.model;
+    opened.session.saved_probe = project.probe;
   }
   opened.doc.settings = current;
   opened.doc.settings.camera = project.view.camera;
@@ -98,6 +104,7 @@ Status saveProjectTo(ProjectSession& session, const DocumentState& doc, const fs
   std::error_code ec;
   fs::remove(autosavePath(path), ec);  // older than the project now; nothing to restore
   next.saved_model = doc.model;
+  next.saved_probe = next.base.probe;
   next.autosaved.reset();
   next.seconds_since_autosave = 0.0;
   session = std::move(next);
@@ -110,7 +117,10 @@ fs::path autosaveFileFor(const ProjectSession& session, const fs::path& folder) 
 
 bool autosaveDue(const ProjectSession& session, const DocumentState& doc, bool force) {
   if (!hasUnsavedChanges(session, doc)) return false;
-  if (session.autosaved && *session.autosaved == doc.model) return false;
+  if (session.autosaved && *session.autosaved == doc.model &&
+      session.autosaved_probe == session.base.probe) {
+    return false;
+  }
   return force || session.seconds_since_autosave >= kAutosaveIntervalS;
 }
 
@@ -120,7 +130,10 @@ Status writeAutosave(ProjectSession& session, const DocumentState& doc, const fs
   project.probe.path = projectProbeOf(doc.settings.probe, nullptr).path;
   const Status saved = saveProject(project, file);
   session.seconds_since_autosave = 0.0;
-  if (saved) session.autosaved = doc.model;
+  if (saved) {
+    session.autosaved = doc.model;
+    session.autosaved_probe = session.base.probe;
+  }
   return saved;
 }
 

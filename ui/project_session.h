@@ -24,15 +24,17 @@ struct ProjectSession {
   std::filesystem::path path;  // empty: untitled (never saved)
   /// What the document does not hold: the format version, the probe's mapping details.
   Project base;
-  ModelState saved_model;               // as last opened or saved
-  std::optional<ModelState> autosaved;  // as last autosaved (since the last save)
-  double seconds_since_autosave = 0.0;  // advanced by the viewer each frame
+  ModelState saved_model;                               // as last opened or saved
+  ProbeSource saved_probe = defaultProjectProbe();      // base.probe as last opened or saved
+  std::optional<ModelState> autosaved;                  // as last autosaved (since the last save)
+  ProbeSource autosaved_probe = defaultProjectProbe();  // base.probe as last autosaved
+  double seconds_since_autosave = 0.0;                  // advanced by the viewer each frame
 };
 
 /// The name shown in the title: the project file's name, else "untitled".
 std::string projectName(const ProjectSession& session);
-/// True when the document's model differs from the one last saved (view changes are not
-/// unsaved work).
+/// True when the document's model, or a saved project's probe (another image opened inside it),
+/// differs from the one last saved; view changes are not unsaved work.
 bool hasUnsavedChanges(const ProjectSession& session, const DocumentState& doc);
 /// "Relume - room.relume.json*" (project), "Relume - interior.exr" (untitled, nothing modelled),
 /// "Relume - untitled (interior.exr)*".

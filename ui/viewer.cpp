@@ -37,7 +37,7 @@
 #include "ui/probe_display.h"
 #include "ui/project_panel.h"
 #include "ui/project_session.h"
-#include "ui/quit_prompt.h"
+#include "ui/prompts.h"
 #include "ui/room_mesh_dialog.h"
 #include "ui/save_view_panel.h"
 #include "ui/screenshot.h"
@@ -383,6 +383,21 @@ Expected<int> runViewer(const ViewerOptions& options) {
   bool quit = false;
   bool quit_prompt = false;  // asking before quitting with unsaved work
   int exit_code = 0;
+  // Opening another image inside a saved project replaces its probe: asked first.
+  bool replace_prompt = false;
+  ProbeSource pending_probe;
+  auto openProbe = [&](const ProbeSource& source) {
+    std::error_code ec;
+    const bool replaces = !session.path.empty() && !session.base.probe.path.empty() &&
+                          std::filesystem::absolute(source.path, ec) != session.base.probe.path;
+    if (replaces) {
+      pending_probe = source;
+      replace_prompt = true;
+      announce("asking before replacing the project's probe");
+      return;
+    }
+    display.requestLoad(source, ProbeDisplay::Intent::kOpen);
+  };
   auto askBeforeQuitting = [&] {
     quit_prompt = true;
     announce("unsaved changes: asking before quitting");
@@ -482,7 +497,7 @@ Expected<int> runViewer(const ViewerOptions& options) {
     for (const std::string& dropped : input.takeDrops()) {
       panels.open.path = dropped;
       panels.visible.open_panel = true;
-      display.requestLoad(sourceAt(panels.open.mapping, dropped), ProbeDisplay::Intent::kOpen);
+      openProbe(sourceAt(panels.open.mapping, dropped));
     }
 
     // The view's own input (outside ImGui's windows), then the panels, all on a copy of the
@@ -570,6 +585,21 @@ Expected<int> runViewer(const ViewerOptions& options) {
       if (e.kind != InputEvent::Kind::kKey || e.action != GLFW_PRESS) continue;
       enter_pressed |= e.key == GLFW_KEY_ENTER || e.key == GLFW_KEY_KP_ENTER;
       escape_pressed |= e.key == GLFW_KEY_ESCAPE;
+    }
+    switch (DrawReplaceProbePrompt(
+        &replace_prompt, projectName(session), session.base.probe.path.filename().string(),
+        pending_probe.path.filename().string(), enter_pressed, escape_pressed)) {
+      case ReplaceProbeChoice::kReplace:
+        announce("replacing the project's probe with " + pending_probe.path.string());
+        display.requestLoad(pending_probe, ProbeDisplay::Intent::kOpen);
+        break;
+      case ReplaceProbeChoice::kCancel:
+        announce("kept the project's probe");
+        status.set("kept the project's probe " + session.base.probe.path.filename().string(),
+                   false);
+        break;
+      case ReplaceProbeChoice::kNone:
+        break;
     }
     switch (DrawQuitPrompt(&quit_prompt, projectName(session), enter_pressed, escape_pressed)) {
       case QuitChoice::kSave:
@@ -716,8 +746,7 @@ Expected<int> runViewer(const ViewerOptions& options) {
       if (open.cancel) display.cancelLoad();
       if (open.open && !panels.open.path.empty()) {
         panels.open.message.clear();
-        display.requestLoad(sourceAt(panels.open.mapping, panels.open.path),
-                            ProbeDisplay::Intent::kOpen);
+        openProbe(sourceAt(panels.open.mapping, panels.open.path));
       }
     }
     if (panels.visible.save_view &&

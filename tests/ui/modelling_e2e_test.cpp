@@ -337,6 +337,16 @@ TEST_F(ModellingE2E, DrawLinesPlaceABoxSaveAndReopen) {
   x_->xdotool({"mousemove", "--window", window2, "560", "520", "sleep", "0.5", "key", "F12"});
   EXPECT_TRUE(waitUntil([&] { return fs::exists(dir_ / "relume-screenshot-001.png"); }, 30s));
   x_->xdotool({"mousemove", "--window", window2, "600", "400", "sleep", "0.3"});
+  // Opening another image inside the project asks before it replaces the project's probe;
+  // Escape keeps it.
+  const std::string other = test::samplePath("probes/interior.exr").string();
+  x_->xdotool({"key", "ctrl+o", "sleep", "0.3", "key", "ctrl+a", "type", "--delay", "20", other});
+  x_->xdotool({"key", "Return"});
+  EXPECT_TRUE(waitLog("asking before replacing the project's probe"));
+  x_->xdotool({"sleep", "0.3", "key", "Escape"});
+  EXPECT_TRUE(waitLog("kept the project's probe"));
+  EXPECT_EQ(count("relume: loaded " + other), 0) << "the probe was replaced without asking";
+  x_->xdotool({"mousemove", "--window", window2, "600", "400", "sleep", "0.3"});
   ASSERT_NO_FATAL_FAILURE(quit(again));
 }
 

@@ -80,6 +80,32 @@ TEST(ProjectSession, SaveThenOpenRestoresTheDocument) {
   EXPECT_FALSE(hasUnsavedChanges(opened->session, opened->doc));
 }
 
+// Another image opened inside a project replaces its probe: that is unsaved work ("*"), saved
+// like any other.
+TEST(ProjectSession, AReplacedProbeIsUnsavedWork) {
+  const fs::path dir = test::outputDir();
+  const fs::path file = dir / "room.relume.json";
+  DocumentState doc = documentWithALine();
+  ProjectSession session = newProjectSession(doc.settings.probe, nullptr);
+  ASSERT_TRUE(saveProjectTo(session, doc, file).ok());
+  Expected<OpenedProject> opened = openProjectFile(file, ViewerSettings{});
+  ASSERT_TRUE(opened.ok()) << opened.error().message;
+  ProjectSession& reopened = opened->session;
+  EXPECT_FALSE(hasUnsavedChanges(reopened, opened->doc));
+  ProbeSource other = reopened.base.probe;
+  other.path = dir / "other.exr";
+  reopened.base.probe = other;
+  EXPECT_TRUE(hasUnsavedChanges(reopened, opened->doc));
+  EXPECT_EQ(windowTitle(reopened, opened->doc, "other.exr"), "Relume - room.relume.json*");
+  EXPECT_TRUE(autosaveDue(reopened, opened->doc, true));
+  opened->doc.settings.probe.path = other.path;
+  ASSERT_TRUE(saveProjectTo(reopened, opened->doc, file).ok());
+  EXPECT_FALSE(hasUnsavedChanges(reopened, opened->doc));
+  Expected<Project> on_disk = loadProject(file);
+  ASSERT_TRUE(on_disk.ok()) << on_disk.error().message;
+  EXPECT_EQ(on_disk->probe.path, other.path);
+}
+
 TEST(ProjectSession, AutosaveIsDueOnlyWithNewUnsavedWorkAfterTheInterval) {
   const fs::path dir = test::outputDir();
   ProjectSession session;
