@@ -300,7 +300,7 @@ void DrawLights(const EstimateResult& r, EstimatePanelState& state, EstimatePane
   ImGui::TableSetupColumn("flux");
   ImGui::TableSetupColumn("area");
   ImGui::TableSetupColumn("patches");
-  ImGui::TableSetupColumn("material", ImGuiTableColumnFlags_WidthStretch);
+  ImGui::TableSetupColumn("where", ImGuiTableColumnFlags_WidthStretch);
   ImGui::TableHeadersRow();
   const std::vector<MaterialGroup>& groups = r.materials();
   for (size_t k = 0; k < lights.lights.size(); ++k) {
@@ -325,8 +325,14 @@ void DrawLights(const EstimateResult& r, EstimatePanelState& state, EstimatePane
     ImGui::Text("%zu", light.patches.size());
     ImGui::TableSetColumnIndex(5);
     const bool valid = light.material >= 0 && light.material < static_cast<int>(groups.size());
-    ImGui::Text("%s%s", valid ? groups[light.material].name.c_str() : "?",
-                light.emitter ? " (emitter)" : "");
+    const std::string place = lightPlace(light, r.room.pose);
+    ImGui::TextUnformatted(place.c_str());
+    if (ImGui::IsItemHovered()) {
+      ImGui::SetTooltip("%s: %s%s\ncentre (%.2f, %.2f, %.2f) m", place.c_str(),
+                        valid ? groups[light.material].name.c_str() : "?",
+                        light.emitter ? ", an emitter" : ", a bright reflector", light.centroid.x,
+                        light.centroid.y, light.centroid.z);
+    }
     ImGui::PopID();
   }
   ImGui::EndTable();

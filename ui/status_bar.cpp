@@ -1,6 +1,7 @@
 #include "ui/status_bar.h"
 
 #include <imgui.h>
+#include <imgui_internal.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -58,6 +59,9 @@ void DrawStatusBar(const StatusBarInfo& info) {
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 4));
   ImGui::PushStyleVar(ImGuiStyleVar_WindowRounding, 0.0f);
   if (ImGui::Begin("##status", nullptr, kFlags)) {
+    // Above the panels, so that a panel reaching the bottom never covers the message line (it
+    // takes no focus: the flags keep it from being focused or brought forward on a click).
+    ImGui::BringWindowToDisplayFront(ImGui::GetCurrentWindow());
     // The message line first, the whole width, wrapped (at most kStatusMessageMaxLines lines;
     // the full text in a tooltip): tool prompts, refusals, "saved", "restored the autosave".
     if (!info.message.empty()) {

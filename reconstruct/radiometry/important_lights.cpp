@@ -20,6 +20,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include <glm/matrix.hpp>
+
 #include "reconstruct/base/result.h"
 
 namespace relume {
@@ -265,6 +267,30 @@ ImportantLights findImportantLights(const PatchSet& patches, const ReflectanceRe
   result.carried_share = clusters.empty() ? 0.0 : clusters.back().cumulative_share;
   result.lights = std::move(clusters);
   return result;
+}
+
+std::string lightPlace(const ImportantLight& light, const ProbePose& pose) {
+  const char* surface = light.normal.z < -0.7 ? "ceiling" : light.normal.z > 0.7 ? "floor" : "wall";
+  const glm::dvec3 offset = light.centroid - pose.centre_in_world;
+  // The direction in the probe's frame (+Y ahead, +X right), levelled.
+  const glm::dvec3 in_probe = glm::transpose(pose.world_from_probe) * offset;
+  const double horizontal = std::hypot(offset.x, offset.y);
+  char text[160];
+  if (horizontal < 0.1) {
+    std::snprintf(text, sizeof text, "%s, straight %s, %.1f m", surface,
+                  offset.z >= 0.0 ? "above" : "below", std::abs(offset.z));
+    return text;
+  }
+  static const char* const kSectors[] = {"ahead",  "ahead right", "right", "behind right",
+                                         "behind", "behind left", "left",  "ahead left"};
+  // Clockwise from ahead: atan2(x, y) is 0 ahead, 90 degrees right.
+  const double degrees = std::atan2(in_probe.x, in_probe.y) * 180.0 / 3.14159265358979323846;
+  const int sector =
+      static_cast<int>(std::lround((degrees < 0.0 ? degrees + 360.0 : degrees) / 45.0)) % 8;
+  std::snprintf(text, sizeof text, "%s, %s, %.1f m away, %.1f m %s the probe", surface,
+                kSectors[sector], horizontal, std::abs(offset.z),
+                offset.z >= 0.0 ? "above" : "below");
+  return text;
 }
 
 }  // namespace relume

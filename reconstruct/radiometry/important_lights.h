@@ -59,4 +59,12 @@ ImportantLights findImportantLights(const PatchSet& patches, const ReflectanceRe
                                     const FormFactors& form_factors,
                                     const LightOptions& options = {});
 
+/// Where a light is, as a user names it, seen from the probe: the surface it lies on (by its
+/// normal: "ceiling", "floor" or "wall"), the direction from the probe in its own frame (ahead,
+/// ahead right, right, ..., ahead left: eight sectors of 45 degrees, forward +Y), the
+/// horizontal distance and the height above or below the probe centre:
+/// "ceiling, ahead left, 2.1 m away, 1.2 m above the probe". A light straight above or below
+/// the probe (within 0.1 m horizontally) has no direction: "ceiling, straight above, 1.2 m".
+std::string lightPlace(const ImportantLight& light, const ProbePose& pose);
+
 }  // namespace relume

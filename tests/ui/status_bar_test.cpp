@@ -82,6 +82,36 @@ TEST_F(StatusBar, TheMessageHasALineOfItsOwnAtEveryWidth) {
         << "the probe line is below the message, not over it";
     EXPECT_NEAR(StatusBarHeight(info, size.x), layout.bar.GetHeight(), 0.5f);
   }
+  // A panel reaching down over the bar does not cover it, even when it was clicked (focused,
+  // so brought to the front) after the bar was drawn: the bar is drawn above the panels.
+  {
+    ImGuiIO& io = ImGui::GetIO();
+    io.DisplaySize = ImVec2(1024, 700);
+    const auto panel = [](bool focus) {
+      ImGui::SetNextWindowPos(ImVec2(10, 30));
+      ImGui::SetNextWindowSize(ImVec2(500, 700));
+      if (focus) ImGui::SetNextWindowFocus();
+      ImGui::Begin("Estimate");
+      ImGui::End();
+    };
+    ImGui::NewFrame();
+    DrawStatusBar(info);
+    panel(true);
+    ImGui::Render();
+    ImGui::NewFrame();
+    panel(false);
+    DrawStatusBar(info);
+    ImGui::Render();
+    const ImVector<ImGuiWindow*>& order = ImGui::GetCurrentContext()->Windows;
+    int status_at = -1, panel_at = -1;
+    for (int k = 0; k < order.Size; ++k) {
+      if (std::string(order[k]->Name) == "##status") status_at = k;
+      if (std::string(order[k]->Name) == "Estimate") panel_at = k;
+    }
+    ASSERT_GE(status_at, 0);
+    ASSERT_GE(panel_at, 0);
+    EXPECT_GT(status_at, panel_at) << "the bar is drawn under the panel";
+  }
   // No message: one line, as before.
   info.message.clear();
   drawOnce(info, 1024, 700);

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "reconstruct/probe/probe_mapping.h"
+
 namespace relume {
 namespace {
 
@@ -260,6 +262,28 @@ TEST(ImportantLights, DarkRoomAndBadInput) {
   short_result.patches.pop_back();
   EXPECT_THROW(findImportantLights(room.patches, short_result, room.form_factors),
                PreconditionError);
+}
+
+// Lights are named by where they are, seen from the probe (issue 10: they were listed as
+// "walls (emitter)").
+TEST(ImportantLights, NamedByWhereTheyAreSeenFromTheProbe) {
+  ProbePose pose;
+  pose.centre_in_world = {0.0, 0.0, 1.2};
+  ImportantLight lamp;
+  lamp.centroid = {-1.5, 1.5, 2.6};  // ahead left, on the ceiling
+  lamp.normal = {0.0, 0.0, -1.0};
+  EXPECT_EQ(lightPlace(lamp, pose), "ceiling, ahead left, 2.1 m away, 1.4 m above the probe");
+  ImportantLight window;
+  window.centroid = {2.0, 0.1, 1.0};  // right, on a wall
+  window.normal = {-1.0, 0.0, 0.0};
+  EXPECT_EQ(lightPlace(window, pose), "wall, right, 2.0 m away, 0.2 m below the probe");
+  // The probe turned 90 degrees right: what was right is now ahead.
+  pose.world_from_probe = rotationFromYawPitchRoll(90.0, 0.0, 0.0);
+  EXPECT_EQ(lightPlace(window, pose), "wall, ahead, 2.0 m away, 0.2 m below the probe");
+  ImportantLight above;
+  above.centroid = {0.05, 0.0, 2.6};
+  above.normal = {0.0, 0.0, -1.0};
+  EXPECT_EQ(lightPlace(above, pose), "ceiling, straight above, 1.4 m");
 }
 
 }  // namespace
