@@ -4,14 +4,32 @@
 
 namespace relume {
 
+namespace {
+
+// Opens the modal `title` in the middle of the window while `open`; true when its body is to be
+// drawn this frame (EndPopup follows then).
+bool beginCentredModal(const char* title, bool open) {
+  if (!open) return false;
+  if (!ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
+  ImGui::SetNextWindowPos(ImGui::GetMainViewport()->GetCenter(), ImGuiCond_Always,
+                          ImVec2(0.5f, 0.5f));
+  return ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+}
+
+// Closes the modal once a choice is made.
+void endModal(bool chosen, bool* open) {
+  if (chosen) {
+    ImGui::CloseCurrentPopup();
+    *open = false;
+  }
+  ImGui::EndPopup();
+}
+
+}  // namespace
+
 QuitChoice DrawQuitPrompt(bool* open, const std::string& project_name, bool enter, bool escape) {
-  constexpr const char* kTitle = "Unsaved changes";
-  if (!*open) return QuitChoice::kNone;
-  if (!ImGui::IsPopupOpen(kTitle)) ImGui::OpenPopup(kTitle);
-  const ImGuiViewport* viewport = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(viewport->GetCenter(), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
   QuitChoice choice = QuitChoice::kNone;
-  if (ImGui::BeginPopupModal(kTitle, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+  if (beginCentredModal("Unsaved changes", *open)) {
     ImGui::Text("%s has changes that are not saved.", project_name.c_str());
     ImGui::TextDisabled("Quitting without saving keeps them in the autosave,");
     ImGui::TextDisabled("which reopening the project offers.");
@@ -26,11 +44,7 @@ QuitChoice DrawQuitPrompt(bool* open, const std::string& project_name, bool ente
     if (ImGui::Button("Cancel") || escape) {
       choice = QuitChoice::kCancel;
     }
-    if (choice != QuitChoice::kNone) {
-      ImGui::CloseCurrentPopup();
-      *open = false;
-    }
-    ImGui::EndPopup();
+    endModal(choice != QuitChoice::kNone, open);
   }
   return choice;
 }
@@ -38,13 +52,8 @@ QuitChoice DrawQuitPrompt(bool* open, const std::string& project_name, bool ente
 ReplaceProbeChoice DrawReplaceProbePrompt(bool* open, const std::string& project_name,
                                           const std::string& current, const std::string& next,
                                           bool enter, bool escape) {
-  constexpr const char* kTitle = "Replace the project's probe?";
-  if (!*open) return ReplaceProbeChoice::kNone;
-  if (!ImGui::IsPopupOpen(kTitle)) ImGui::OpenPopup(kTitle);
-  const ImGuiViewport* viewport = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(viewport->GetCenter(), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
   ReplaceProbeChoice choice = ReplaceProbeChoice::kNone;
-  if (ImGui::BeginPopupModal(kTitle, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+  if (beginCentredModal("Replace the project's probe?", *open)) {
     ImGui::Text("%s was modelled on %s.", project_name.c_str(), current.c_str());
     ImGui::Text("Open %s as its probe instead?", next.c_str());
     ImGui::TextDisabled("The lines and primitives stay; the project shows it as unsaved.");
@@ -52,11 +61,7 @@ ReplaceProbeChoice DrawReplaceProbePrompt(bool* open, const std::string& project
     if (ImGui::Button("Replace") || enter) choice = ReplaceProbeChoice::kReplace;
     ImGui::SameLine();
     if (ImGui::Button("Cancel") || escape) choice = ReplaceProbeChoice::kCancel;
-    if (choice != ReplaceProbeChoice::kNone) {
-      ImGui::CloseCurrentPopup();
-      *open = false;
-    }
-    ImGui::EndPopup();
+    endModal(choice != ReplaceProbeChoice::kNone, open);
   }
   return choice;
 }

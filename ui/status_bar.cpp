@@ -34,18 +34,26 @@ std::string probeSummary(const LoadedProbe& p) {
   return line;
 }
 
+namespace {
+
+// The bar's window padding.
+const ImVec2 kPadding(8.0f, 4.0f);
+
+// The height of the message line wrapped at `wrap` pixels: at most kStatusMessageMaxLines.
+float messageHeight(const std::string& message, float wrap) {
+  return std::min(ImGui::CalcTextSize(message.c_str(), nullptr, false, std::max(1.0f, wrap)).y,
+                  kStatusMessageMaxLines * ImGui::GetTextLineHeight());
+}
+
+}  // namespace
+
 float StatusBarHeight(const StatusBarInfo& info, float width) {
   const ImGuiStyle& style = ImGui::GetStyle();
-  const float padding = 4.0f;
-  float message = 0.0f;
-  if (!info.message.empty()) {
-    const float wrap = std::max(1.0f, width - 2.0f * 8.0f);
-    const float line = ImGui::GetTextLineHeight();
-    message = std::min(ImGui::CalcTextSize(info.message.c_str(), nullptr, false, wrap).y,
-                       kStatusMessageMaxLines * line) +
-              style.ItemSpacing.y;
-  }
-  return std::max(style.WindowMinSize.y, message + ImGui::GetFrameHeight() + 2.0f * padding);
+  const float message =
+      info.message.empty()
+          ? 0.0f
+          : messageHeight(info.message, width - 2.0f * kPadding.x) + style.ItemSpacing.y;
+  return std::max(style.WindowMinSize.y, message + ImGui::GetFrameHeight() + 2.0f * kPadding.y);
 }
 
 void DrawStatusBar(const StatusBarInfo& info) {
@@ -56,7 +64,7 @@ void DrawStatusBar(const StatusBarInfo& info) {
   constexpr ImGuiWindowFlags kFlags =
       ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
       ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoBringToFrontOnFocus;
-  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 4));
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, kPadding);
   ImGui::PushStyleVar(ImGuiStyleVar_WindowRounding, 0.0f);
   if (ImGui::Begin("##status", nullptr, kFlags)) {
     // Above the panels, so that a panel reaching the bottom never covers the message line (it
@@ -67,11 +75,7 @@ void DrawStatusBar(const StatusBarInfo& info) {
     if (!info.message.empty()) {
       const ImVec4 colour =
           info.message_is_error ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.7f, 0.85f, 0.7f, 1);
-      const float line = ImGui::GetTextLineHeight();
-      const float wrap = ImGui::GetContentRegionAvail().x;
-      const float text_height =
-          std::min(ImGui::CalcTextSize(info.message.c_str(), nullptr, false, wrap).y,
-                   kStatusMessageMaxLines * line);
+      const float text_height = messageHeight(info.message, ImGui::GetContentRegionAvail().x);
       if (ImGui::BeginChild("##message", ImVec2(0, text_height), false,
                             ImGuiWindowFlags_NoScrollbar)) {
         ImGui::PushStyleColor(ImGuiCol_Text, colour);

@@ -61,11 +61,6 @@ std::string num(double v) {
   return s.str();
 }
 
-bool isBallOrDisc(ProbeMapping m) {
-  return m == ProbeMapping::kMirrorBallOrthographic || m == ProbeMapping::kMirrorBallPerspective ||
-         m == ProbeMapping::kAngularMap;
-}
-
 }  // namespace
 
 const char* mappingName(ProbeMapping mapping) {
@@ -123,7 +118,7 @@ std::string ProbeGeometry::check() const {
     for (int r = 0; r < 3; ++r) off = std::max(off, std::abs(gram[c][r] - (c == r ? 1.0f : 0.0f)));
   if (off > 1e-3f || glm::determinant(m) <= 0.0f)
     return "probe_from_mapping is not a rotation (orthonormal, determinant +1)";
-  if (isBallOrDisc(mapping)) {
+  if (isDiscMapping(mapping)) {
     const BallCircle c = effectiveCircle();
     // Built only on failure: check() runs on every public mapping call.
     auto what = [&]() -> std::string {
@@ -474,6 +469,11 @@ ProbeMapping guessMapping(int width, int height) {
   if (std::abs(aspect - 2.0) < 0.02) return ProbeMapping::kEquirect;
   if (3 * width == 4 * height) return ProbeMapping::kCubeCross;
   return ProbeMapping::kMirrorBallOrthographic;
+}
+
+bool isDiscMapping(ProbeMapping mapping) {
+  return mapping == ProbeMapping::kMirrorBallOrthographic ||
+         mapping == ProbeMapping::kMirrorBallPerspective || mapping == ProbeMapping::kAngularMap;
 }
 
 glm::dmat3 rotationFromYawPitchRoll(double yaw_deg, double pitch_deg, double roll_deg) {

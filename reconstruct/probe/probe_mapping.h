@@ -38,6 +38,8 @@ enum class ProbeMapping {
 const char* mappingName(ProbeMapping mapping);  // "equirect", "mirrorball",
                                                 // "mirrorball-perspective", "angular", "cubecross"
 std::optional<ProbeMapping> parseMapping(const std::string& name);
+/// True for the mappings that image a disc (mirror balls, angular map).
+bool isDiscMapping(ProbeMapping mapping);
 
 /// The mapping an image's shape suggests: 2:1 (within 1 %) an equirect panorama, exactly 4:3 a
 /// cube cross, anything else a photograph of a mirror ball (orthographic model).

@@ -33,11 +33,6 @@ Error namingFile(const std::filesystem::path& path, const std::string& message) 
 
 }  // namespace
 
-bool isDiscMapping(ProbeMapping mapping) {
-  return mapping == ProbeMapping::kMirrorBallOrthographic ||
-         mapping == ProbeMapping::kMirrorBallPerspective || mapping == ProbeMapping::kAngularMap;
-}
-
 std::string ProbeSource::check() const {
   if (path.empty()) return "no probe file given";
   if (circle) {

@@ -56,9 +56,6 @@ struct ProbeSource {
 /// The largest lat-long width a source may ask for.
 inline constexpr int kMaxLatLongWidth = 65536;
 
-/// True for the mappings that image a disc (mirror balls, angular map).
-bool isDiscMapping(ProbeMapping mapping);
-
 /// A probe image read, with the geometry its source resolved to.
 struct ProbeImage {
   std::filesystem::path path;

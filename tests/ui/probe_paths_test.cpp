@@ -9,6 +9,7 @@
 #include "reconstruct/io/hdr_io.h"
 #include "reconstruct/probe/probe_source.h"
 #include "reconstruct/scene/project_room.h"
+#include "support/probe_fixtures.h"
 #include "support/run_cli.h"
 #include "support/test_support.h"
 #include "ui/probe_display.h"
@@ -17,19 +18,6 @@ namespace relume {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A mirror-ball photograph made from the sample: 256 x 256, the ball at (128, 128) radius 110.
-fs::path writeBallPhoto(const fs::path& dir) {
-  Expected<LoadedImage> sample = readImage(test::samplePath("probes/interior.exr"));
-  EXPECT_TRUE(sample.ok()) << sample.error().message;
-  ProbeGeometry ball;
-  ball.mapping = ProbeMapping::kMirrorBallOrthographic;
-  ball.width = ball.height = 256;
-  ball.circle = BallCircle{{128.0f, 128.0f}, 110.0f};
-  const fs::path path = dir / "ball.exr";
-  EXPECT_TRUE(writeExr(path, latLongToProbe(sample->image, ball)).ok());
-  return path;
-}
 
 // The map the window shows for `source`: the viewer's background load, as the window runs it.
 Expected<EnvironmentMap> windowMap(const ProbeSource& source) {
@@ -79,7 +67,7 @@ std::vector<Case> cases() {
         {},
         {"--mapping", "mirrorball-perspective", "--circle", "128,128,110", "--camera-fov", "25"}};
     c.source.mapping = ProbeMapping::kMirrorBallPerspective;
-    c.source.circle = BallCircle{{128.0f, 128.0f}, 110.0f};
+    c.source.circle = test::kBallPhotoCircle;
     c.source.camera_fov_y_deg = 25.0f;
     out.push_back(c);
   }
@@ -98,7 +86,7 @@ std::vector<Case> cases() {
 
 TEST(ProbePaths, TheSameSourceGivesTheSameMapInTheWindowTheCommandLineAndTheRadiometry) {
   const fs::path dir = test::outputDir();
-  const fs::path ball = writeBallPhoto(dir);
+  const fs::path ball = test::writeBallPhoto(dir);
   for (Case c : cases()) {
     SCOPED_TRACE(c.name);
     c.source.path = c.ball ? ball : test::samplePath("probes/interior.exr");

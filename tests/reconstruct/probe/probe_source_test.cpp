@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "support/probe_fixtures.h"
 #include "support/test_support.h"
 
 namespace relume {
@@ -16,19 +17,6 @@ std::string joined(const std::vector<std::string>& lines) {
   std::string out;
   for (const std::string& line : lines) out += line + "\n";
   return out;
-}
-
-// A mirror-ball photograph made from the sample: 256 x 256, the ball at (128, 128) radius 110.
-std::filesystem::path writeBallPhoto() {
-  Expected<LoadedImage> sample = readImage(test::samplePath("probes/interior.exr"));
-  EXPECT_TRUE(sample.ok()) << sample.error().message;
-  ProbeGeometry ball;
-  ball.mapping = ProbeMapping::kMirrorBallOrthographic;
-  ball.width = ball.height = 256;
-  ball.circle = BallCircle{{128.0f, 128.0f}, 110.0f};
-  const auto path = test::outputDir() / "ball.exr";
-  EXPECT_TRUE(writeExr(path, latLongToProbe(sample->image, ball)).ok());
-  return path;
 }
 
 TEST(ProbeSource, GuessesTheMappingFromTheShape) {
@@ -121,7 +109,7 @@ TEST(ProbeSource, CancelledLoadSaysSo) {
 // not only the steps between.
 TEST(ProbeSource, RefusedProgressStopsTheConversion) {
   ProbeSource source;
-  source.path = writeBallPhoto();
+  source.path = test::writeBallPhoto(test::outputDir());
   source.latlong_width = 2048;
   int calls_while_converting = 0;
   Expected<LoadedProbe> loaded = loadProbe(source, [&](double fraction, std::string_view stage) {
@@ -137,7 +125,7 @@ TEST(ProbeSource, RefusedProgressStopsTheConversion) {
 // Auto mapping (a square image), ball detection, the requested width.
 TEST(ProbeSource, ConvertsAMirrorBall) {
   ProbeSource source;
-  source.path = writeBallPhoto();
+  source.path = test::writeBallPhoto(test::outputDir());
   source.latlong_width = 256;
   Expected<LoadedProbe> loaded = loadProbe(source);
   ASSERT_TRUE(loaded.ok()) << loaded.error().message;
@@ -155,9 +143,9 @@ TEST(ProbeSource, ConvertsAMirrorBall) {
 // The default size: twice the ball's diameter, for every front end alike.
 TEST(ProbeSource, DefaultWidthIsTwiceTheBallsDiameter) {
   ProbeSource source;
-  source.path = writeBallPhoto();
+  source.path = test::writeBallPhoto(test::outputDir());
   source.mapping = ProbeMapping::kMirrorBallOrthographic;
-  source.circle = BallCircle{{128.0f, 128.0f}, 110.0f};
+  source.circle = test::kBallPhotoCircle;
   Expected<LoadedProbe> loaded = loadProbe(source);
   ASSERT_TRUE(loaded.ok()) << loaded.error().message;
   EXPECT_EQ(loaded->map.radiance.width, 440);
@@ -169,7 +157,7 @@ TEST(ProbeSource, DefaultWidthIsTwiceTheBallsDiameter) {
 // What a project stores reopens the same map, bit for bit, with nothing detected again.
 TEST(ProbeSource, TheResolvedSourceReopensTheSameMap) {
   ProbeSource source;
-  source.path = writeBallPhoto();
+  source.path = test::writeBallPhoto(test::outputDir());
   source.yaw_deg = 30.0f;
   Expected<LoadedProbe> first = loadProbe(source);
   ASSERT_TRUE(first.ok()) << first.error().message;
