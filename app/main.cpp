@@ -95,6 +95,9 @@ int main(int argc, char** argv) {
   }
 
   relume::ViewerOptions options;
+  // The window tests' hooks (widgets' places on stdout); not a user option.
+  const char* test_hooks = std::getenv("RELUME_TEST_HOOKS");
+  options.test_hooks = test_hooks && std::string(test_hooks) == "1";
   bool explicit_probe = false;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];

@@ -1,5 +1,5 @@
 # ui/: panels, tools, undo/redo, background jobs. No GL calls outside render/.
-file(GLOB relume_ui_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB_RECURSE relume_ui_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(relume_ui STATIC ${relume_ui_sources})
 target_link_libraries(relume_ui
   PUBLIC relume_render relume_reconstruct relume_policy

@@ -2,7 +2,7 @@
 
 #include <imgui.h>
 
-#include "ui/modelling_tools.h"
+#include "ui/modelling/modelling_tools.h"
 
 namespace relume {
 

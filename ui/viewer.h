@@ -1,7 +1,8 @@
 #pragma once
-// The panorama viewer and modelling window: the loop that wires the panels, the view input, the
-// modelling tools, the undo stack (one document: view settings + model), the project file and
-// the probe display together. Each piece keeps its own state; this owns only their lifetimes.
+// The window: the loop that orders the modes (ui/mode.h: view, estimate, modelling), routes the
+// frame's input to them, keeps the one undo document (view settings + model) and the project
+// session, and shows the main menu, the prompts and the status bar. Each mode keeps its own
+// state; the loop owns only their lifetimes.
 #include <string>
 
 #include "reconstruct/base/result.h"
@@ -20,6 +21,8 @@ struct ViewerOptions {
   int max_frames = 0;
   /// Saves the last frame (with the UI) as PNG on exit (empty: no).
   std::string screenshot_path;
+  /// Test hooks: log widgets' screen places for tests that click them (EventLog, ui/mode.h).
+  bool test_hooks = false;
   /// Redraw continuously instead of waiting for input when idle (for measuring frame times).
   bool continuous = false;
 };

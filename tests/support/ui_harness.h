@@ -22,6 +22,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -68,12 +69,14 @@ class Child {
     std::filesystem::path cwd;
     std::filesystem::path out, err;  // redirect stdout/stderr to these files (empty: /dev/null)
     int keep_fd = -1;                // left open across exec (Xvfb's -displayfd)
+    std::vector<std::pair<std::string, std::string>> env;  // set in the child
   };
   explicit Child(const Spec& spec) {
     pid_ = ::fork();
     if (pid_ == 0) {
       if (!spec.cwd.empty() && ::chdir(spec.cwd.c_str()) != 0) _exit(126);
       if (!spec.display.empty()) ::setenv("DISPLAY", spec.display.c_str(), 1);
+      for (const auto& [name, value] : spec.env) ::setenv(name.c_str(), value.c_str(), 1);
       const int out = ::open(spec.out.empty() ? "/dev/null" : spec.out.c_str(),
                              O_WRONLY | O_CREAT | O_TRUNC, 0644);
       const int err = ::open(spec.err.empty() ? "/dev/null" : spec.err.c_str(),
@@ -209,6 +212,7 @@ class WindowTest : public ::testing::Test {
     spec.argv = {RELUME_BINARY, "--size", std::to_string(size.x) + "x" + std::to_string(size.y)};
     spec.argv.insert(spec.argv.end(), args.begin(), args.end());
     spec.display = x_->display();
+    spec.env = {{"RELUME_TEST_HOOKS", "1"}};  // widgets' places on stdout (ui/mode.h EventLog)
     spec.cwd = dir_;
     spec.out = dir_ / (name + ".out");
     spec.err = dir_ / (name + ".err");

@@ -338,6 +338,41 @@ TEST_F(EstimateE2E, EstimateAnImportedRoomSwitchOverlaysUndoASettingReestimateAn
   EXPECT_EQ(reopened->radiometry.rays_per_patch, 64);
 }
 
+// File > Import room mesh from the Estimate panel, with real input: the file is read by a
+// background job (the window keeps drawing), becomes the document's room mesh as one undo step
+// and is estimated; undo takes it away again.
+TEST_F(EstimateE2E, ImportARoomMeshInTheWindowThenUndoIt) {
+  writeRoom(dir_ / "room.obj");
+  ASSERT_TRUE(writeExr(dir_ / "probe.exr", renderProbe(512, 256)).ok());
+  std::unique_ptr<Child> relume;
+  const std::string window = start(relume, {(dir_ / "probe.exr").string(), "--frames", "100000"},
+                                   "import", {kW, kH}, {900, 400});
+  ASSERT_FALSE(window.empty()) << readFile(err_);
+  ASSERT_TRUE(waitLog("relume: loaded " + (dir_ / "probe.exr").string()));
+  // Nothing modelled yet: Estimate opens the panel and says why it cannot run.
+  ASSERT_TRUE(waitLog("menu: Estimate button at"));
+  click(window, *anchor("menu: Estimate button"));
+  ASSERT_TRUE(waitLog("estimate failed: "));
+  ASSERT_TRUE(waitLog("Import mesh button at"));
+  click(window, *anchor("Import mesh button"));
+  // The dialog's path field has the focus: type the file, Enter imports it.
+  std::this_thread::sleep_for(300ms);
+  x_->xdotool({"type", "--delay", "20", (dir_ / "room.obj").string()});
+  keys({"Return"});
+  ASSERT_TRUE(waitLog("relume: importing room mesh " + (dir_ / "room.obj").string()));
+  ASSERT_TRUE(waitLog("relume: imported room mesh " + (dir_ / "room.obj").string()));
+  EXPECT_NE(log().find("5 material groups"), std::string::npos) << log();
+  // The mesh's edges are drawn: the frame shows them (a screenshot for the docs).
+  screenshot(window, "estimate-imported-mesh.png");
+  // Undo: the document has no room mesh again (the panel offers the import once more).
+  const int import_buttons = count("Import mesh button at");
+  x_->xdotool({"mousemove", "--window", window, "1000", "500", "sleep", "0.3"});
+  keys({"ctrl+z"});
+  ASSERT_TRUE(waitLog("relume: undo ("));
+  ASSERT_TRUE(waitCount("Import mesh button at", import_buttons + 1));
+  ASSERT_NO_FATAL_FAILURE(quit(relume));
+}
+
 // The Blender test room (tests/fixtures/blender/radiometry_room: the mesh Cycles rendered and
 // its probe), imported and estimated in the window: the reflectance overlay and the table next
 // to the albedos Cycles used, for the docs.

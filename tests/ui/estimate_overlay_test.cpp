@@ -12,7 +12,7 @@
 #include <glm/geometric.hpp>
 
 #include "support/test_support.h"
-#include "ui/estimate_overlay.h"
+#include "ui/estimate/estimate_overlay.h"
 
 namespace relume {
 namespace {

@@ -14,7 +14,7 @@
 #include "reconstruct/probe/latlong.h"
 #include "reconstruct/probe/probe_source.h"
 #include "support/test_support.h"
-#include "ui/estimate_state.h"
+#include "ui/estimate/estimate_state.h"
 
 namespace relume {
 namespace {
@@ -223,6 +223,65 @@ TEST(EstimateState, ImportedMeshPlacementAndPreviewEdges) {
   broken.path = dir / "missing.obj";
   EXPECT_FALSE(updateImportedMeshPreview(preview, broken));
   EXPECT_NE(preview.error.find("missing.obj"), std::string::npos);
+}
+
+// Polls `done` every 10 ms for up to 30 s.
+template <class Done>
+bool waitFor(const Done& done) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+// The window's previewer reads a mesh off the UI thread: nothing is shown until the read is
+// collected, a changed flip reads again, and a missing file comes back as the preview's error.
+TEST(EstimateState, MeshPreviewerReadsInTheBackground) {
+  const fs::path dir = test::outputDir();
+  const fs::path obj = writeBoxRoom(dir);
+  Expected<RoomMeshRead> read = readRoomMeshFile(obj, 1.0, false);
+  ASSERT_TRUE(read.ok()) << read.error().message;
+  EXPECT_GE(read->edges.size(), 12u);
+  EXPECT_EQ(read->room.path, obj);
+
+  MeshPreviewer previewer;
+  previewer.update(&read->room);
+  EXPECT_TRUE(previewer.preview().edges.empty());  // started, not collected
+  ASSERT_TRUE(waitFor([&] {
+    previewer.update(&read->room);
+    return !previewer.busy();
+  }));
+  EXPECT_TRUE(previewShows(previewer.preview(), read->room));
+  EXPECT_EQ(previewer.preview().edges.size(), read->edges.size());
+  EXPECT_TRUE(previewer.preview().error.empty());
+
+  ProjectRoomMesh flipped = read->room;
+  flipped.flip_faces = true;
+  previewer.update(&flipped);
+  EXPECT_TRUE(previewer.busy());
+  ASSERT_TRUE(waitFor([&] {
+    previewer.update(&flipped);
+    return !previewer.busy();
+  }));
+  EXPECT_TRUE(previewShows(previewer.preview(), flipped));
+
+  ProjectRoomMesh missing = read->room;
+  missing.path = dir / "missing.obj";
+  ASSERT_TRUE(waitFor([&] {
+    previewer.update(&missing);
+    return !previewer.busy() && previewShows(previewer.preview(), missing);
+  }));
+  EXPECT_NE(previewer.preview().error.find("missing.obj"), std::string::npos);
+  EXPECT_TRUE(previewer.preview().edges.empty());
+
+  // An import's read becomes the preview without reading again.
+  previewer.show(*read);
+  EXPECT_FALSE(previewer.busy());
+  EXPECT_EQ(previewer.preview().edges.size(), read->edges.size());
+  previewer.update(&read->room);
+  EXPECT_FALSE(previewer.busy());
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // The modelling mode's magnifier loupe (ui/loupe.h): where it goes, how its picture maps to the
 // magnified image and to the main view, and one real frame of DrawLoupe on a headless context.
-#include "ui/loupe.h"
+#include "ui/modelling/loupe.h"
 
 #include <algorithm>
 #include <cmath>

@@ -23,7 +23,7 @@
 #include "reconstruct/scene/project.h"
 #include "support/test_support.h"
 #include "support/ui_harness.h"
-#include "ui/view_controls.h"
+#include "ui/view/view_controls.h"
 
 namespace relume {
 namespace {

@@ -13,9 +13,9 @@
 #include <glm/trigonometric.hpp>
 
 #include "support/input_events.h"
+#include "ui/modelling/modelling_geometry.h"
+#include "ui/modelling/modelling_tools.h"
 #include "ui/modelling_document.h"
-#include "ui/modelling_geometry.h"
-#include "ui/modelling_tools.h"
 #include "ui/undo_stack.h"
 #include "ui/viewer_settings.h"
 

@@ -1,7 +1,7 @@
 // What the modelling overlay draws, headless: lines in their axis colours, a flagged line
 // banded, the vanishing extension on request, the wireframe of a solved box clipped at the near
 // plane (nothing of it when it is behind the viewer), the selection and the cursor cross.
-#include "ui/overlay_shapes.h"
+#include "ui/modelling/overlay_shapes.h"
 
 #include <gtest/gtest.h>
 

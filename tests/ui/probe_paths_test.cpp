@@ -12,7 +12,7 @@
 #include "support/probe_fixtures.h"
 #include "support/run_cli.h"
 #include "support/test_support.h"
-#include "ui/probe_display.h"
+#include "ui/view/probe_display.h"
 
 namespace relume {
 namespace {

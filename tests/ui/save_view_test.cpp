@@ -1,6 +1,6 @@
 // "Save as" (ui/save_view_panel.h): each kind of output written, read back and checked, on a
 // headless GL context; and the error when no probe is loaded.
-#include "ui/save_view_panel.h"
+#include "ui/view/save_view_panel.h"
 
 #include <gtest/gtest.h>
 

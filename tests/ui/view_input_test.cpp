@@ -1,4 +1,4 @@
-#include "ui/view_input.h"
+#include "ui/view/view_input.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <GLFW/glfw3.h>
 
 #include "support/input_events.h"
-#include "ui/view_controls.h"
+#include "ui/view/view_controls.h"
 
 namespace relume {
 namespace {
@@ -120,6 +120,20 @@ TEST(ViewInput, TextFieldsKeepTheirKeys) {
   EXPECT_FALSE(c.undo);
   EXPECT_FALSE(c.reset_view);
   EXPECT_EQ(camera, ViewCamera{});
+}
+
+// A plain key toggles on an odd number of presses, never with Ctrl/Alt/Super or while typing.
+TEST(ViewInput, PlainKeyToggles) {
+  const InputCapture view;
+  EXPECT_TRUE(plainKeyToggled({key(GLFW_KEY_G)}, view, GLFW_KEY_G));
+  EXPECT_FALSE(plainKeyToggled({key(GLFW_KEY_G), key(GLFW_KEY_G)}, view, GLFW_KEY_G));
+  EXPECT_FALSE(plainKeyToggled({key(GLFW_KEY_G, 0, GLFW_RELEASE)}, view, GLFW_KEY_G));
+  EXPECT_FALSE(plainKeyToggled({key(GLFW_KEY_O)}, view, GLFW_KEY_G));
+  EXPECT_FALSE(plainKeyToggled({key(GLFW_KEY_G, GLFW_MOD_CONTROL)}, view, GLFW_KEY_G));
+  EXPECT_TRUE(plainKeyToggled({key(GLFW_KEY_G, GLFW_MOD_SHIFT)}, view, GLFW_KEY_G));
+  InputCapture typing;
+  typing.text_input = true;
+  EXPECT_FALSE(plainKeyToggled({key(GLFW_KEY_G)}, typing, GLFW_KEY_G));
 }
 
 TEST(ViewInput, KeysTurnZoomAndReset) {

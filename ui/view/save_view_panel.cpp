@@ -1,4 +1,4 @@
-#include "ui/save_view_panel.h"
+#include "ui/view/save_view_panel.h"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>

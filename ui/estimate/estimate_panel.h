@@ -8,8 +8,8 @@
 // one highlights it in the view), the notes, and the overlay's options.
 #include <string>
 
-#include "ui/estimate_overlay.h"
-#include "ui/estimate_state.h"
+#include "ui/estimate/estimate_overlay.h"
+#include "ui/estimate/estimate_state.h"
 #include "ui/modelling_document.h"
 
 namespace relume {

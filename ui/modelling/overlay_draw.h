@@ -1,6 +1,6 @@
 #pragma once
 // Paints the modelling overlays (overlay_shapes.h) into an ImGui draw list: the thin view.
-#include "ui/overlay_shapes.h"
+#include "ui/modelling/overlay_shapes.h"
 
 struct ImDrawList;
 

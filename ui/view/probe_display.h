@@ -10,7 +10,7 @@
 #include "reconstruct/probe/probe_source.h"
 #include "render/panorama_renderer.h"
 #include "ui/background_job.h"
-#include "ui/open_panel.h"
+#include "ui/view/open_panel.h"
 #include "ui/viewer_settings.h"
 
 namespace relume {

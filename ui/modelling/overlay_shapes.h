@@ -6,15 +6,15 @@
 // the near plane, overlay_projection.h), the picks as small handles, the selection highlighted,
 // the preview of a placement in progress and a fine cross at the cursor. overlay_draw.h paints
 // them into ImGui's background draw list.
-#include <cstdint>
 #include <vector>
 
 #include <glm/vec2.hpp>
 
 #include "reconstruct/model/room_solve.h"
 #include "reconstruct/probe/view_camera.h"
+#include "ui/modelling/modelling_tools.h"
 #include "ui/modelling_document.h"
-#include "ui/modelling_tools.h"
+#include "ui/overlay_shape.h"
 
 namespace relume {
 
@@ -28,22 +28,6 @@ struct OverlayInput {
   const ToolOptions* options = nullptr;
   glm::vec2 cursor{0.0f};
   bool cursor_known = false;
-};
-
-/// A colour as ImGui packs it (IM_COL32): red in the low byte, alpha in the high one.
-constexpr uint32_t rgba(int r, int g, int b, int a = 255) {
-  return static_cast<uint32_t>(r) | (static_cast<uint32_t>(g) << 8) |
-         (static_cast<uint32_t>(b) << 16) | (static_cast<uint32_t>(a) << 24);
-}
-
-struct OverlayShape {
-  enum class Kind { kSegment, kCircle, kDisc };
-  Kind kind = Kind::kSegment;
-  glm::vec2 a{0.0f}, b{0.0f};  // segment ends; a circle's centre is a
-  float radius = 0.0f;
-  float thickness = 1.0f;
-  uint32_t colour = rgba(255, 255, 255);
-  bool cursor = false;  // part of the cursor cross
 };
 
 /// The shapes in drawing order (later ones on top).

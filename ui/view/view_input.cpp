@@ -1,9 +1,9 @@
-#include "ui/view_input.h"
+#include "ui/view/view_input.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
-#include "ui/view_controls.h"
+#include "ui/view/view_controls.h"
 
 namespace relume {
 
@@ -106,6 +106,35 @@ ViewCommands handleViewInput(const std::vector<InputEvent>& events, const InputC
   }
   if (out.reset_view) camera = ViewCamera{};
   return out;
+}
+
+std::vector<InputEvent> viewEvents(const std::vector<InputEvent>& events,
+                                   bool left_button_is_tools) {
+  if (!left_button_is_tools) return events;
+  std::vector<InputEvent> out;
+  out.reserve(events.size());
+  for (InputEvent e : events) {
+    if (e.kind == InputEvent::Kind::kMouseButton) {
+      if (e.button == GLFW_MOUSE_BUTTON_LEFT) continue;
+      if (e.button == GLFW_MOUSE_BUTTON_RIGHT || e.button == GLFW_MOUSE_BUTTON_MIDDLE) {
+        e.button = GLFW_MOUSE_BUTTON_LEFT;
+      }
+    }
+    out.push_back(e);
+  }
+  return out;
+}
+
+bool plainKeyToggled(const std::vector<InputEvent>& events, const InputCapture& capture, int key) {
+  if (capture.text_input || capture.keyboard_to_ui) return false;
+  bool toggled = false;
+  for (const InputEvent& e : events) {
+    if (e.kind == InputEvent::Kind::kKey && e.action == GLFW_PRESS && e.key == key &&
+        (e.mods & (GLFW_MOD_CONTROL | GLFW_MOD_ALT | GLFW_MOD_SUPER)) == 0) {
+      toggled = !toggled;
+    }
+  }
+  return toggled;
 }
 
 }  // namespace relume

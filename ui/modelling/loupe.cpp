@@ -1,4 +1,4 @@
-#include "ui/loupe.h"
+#include "ui/modelling/loupe.h"
 
 #include <imgui.h>
 

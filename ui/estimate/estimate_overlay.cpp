@@ -1,4 +1,4 @@
-#include "ui/estimate_overlay.h"
+#include "ui/estimate/estimate_overlay.h"
 
 #include <imgui.h>
 

@@ -35,7 +35,7 @@
 #include "reconstruct/model/room_solve.h"
 #include "reconstruct/probe/view_camera.h"
 #include "ui/modelling_document.h"
-#include "ui/view_input.h"
+#include "ui/view/view_input.h"
 #include "ui/window_input.h"
 
 namespace relume {

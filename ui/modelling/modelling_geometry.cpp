@@ -1,4 +1,4 @@
-#include "ui/modelling_geometry.h"
+#include "ui/modelling/modelling_geometry.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,8 +1,8 @@
-#include "ui/view_panel.h"
+#include "ui/view/view_panel.h"
 
 #include <imgui.h>
 
-#include "ui/view_controls.h"
+#include "ui/view/view_controls.h"
 
 namespace relume {
 

@@ -1,4 +1,4 @@
-#include "ui/estimate_panel.h"
+#include "ui/estimate/estimate_panel.h"
 
 #include <imgui.h>
 
@@ -115,6 +115,7 @@ void DrawRoomSource(ModelState& model, const EstimatePanelInput& in, EstimatePan
     ImGui::Text("room: the modelled primitives (%zu)", model.primitives.size());
     ImGui::SameLine();
     if (ImGui::SmallButton("Import room mesh...")) result.import_mesh = true;
+    noteAnchor("Import mesh button", result);
     return;
   }
   ProjectRoomMesh& m = *model.room_mesh;

@@ -1,4 +1,4 @@
-#include "ui/modelling_tools.h"
+#include "ui/modelling/modelling_tools.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -10,7 +10,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "ui/modelling_geometry.h"
+#include "ui/modelling/modelling_geometry.h"
 #include "ui/overlay_projection.h"
 
 namespace relume {
@@ -35,19 +35,7 @@ Selection validSelection(Selection selection, const ModelState& model) {
 }
 
 std::vector<InputEvent> viewEvents(const std::vector<InputEvent>& events, Tool tool) {
-  if (tool == Tool::kNavigate) return events;
-  std::vector<InputEvent> out;
-  out.reserve(events.size());
-  for (InputEvent e : events) {
-    if (e.kind == InputEvent::Kind::kMouseButton) {
-      if (e.button == GLFW_MOUSE_BUTTON_LEFT) continue;
-      if (e.button == GLFW_MOUSE_BUTTON_RIGHT || e.button == GLFW_MOUSE_BUTTON_MIDDLE) {
-        e.button = GLFW_MOUSE_BUTTON_LEFT;
-      }
-    }
-    out.push_back(e);
-  }
-  return out;
+  return viewEvents(events, /*left_button_is_tools=*/tool != Tool::kNavigate);
 }
 
 namespace {

@@ -1,4 +1,4 @@
-#include "ui/modelling_panel.h"
+#include "ui/modelling/modelling_panel.h"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "ui/modelling_geometry.h"
+#include "ui/modelling/modelling_geometry.h"
 #include "ui/panel_message.h"
 
 namespace relume {

@@ -1,4 +1,4 @@
-#include "ui/view_controls.h"
+#include "ui/view/view_controls.h"
 
 #include <algorithm>
 #include <cmath>

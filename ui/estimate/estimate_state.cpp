@@ -1,4 +1,4 @@
-#include "ui/estimate_state.h"
+#include "ui/estimate/estimate_state.h"
 
 #include <algorithm>
 #include <chrono>
@@ -144,26 +144,74 @@ std::vector<std::pair<glm::dvec3, glm::dvec3>> meshEdges(const RoomMesh& mesh) {
   return edges;
 }
 
+bool previewShows(const ImportedMeshPreview& preview, const ProjectRoomMesh& room_mesh) {
+  return preview.path == room_mesh.path && preview.metres_per_unit == room_mesh.metres_per_unit &&
+         preview.flip_faces == room_mesh.flip_faces;
+}
+
+namespace {
+
+// The preview's key (file, scale, flip) of `room_mesh`, without edges.
+ImportedMeshPreview previewKey(const ProjectRoomMesh& room_mesh) {
+  ImportedMeshPreview key;
+  key.path = room_mesh.path;
+  key.metres_per_unit = room_mesh.metres_per_unit;
+  key.flip_faces = room_mesh.flip_faces;
+  return key;
+}
+
+}  // namespace
+
 bool updateImportedMeshPreview(ImportedMeshPreview& preview, const ProjectRoomMesh& room_mesh) {
-  if (preview.path == room_mesh.path && preview.metres_per_unit == room_mesh.metres_per_unit &&
-      preview.flip_faces == room_mesh.flip_faces) {
-    return preview.error.empty();
-  }
-  preview.path = room_mesh.path;
-  preview.metres_per_unit = room_mesh.metres_per_unit;
-  preview.flip_faces = room_mesh.flip_faces;
-  preview.edges.clear();
-  preview.error.clear();
-  MeshImportOptions options;
-  options.metres_per_unit = room_mesh.metres_per_unit > 0.0 ? room_mesh.metres_per_unit : 1.0;
-  options.flip_faces = room_mesh.flip_faces;
-  Expected<RoomMesh> mesh = importRoomMesh(room_mesh.path, options);
-  if (!mesh) {
-    preview.error = mesh.error().message;
+  if (previewShows(preview, room_mesh)) return preview.error.empty();
+  preview = previewKey(room_mesh);
+  Expected<RoomMeshRead> read =
+      readRoomMeshFile(room_mesh.path, room_mesh.metres_per_unit, room_mesh.flip_faces);
+  if (!read) {
+    preview.error = read.error().message;
     return false;
   }
-  preview.edges = meshEdges(*mesh);
+  preview.edges = std::move(read->edges);
   return true;
+}
+
+Expected<RoomMeshRead> readRoomMeshFile(const std::filesystem::path& path, double metres_per_unit,
+                                        bool flip_faces) {
+  MeshImportOptions options;
+  options.metres_per_unit = metres_per_unit > 0.0 ? metres_per_unit : 1.0;
+  options.flip_faces = flip_faces;
+  RoomMeshRead read;
+  Expected<RoomMesh> mesh = importRoomMesh(path, options, &read.report);
+  if (!mesh) return mesh.error();
+  read.room = roomMeshFor(path, *mesh, metres_per_unit, flip_faces);
+  read.edges = meshEdges(*mesh);
+  read.material_groups = mesh->materials.size();
+  return read;
+}
+
+void MeshPreviewer::update(const ProjectRoomMesh* room_mesh) {
+  if (std::optional<Expected<RoomMeshRead>> done = job_.take()) {
+    ImportedMeshPreview shown = reading_;
+    if (*done) {
+      shown.edges = std::move((*done)->edges);
+    } else {
+      shown.error = done->error().message;
+    }
+    preview_ = std::move(shown);
+  }
+  if (!room_mesh || previewShows(preview_, *room_mesh)) return;
+  if (job_.active() && previewShows(reading_, *room_mesh)) return;
+  reading_ = previewKey(*room_mesh);
+  const ProjectRoomMesh mesh = *room_mesh;
+  job_.start([mesh](JobControl&) {
+    return readRoomMeshFile(mesh.path, mesh.metres_per_unit, mesh.flip_faces);
+  });
+}
+
+void MeshPreviewer::show(const RoomMeshRead& read) {
+  job_.stop();
+  preview_ = previewKey(read.room);
+  preview_.edges = read.edges;
 }
 
 ProjectRoomMesh roomMeshFor(const std::filesystem::path& path, const RoomMesh& mesh,

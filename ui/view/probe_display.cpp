@@ -1,4 +1,4 @@
-#include "ui/probe_display.h"
+#include "ui/view/probe_display.h"
 
 #include <algorithm>
 

@@ -107,9 +107,43 @@ struct ImportedMeshPreview {
   std::vector<std::pair<glm::dvec3, glm::dvec3>> edges;  // world metres
   std::string error;
 };
+/// True when `preview` shows `room_mesh`'s file at its scale and flip.
+bool previewShows(const ImportedMeshPreview& preview, const ProjectRoomMesh& room_mesh);
 /// Brings `preview` up to date with `room_mesh` (reads the file when it changed; cheap
 /// otherwise). Returns false when the file could not be read (preview.error says why).
 bool updateImportedMeshPreview(ImportedMeshPreview& preview, const ProjectRoomMesh& room_mesh);
+
+/// A room mesh file read for the window: the ProjectRoomMesh a new import gets (roomMeshFor),
+/// the mesh's edges for the preview, and what the reader reported.
+struct RoomMeshRead {
+  ProjectRoomMesh room;
+  std::vector<std::pair<glm::dvec3, glm::dvec3>> edges;  // world metres
+  MeshImportReport report;
+  size_t material_groups = 0;
+};
+/// Reads `path` at `metres_per_unit` (0 or less: 1) with `flip_faces`: the work of the window's
+/// import and preview jobs. Errors name the file.
+Expected<RoomMeshRead> readRoomMeshFile(const std::filesystem::path& path, double metres_per_unit,
+                                        bool flip_faces);
+
+/// The imported mesh's preview, kept up to date off the UI thread: a new file, scale or flip (an
+/// edit, an undo, an opened project) is read by a background job while the old edges stay.
+class MeshPreviewer {
+ public:
+  /// Collects a finished read, then starts one when `room_mesh` (null: none) is not what the
+  /// preview shows or reads.
+  void update(const ProjectRoomMesh* room_mesh);
+  /// A read made elsewhere (the import) becomes the preview.
+  void show(const RoomMeshRead& read);
+  const ImportedMeshPreview& preview() const { return preview_; }
+  bool busy() const { return job_.active(); }
+  void stop() { job_.stop(); }
+
+ private:
+  ImportedMeshPreview preview_;
+  BackgroundJob<RoomMeshRead> job_;
+  ImportedMeshPreview reading_;  // the key of the running read (path, scale, flip)
+};
 
 /// The edges of a room mesh, world metres.
 std::vector<std::pair<glm::dvec3, glm::dvec3>> meshEdges(const RoomMesh& mesh);

@@ -25,7 +25,7 @@
 #include "reconstruct/radiometry/important_lights.h"
 #include "reconstruct/radiometry/patches.h"
 #include "reconstruct/radiometry/reflectance.h"
-#include "ui/overlay_shapes.h"
+#include "ui/overlay_shape.h"
 
 struct ImDrawList;
 

@@ -1,10 +1,10 @@
-#include "ui/overlay_shapes.h"
+#include "ui/modelling/overlay_shapes.h"
 
 #include <algorithm>
 
 #include <glm/geometric.hpp>
 
-#include "ui/modelling_geometry.h"
+#include "ui/modelling/modelling_geometry.h"
 #include "ui/overlay_projection.h"
 
 namespace relume {

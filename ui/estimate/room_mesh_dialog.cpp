@@ -1,4 +1,4 @@
-#include "ui/room_mesh_dialog.h"
+#include "ui/estimate/room_mesh_dialog.h"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>

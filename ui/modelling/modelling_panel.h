@@ -5,9 +5,9 @@
 // turns a difference into an undo step) and the tool options.
 #include <string>
 
-#include "ui/loupe.h"
+#include "ui/modelling/loupe.h"
+#include "ui/modelling/modelling_tools.h"
 #include "ui/modelling_document.h"
-#include "ui/modelling_tools.h"
 
 namespace relume {
 

@@ -1,4 +1,4 @@
-#include "ui/open_panel.h"
+#include "ui/view/open_panel.h"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>

@@ -1,4 +1,4 @@
-#include "ui/overlay_draw.h"
+#include "ui/modelling/overlay_draw.h"
 
 #include <imgui.h>
 

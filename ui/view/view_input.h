@@ -18,6 +18,10 @@ struct InputCapture {
   bool text_input = false;      // a text field has focus: Ctrl+Z etc. belong to it
 };
 
+/// True when `key` (a GLFW key) was pressed without Ctrl, Alt or Super, outside text fields and
+/// active widgets, an odd number of times this frame: a toggle's or a step's shortcut (G, O).
+bool plainKeyToggled(const std::vector<InputEvent>& events, const InputCapture& capture, int key);
+
 /// State of a drag in progress.
 struct ViewDrag {
   bool active = false;
@@ -43,6 +47,12 @@ struct ViewCommands {
 /// Applies this frame's `events` to `camera` (window of width x height pixels). Left-drag outside
 /// the UI turns the view (grab the picture), scroll zooms, arrows turn, +/- zoom, R resets the
 /// camera.
+/// The events the view's own input should see: all of them, or, when the left button belongs to a
+/// tool (`left_button_is_tools`), none of its events, with the right or middle button's passed on
+/// as the left button (they turn the view in every tool).
+std::vector<InputEvent> viewEvents(const std::vector<InputEvent>& events,
+                                   bool left_button_is_tools);
+
 ViewCommands handleViewInput(const std::vector<InputEvent>& events, const InputCapture& capture,
                              int width, int height, ViewDrag& drag, ViewCamera& camera);
 
