@@ -56,6 +56,10 @@ std::filesystem::path normalisedFolder(const std::filesystem::path& folder) {
   return normal;
 }
 
+bool isProjectFile(const std::filesystem::path& path) {
+  return lowercaseExtension(path) == ".json";
+}
+
 void FileBrowserState::enter(const std::filesystem::path& new_folder) {
   folder = normalisedFolder(new_folder);
   stale = true;
@@ -64,7 +68,7 @@ void FileBrowserState::enter(const std::filesystem::path& new_folder) {
 void FileBrowserState::refresh() {
   if (!stale) return;
   stale = false;
-  Expected<std::vector<FolderEntry>> listed = listFolder(folder);
+  Expected<std::vector<FolderEntry>> listed = listFolder(folder, accept);
   if (listed) {
     entries = std::move(listed.value());
     error.clear();

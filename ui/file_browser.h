@@ -1,5 +1,7 @@
 #pragma once
-// The open panel's file browser, data side: list a folder's sub-folders and supported images.
+// The file browsers' data side (the open panel's images, the room mesh dialog's meshes, the
+// project dialog's projects): list a folder's sub-folders and the files a browser takes.
+// file_browser_widget.h draws one.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -34,8 +36,13 @@ inline Expected<std::vector<FolderEntry>> listFolder(const std::filesystem::path
 /// separator, so that parent_path() goes up one folder.
 std::filesystem::path normalisedFolder(const std::filesystem::path& folder);
 
+/// True for project files: .json (a ".relume.json" project, or its autosave), any case.
+bool isProjectFile(const std::filesystem::path& path);
+
 /// State of a browser widget: the folder shown and its (cached) listing.
 struct FileBrowserState {
+  /// The files it lists (besides sub-folders).
+  bool (*accept)(const std::filesystem::path&) = isSupportedImage;
   std::filesystem::path folder;
   std::vector<FolderEntry> entries;
   std::string error;  // listing error, shown instead of the entries

@@ -107,11 +107,11 @@ struct Frame {
   const std::vector<InputEvent>& events;
   const std::vector<std::string>& drops;  // files dropped on the window this frame
   InputCapture capture;
-  glm::ivec2 window;       // window size (input and overlays are in window pixels)
-  glm::ivec2 framebuffer;  // for "Save view as"
-  const MenuActions& menu;    // this frame's main menu actions (in panels and later)
-  const DocumentState& doc;   // the committed document
-  DocumentState& edited;      // this frame's edits: the difference becomes one undo step
+  glm::ivec2 window;         // window size (input and overlays are in window pixels)
+  glm::ivec2 framebuffer;    // for "Save view as"
+  const MenuActions& menu;   // this frame's main menu actions (in panels and later)
+  const DocumentState& doc;  // the committed document
+  DocumentState& edited;     // this frame's edits: the difference becomes one undo step
   ModeShared& shared;
 
   // What the modes ask of the loop.

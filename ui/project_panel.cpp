@@ -3,6 +3,7 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include "ui/file_browser_widget.h"
 #include "ui/panel_message.h"
 
 namespace relume {
@@ -12,7 +13,7 @@ bool DrawProjectDialog(bool* open, ProjectDialogState& state) {
   const ImGuiViewport* viewport = ImGui::GetMainViewport();
   ImGui::SetNextWindowPos(ImVec2(viewport->Size.x * 0.5f, viewport->Size.y * 0.35f),
                           ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
-  ImGui::SetNextWindowSize(ImVec2(460, 0), ImGuiCond_Appearing);
+  ImGui::SetNextWindowSize(ImVec2(520, 0), ImGuiCond_Appearing);
   // One window for both modes, so the title names the mode but the id stays.
   const char* title =
       opening ? "Open project###project_dialog" : "Save project as###project_dialog";
@@ -26,6 +27,7 @@ bool DrawProjectDialog(bool* open, ProjectDialogState& state) {
   }
   bool confirm =
       ImGui::InputText("project file", &state.path, ImGuiInputTextFlags_EnterReturnsTrue);
+  if (DrawFileBrowser("##projects", state.browser, state.path, 150.0f)) confirm = true;
   ImGui::TextDisabled(opening ? "a .relume.json project; a newer autosave beside it is used"
                               : "written atomically; the probe path is stored relative to it");
   if (ImGui::Button(opening ? "Open" : "Save")) confirm = true;

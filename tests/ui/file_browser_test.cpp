@@ -61,5 +61,30 @@ TEST(FileBrowser, UpAndInto) {
   EXPECT_TRUE(b.entries.empty());
 }
 
+// Each browser lists what it takes: the project dialog's projects (and autosaves), the mesh
+// dialog's meshes, the open panel's images.
+TEST(FileBrowser, EachBrowserListsItsOwnFiles) {
+  const auto dir = test::outputDir();
+  for (const char* name : {"room.relume.json", "room.relume.json.autosave.json", "probe.exr",
+                           "room.OBJ", "notes.txt"}) {
+    std::ofstream(dir / name) << "x";
+  }
+  EXPECT_TRUE(isProjectFile("a/b/room.relume.JSON"));
+  EXPECT_FALSE(isProjectFile("room.relume"));
+  FileBrowserState projects;
+  projects.accept = isProjectFile;
+  projects.enter(dir);
+  projects.refresh();
+  std::vector<std::string> names;
+  for (const FolderEntry& e : projects.entries) names.push_back(e.name);
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"room.relume.json", "room.relume.json.autosave.json"}));
+  FileBrowserState images;
+  images.enter(dir);
+  images.refresh();
+  ASSERT_EQ(images.entries.size(), 1u);
+  EXPECT_EQ(images.entries[0].name, "probe.exr");
+}
+
 }  // namespace
 }  // namespace relume

@@ -31,7 +31,7 @@ void drawMeshEdges(ImDrawList* list, const ViewCamera& camera, glm::ivec2 size,
 
 EstimateMode::EstimateMode(ModeServices services, const std::filesystem::path& folder)
     : services_(services) {
-  dialog_.enter(folder);
+  dialog_.browser.enter(folder);
 }
 
 bool EstimateMode::busy() const {
@@ -150,7 +150,7 @@ void EstimateMode::panels(Frame& frame) {
   if (show_dialog) {
     visible.room_mesh_dialog = true;
     dialog_.focus_path = true;
-    dialog_.stale = true;
+    dialog_.browser.stale = true;
   }
   if (panel_result_.estimate) start = true;
   if (start) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 
+#include "ui/file_browser_widget.h"
 #include "ui/panel_message.h"
 
 namespace relume {
@@ -14,22 +15,7 @@ bool isSupportedMesh(const std::filesystem::path& path) {
   return ext == ".obj" || ext == ".ply";
 }
 
-Expected<std::vector<FolderEntry>> listMeshFolder(const std::filesystem::path& folder) {
-  return listFolder(folder, isSupportedMesh);
-}
-
-void RoomMeshDialogState::enter(const std::filesystem::path& new_folder) {
-  folder = normalisedFolder(new_folder);
-  stale = true;
-}
-
 bool DrawRoomMeshDialog(bool* open, RoomMeshDialogState& state) {
-  if (state.stale) {
-    state.stale = false;
-    Expected<std::vector<FolderEntry>> listed = listMeshFolder(state.folder);
-    state.entries = listed ? std::move(listed.value()) : std::vector<FolderEntry>{};
-    state.listing_error = listed ? std::string() : listed.error().message;
-  }
   const ImGuiViewport* viewport = ImGui::GetMainViewport();
   ImGui::SetNextWindowPos(ImVec2(viewport->Size.x * 0.5f, viewport->Size.y * 0.4f),
                           ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
@@ -45,32 +31,7 @@ bool DrawRoomMeshDialog(bool* open, RoomMeshDialogState& state) {
     state.focus_path = false;
   }
   confirm = ImGui::InputText("mesh file", &state.path, ImGuiInputTextFlags_EnterReturnsTrue);
-  ImGui::TextUnformatted(state.folder.string().c_str());
-  if (ImGui::BeginChild("##meshes", ImVec2(0, 130), true)) {
-    if (ImGui::Selectable("[..] up", false, ImGuiSelectableFlags_AllowDoubleClick) &&
-        ImGui::IsMouseDoubleClicked(0)) {
-      state.enter(state.folder.parent_path());
-    }
-    if (!state.listing_error.empty()) {
-      ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", state.listing_error.c_str());
-    }
-    std::filesystem::path enter;
-    for (const FolderEntry& e : state.entries) {
-      const std::string full = (state.folder / e.name).string();
-      const std::string label = e.is_folder ? "[dir] " + e.name : e.name;
-      if (ImGui::Selectable(label.c_str(), !e.is_folder && state.path == full,
-                            ImGuiSelectableFlags_AllowDoubleClick)) {
-        if (e.is_folder) {
-          if (ImGui::IsMouseDoubleClicked(0)) enter = state.folder / e.name;
-        } else {
-          state.path = full;
-          if (ImGui::IsMouseDoubleClicked(0)) confirm = true;
-        }
-      }
-    }
-    if (!enter.empty()) state.enter(enter);
-  }
-  ImGui::EndChild();
+  if (DrawFileBrowser("##meshes", state.browser, state.path, 130.0f)) confirm = true;
   ImGui::InputDouble("metres per unit", &state.metres_per_unit, 0.01, 0.1, "%.4g");
   state.metres_per_unit = std::clamp(state.metres_per_unit, 1e-6, 1e6);
   ImGui::Checkbox("flip faces (normals point out of the room)", &state.flip_faces);

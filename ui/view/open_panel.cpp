@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "ui/file_browser_widget.h"
 #include "ui/panel_message.h"
 
 namespace relume {
@@ -67,38 +68,6 @@ void drawMappingOptions(ProbeSource& m) {
   ImGui::TextDisabled("(width 0: automatic)");
 }
 
-// Returns true when a file was double-clicked (open it).
-bool drawBrowser(OpenPanelState& state) {
-  FileBrowserState& b = state.browser;
-  b.refresh();
-  ImGui::TextUnformatted(b.folder.string().c_str());
-  bool open = false;
-  if (ImGui::BeginChild("##files", ImVec2(0, 110), true)) {
-    if (ImGui::Selectable("[..] up", false, ImGuiSelectableFlags_AllowDoubleClick) &&
-        ImGui::IsMouseDoubleClicked(0)) {
-      b.up();
-    }
-    if (!b.error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", b.error.c_str());
-    std::filesystem::path enter;
-    for (const FolderEntry& e : b.entries) {
-      const std::string full = (b.folder / e.name).string();
-      const std::string label = e.is_folder ? "[dir] " + e.name : e.name;
-      const bool selected = !e.is_folder && state.path == full;
-      if (ImGui::Selectable(label.c_str(), selected, ImGuiSelectableFlags_AllowDoubleClick)) {
-        if (e.is_folder) {
-          if (ImGui::IsMouseDoubleClicked(0)) enter = b.folder / e.name;
-        } else {
-          state.path = full;
-          if (ImGui::IsMouseDoubleClicked(0)) open = true;
-        }
-      }
-    }
-    if (!enter.empty()) b.enter(enter);
-  }
-  ImGui::EndChild();
-  return open;
-}
-
 }  // namespace
 
 OpenPanelResult DrawOpenPanel(const char* title, bool* open, OpenPanelState& state,
@@ -120,7 +89,7 @@ OpenPanelResult DrawOpenPanel(const char* title, bool* open, OpenPanelState& sta
     result.open = true;
   }
   ImGui::TextDisabled("(or drop a file onto the window)");
-  if (drawBrowser(state)) result.open = true;
+  if (DrawFileBrowser("##files", state.browser, state.path, 110.0f)) result.open = true;
   if (ImGui::CollapsingHeader("mapping options", ImGuiTreeNodeFlags_DefaultOpen)) {
     drawMappingOptions(state.mapping);
   }
