@@ -4,3 +4,5 @@ add_library(relume_ui STATIC ${relume_ui_sources})
 target_link_libraries(relume_ui
   PUBLIC relume_render relume_reconstruct relume_policy
   PRIVATE PkgConfig::IMGUI PkgConfig::GLFW)
+# Help > About says which version this is.
+target_compile_definitions(relume_ui PRIVATE RELUME_VERSION_TEXT="${PROJECT_VERSION}")

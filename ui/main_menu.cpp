@@ -2,9 +2,19 @@
 
 #include <imgui.h>
 
+#include "ui/help_window.h"
 #include "ui/modelling/modelling_tools.h"
+#include "ui/panel_message.h"
 
 namespace relume {
+
+namespace {
+
+constexpr const char* kEstimateHelp =
+    "Estimate the room's materials (their reflectances) and its important lights from the "
+    "probe and the modelled room (or an imported room mesh), in the background.";
+
+}  // namespace
 
 MenuActions DrawMainMenu(PanelVisibility& panels, bool can_undo, bool can_redo, int current_tool) {
   MenuActions actions;
@@ -40,22 +50,34 @@ MenuActions DrawMainMenu(PanelVisibility& panels, bool can_undo, bool can_redo, 
     for (int t = 0; t < kToolCount; ++t) {
       const Tool tool = static_cast<Tool>(t);
       if (ImGui::MenuItem(toolName(tool), toolKey(tool), current_tool == t)) actions.tool = t;
+      ItemTooltip(toolHelp(tool));
     }
     ImGui::Separator();
     actions.estimate = ImGui::MenuItem("Estimate (reflectances, lights)");
+    ItemTooltip(kEstimateHelp);
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Help")) {
+    for (int p = 0; p < kHelpPageCount; ++p) {
+      const HelpPage page = static_cast<HelpPage>(p);
+      if (ImGui::MenuItem(helpPageTitle(page), p == 0 ? "F1" : nullptr)) actions.help_page = p;
+    }
     ImGui::EndMenu();
   }
   // A small toolbar in the bar itself: undo/redo at hand.
   ImGui::Separator();
   ImGui::BeginDisabled(!can_undo);
   if (ImGui::SmallButton("Undo")) actions.undo = true;
+  ItemTooltip("Undo the last edit (Ctrl+Z): a view change, a tool's action, a panel edit.");
   ImGui::EndDisabled();
   ImGui::BeginDisabled(!can_redo);
   if (ImGui::SmallButton("Redo")) actions.redo = true;
+  ItemTooltip("Redo (Ctrl+Shift+Z).");
   ImGui::EndDisabled();
   // The step after modelling.
   ImGui::Separator();
   if (ImGui::SmallButton("Estimate")) actions.estimate = true;
+  ItemTooltip(kEstimateHelp);
   actions.estimate_button_x =
       static_cast<int>(0.5f * (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x));
   actions.estimate_button_y =

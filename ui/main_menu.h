@@ -1,7 +1,8 @@
 #pragma once
 // The main menu bar: File (projects: New, Open, Save, Save as; Import room mesh; probes: Open,
 // Save view; Quit), Edit (Undo, Redo), View (panel toggles), Tools (the modelling tools, then
-// Estimate), and a small toolbar: Undo, Redo, Estimate (the step after modelling).
+// Estimate; each with its tooltip), Help (Getting started, Keyboard and mouse, About), and a
+// small toolbar: Undo, Redo, Estimate (the step after modelling).
 namespace relume {
 
 /// Which panels are shown; owned by the app (STYLE.md: visibility owned by the app).
@@ -29,6 +30,7 @@ struct MenuActions {
   bool import_room_mesh = false;
   bool estimate = false;  // show the Estimate panel and start an estimate
   int tool = -1;          // a Tools menu choice (Tool as int), -1: none
+  int help_page = -1;     // a Help menu choice (HelpPage as int), -1: none
   /// The centre of the toolbar's Estimate button, window pixels (for tests that click it).
   int estimate_button_x = 0, estimate_button_y = 0;
 };

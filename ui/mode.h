@@ -23,6 +23,7 @@
 #include <glm/vec2.hpp>
 
 #include "reconstruct/probe/probe_source.h"
+#include "ui/dock_layout.h"
 #include "ui/main_menu.h"
 #include "ui/modelling_document.h"
 #include "ui/project_session.h"
@@ -93,7 +94,7 @@ struct Frame {
   Frame(const std::vector<InputEvent>& frame_events, const std::vector<std::string>& frame_drops,
         InputCapture frame_capture, glm::ivec2 window_size, glm::ivec2 framebuffer_size,
         const MenuActions& frame_menu, const DocumentState& committed, DocumentState& edits,
-        ModeShared& modes_shared)
+        ModeShared& modes_shared, DockLayout& docked)
       : events(frame_events),
         drops(frame_drops),
         capture(frame_capture),
@@ -102,7 +103,8 @@ struct Frame {
         menu(frame_menu),
         doc(committed),
         edited(edits),
-        shared(modes_shared) {}
+        shared(modes_shared),
+        dock(docked) {}
 
   const std::vector<InputEvent>& events;
   const std::vector<std::string>& drops;  // files dropped on the window this frame
@@ -113,6 +115,7 @@ struct Frame {
   const DocumentState& doc;  // the committed document
   DocumentState& edited;     // this frame's edits: the difference becomes one undo step
   ModeShared& shared;
+  DockLayout& dock;  // where the panels go (PlaceDocked before a panel's Begin)
 
   // What the modes ask of the loop.
   std::string merge_key;        // the undo step's merge key (the last mode that sets one wins)

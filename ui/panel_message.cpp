@@ -12,4 +12,20 @@ void DrawPanelMessage(const std::string& message, bool is_error) {
   ImGui::PopTextWrapPos();
 }
 
+void SameLineIfFits(float width) {
+  const ImGuiStyle& style = ImGui::GetStyle();
+  const float last_right = ImGui::GetItemRectMax().x;
+  const float limit = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+  if (last_right + style.ItemSpacing.x + width <= limit) ImGui::SameLine();
+}
+
+void ItemTooltip(const char* text) {
+  if (!ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) return;
+  ImGui::BeginTooltip();
+  ImGui::PushTextWrapPos(ImGui::GetFontSize() * 28.0f);
+  ImGui::TextUnformatted(text);
+  ImGui::PopTextWrapPos();
+  ImGui::EndTooltip();
+}
+
 }  // namespace relume

@@ -21,6 +21,7 @@ bool DrawProjectDialog(bool* open, ProjectDialogState& state) {
     ImGui::End();
     return false;
   }
+  ImGui::PushTextWrapPos(0.0f);  // long texts wrap at the panel's edge
   if (state.focus_path) {
     ImGui::SetKeyboardFocusHere();
     state.focus_path = false;
@@ -34,6 +35,7 @@ bool DrawProjectDialog(bool* open, ProjectDialogState& state) {
   ImGui::SameLine();
   if (ImGui::Button("Close") && open) *open = false;
   DrawPanelMessage(state.message, state.message_is_error);
+  ImGui::PopTextWrapPos();
   ImGui::End();
   return confirm;
 }

@@ -109,6 +109,9 @@ void DrawStatusBar(const StatusBarInfo& info) {
         ImGui::TextDisabled("no probe loaded");
       }
       ImGui::TableSetColumnIndex(1);
+      // Right-aligned, so that a clipped probe summary never runs into it.
+      const float spare = ImGui::GetContentRegionAvail().x - ImGui::CalcTextSize(timing).x;
+      if (spare > 0.0f) ImGui::SetCursorPosX(ImGui::GetCursorPosX() + spare);
       ImGui::TextUnformatted(timing);
       ImGui::EndTable();
     }

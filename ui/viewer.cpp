@@ -19,6 +19,7 @@
 #include "render/render_target.h"
 #include "ui/estimate/estimate_mode.h"
 #include "ui/frame_timer.h"
+#include "ui/help_window.h"
 #include "ui/main_menu.h"
 #include "ui/mode.h"
 #include "ui/modelling/modelling_mode.h"
@@ -110,6 +111,9 @@ Expected<int> runViewer(const ViewerOptions& options) {
   ProbeDisplay display;
   FrameTimer timer;
   ModeShared shared;
+  DockLayout dock;
+  HelpState help;
+  float status_height = 0.0f;  // the status bar's, last frame (the panels end above it)
   std::string shown_title;
   const std::filesystem::path here = std::filesystem::current_path();
   std::vector<std::unique_ptr<ModeController>> modes;
@@ -185,13 +189,24 @@ Expected<int> runViewer(const ViewerOptions& options) {
     capture.keyboard_to_ui = io.WantCaptureKeyboard;
     capture.text_input = io.WantTextInput;
     MenuActions menu;
-    Frame frame(events, drops, capture, win, fb, menu, doc, edited, shared);
+    dock.begin(glm::vec2(win), ImGui::GetFrameHeight(), status_height);
+    Frame frame(events, drops, capture, win, fb, menu, doc, edited, shared, dock);
     forEachMode([&](ModeController& mode) { mode.input(frame); });
     menu = DrawMainMenu(visible, undo.canUndo(), undo.canRedo(), shared.tool);
     log.place("menu", "menu: Estimate button at " + std::to_string(menu.estimate_button_x) + "," +
                           std::to_string(menu.estimate_button_y));
     project.actions(frame);
     forEachMode([&](ModeController& mode) { mode.panels(frame); });
+    log.place("layout", dock.describe());
+    const bool help_was_open = help.open;
+    if (menu.help_page >= 0) help.show(static_cast<HelpPage>(menu.help_page));
+    for (const InputEvent& e : events) {
+      if (e.kind == InputEvent::Kind::kKey && e.action == GLFW_PRESS && e.key == GLFW_KEY_F1) {
+        help.show(HelpPage::kGettingStarted);
+      }
+    }
+    DrawHelpWindow(help);
+    if (help.open && !help_was_open) log.line("help: " + std::string(helpPageTitle(help.page)));
     if (frame.open_probe) project.openProbe(*frame.open_probe);
 
     // Every action (a tool's click or drag, a panel edit, a view change) is one undo step; one
@@ -238,6 +253,7 @@ Expected<int> runViewer(const ViewerOptions& options) {
     bar.message = newest->text();
     bar.message_is_error = newest->error();
     bar.frame_ms = timer.recentMs();
+    status_height = StatusBarHeight(bar, static_cast<float>(win.x));
     DrawStatusBar(bar);
     ImGui::Render();
 

@@ -199,7 +199,7 @@ class WindowTest : public ::testing::Test {
       GTEST_SKIP() << "needs Xvfb and xdotool (Debian packages xvfb, xdotool) on PATH";
     }
     dir_ = outputDir();
-    x_ = std::make_unique<XSession>(dir_, "1280x800x24");
+    x_ = std::make_unique<XSession>(dir_, screen_);
     ASSERT_TRUE(x_->ok()) << "Xvfb did not start: " << x_->log();
   }
 
@@ -299,6 +299,7 @@ class WindowTest : public ::testing::Test {
   }
 
   std::filesystem::path dir_, out_, err_;
+  std::string screen_ = "1280x800x24";  // the X server's screen (set before SetUp)
   std::unique_ptr<XSession> x_;
   std::chrono::milliseconds wait_timeout_ = std::chrono::seconds(60);  // waitLog's default
 };

@@ -128,6 +128,7 @@ void EstimateMode::panels(Frame& frame) {
   bool show_dialog = frame.menu.import_room_mesh;
   panel_result_ = EstimatePanelResult{};
   if (visible.estimate_panel) {
+    PlaceDocked(frame.dock, DockSide::kLeft, "Estimate", /*fill=*/true);
     EstimatePanelInput in;
     in.running = estimator_.running();
     in.progress = estimator_.progress();

@@ -375,14 +375,11 @@ void DrawOverlayOptions(EstimatePanelState& state, const EstimatePanelInput& in)
 EstimatePanelResult DrawEstimatePanel(const char* title, bool* open, ModelState& model,
                                       EstimatePanelState& state, const EstimatePanelInput& in) {
   EstimatePanelResult result;
-  const ImGuiViewport* viewport = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(10, 30), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(520, std::max(300.0f, viewport->Size.y - 70)),
-                           ImGuiCond_FirstUseEver);
   if (!ImGui::Begin(title, open, ImGuiWindowFlags_NoFocusOnAppearing)) {
     ImGui::End();
     return result;
   }
+  ImGui::PushTextWrapPos(0.0f);  // long texts wrap at the panel's edge
   const bool fold = state.fold_settings;
   state.fold_settings = false;
   DrawRoomSource(model, in, result, fold);
@@ -425,6 +422,7 @@ EstimatePanelResult DrawEstimatePanel(const char* title, bool* open, ModelState&
       ImGui::PopTextWrapPos();
     }
   }
+  ImGui::PopTextWrapPos();
   ImGui::End();
   return result;
 }

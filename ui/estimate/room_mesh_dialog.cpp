@@ -24,6 +24,7 @@ bool DrawRoomMeshDialog(bool* open, RoomMeshDialogState& state) {
     ImGui::End();
     return false;
   }
+  ImGui::PushTextWrapPos(0.0f);  // long texts wrap at the panel's edge
   bool confirm = false;
   ImGui::PushItemWidth(-130.0f);
   if (state.focus_path) {
@@ -45,6 +46,7 @@ bool DrawRoomMeshDialog(bool* open, RoomMeshDialogState& state) {
   if (ImGui::Button("Close") && open) *open = false;
   DrawPanelMessage(state.message, state.message_is_error);
   ImGui::PopItemWidth();
+  ImGui::PopTextWrapPos();
   ImGui::End();
   return confirm && !state.path.empty();
 }

@@ -52,11 +52,13 @@ void ModellingMode::panels(Frame& frame) {
   if (frame.menu.tool >= 0) options_.tool = static_cast<Tool>(frame.menu.tool);
   PanelVisibility& visible = services_.visible;
   if (visible.modelling_panel) {
+    PlaceDocked(frame.dock, DockSide::kRight, "Modelling", /*fill=*/true);
     const ModellingPanelResult result = DrawModellingPanel(
         "Modelling", &visible.modelling_panel, frame.edited.model, options_, selection_,
         solver_.solution(), solver_.error(), solver_.lastMs(), &loupe_settings_);
     if (!result.message.empty()) message_.set(result.message, false);
     if (!result.merge_key.empty()) frame.merge_key = result.merge_key;
+    services_.log.place("modelling panel", "modelling panel: " + result.anchor);
   }
   publish(frame.shared);
 }

@@ -25,21 +25,32 @@ std::string dimension(const Dimension& d) {
 
 const char* kAxisItems = "X\0Y\0Z\0";
 
-void DrawTools(ToolOptions& options) {
+void DrawTools(ToolOptions& options, std::string& anchor) {
   for (int t = 0; t < kToolCount; ++t) {
     const Tool tool = static_cast<Tool>(t);
     char label[32];
     std::snprintf(label, sizeof label, "%s (%s)", toolName(tool), toolKey(tool));
-    if (t % 4 != 0) ImGui::SameLine();
+    // A radio button: the circle, the spacing and the label.
+    const float width = ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x +
+                        ImGui::CalcTextSize(label).x;
+    if (t > 0) SameLineIfFits(width);
     if (ImGui::RadioButton(label, options.tool == tool)) options.tool = tool;
+    ItemTooltip(toolHelp(tool));
+    if (tool == Tool::kLine) {
+      const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+      anchor = "Line tool at " + std::to_string(static_cast<int>(0.5f * (lo.x + hi.x))) + "," +
+               std::to_string(static_cast<int>(0.5f * (lo.y + hi.y)));
+    }
   }
   int axis = static_cast<int>(options.line_axis);
   ImGui::SetNextItemWidth(60.0f);
   if (ImGui::Combo("line axis (X/Y/Z)", &axis, kAxisItems)) options.line_axis = Axis(axis);
-  ImGui::SameLine();
+  SameLineIfFits(ImGui::GetFrameHeight() + ImGui::CalcTextSize("vanishing (V)").x + 8.0f);
   ImGui::Checkbox("vanishing (V)", &options.show_vanishing);
-  ImGui::SameLine();
+  ItemTooltip("Extend each calibration line towards its vanishing point (V).");
+  SameLineIfFits(ImGui::GetFrameHeight() + ImGui::CalcTextSize("wireframe").x + 8.0f);
   ImGui::Checkbox("wireframe", &options.show_wireframe);
+  ItemTooltip("Draw the solved room (and an imported mesh) over the photograph.");
   if (options.tool == Tool::kBox) {
     ImGui::Checkbox("snap to walls", &options.snap_to_walls);
     ImGui::SameLine();
@@ -301,15 +312,12 @@ ModellingPanelResult DrawModellingPanel(const char* title, bool* open, ModelStat
                                         LoupeSettings* loupe) {
   ModellingPanelResult result;
   // Right-hand side below the View panel; the Open panel has the left.
-  const ImGuiViewport* viewport = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(viewport->Size.x - 440, 240), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(430, std::max(200.0f, viewport->Size.y - 280)),
-                           ImGuiCond_FirstUseEver);
   if (!ImGui::Begin(title, open, ImGuiWindowFlags_NoFocusOnAppearing)) {
     ImGui::End();
     return result;
   }
-  DrawTools(options);
+  ImGui::PushTextWrapPos(0.0f);  // long texts wrap at the panel's edge
+  DrawTools(options, result.anchor);
   if (loupe && ImGui::TreeNode("Loupe (G)")) {
     DrawLoupeSettings(*loupe);
     ImGui::TreePop();
@@ -325,6 +333,7 @@ ModellingPanelResult DrawModellingPanel(const char* title, bool* open, ModelStat
   }
   if (ImGui::CollapsingHeader("Scale")) DrawScale(model, options, result);
   if (ImGui::CollapsingHeader("Material groups")) DrawMaterials(model, result);
+  ImGui::PopTextWrapPos();
   ImGui::End();
   return result;
 }

@@ -14,6 +14,9 @@ namespace relume {
 struct ModellingPanelResult {
   std::string merge_key;  // a continuous control or text field being edited
   std::string message;    // an action's note for the status bar
+  /// Where the Line tool's button is ("Line tool at X,Y", window pixels), for tests that hover
+  /// or click it with real input.
+  std::string anchor;
 };
 
 /// `solution` is the last solve of the model (null: `solve_error` says why).

@@ -26,6 +26,25 @@ const char* toolKey(Tool tool) {
   return kKeys[static_cast<int>(tool)];
 }
 
+const char* toolHelp(Tool tool) {
+  constexpr const char* kHelp[] = {
+      "Left-drag turns the view, the wheel zooms. In every tool the right or middle button "
+      "turns the view too.",
+      "Left-drag along a straight edge of the room to draw a calibration line on the current "
+      "axis (X, Y, Z keys); drag an end to move it. Two lines on each of two axes calibrate.",
+      "Two clicks along the edge where a wall meets the floor: the wall stands on that edge.",
+      "A click on a wall's top edge: the ceiling's height (and the ceiling, the first time).",
+      "Two clicks on diagonal corners of a flat thing on a wall, the floor, the ceiling or a "
+      "box top (a window, a picture, a rug).",
+      "Two clicks on diagonal base corners on the floor (or a box top), then one for the "
+      "height: a bed, a table, a cupboard. Snaps onto nearby walls.",
+      "Two clicks on floor points a known distance apart (typed in the Scale section): the "
+      "room's size in metres.",
+      "A click on a primitive selects it (edit it in the panel, Delete removes it); drag a "
+      "handle of the selected one to move that pick."};
+  return kHelp[static_cast<int>(tool)];
+}
+
 Selection validSelection(Selection selection, const ModelState& model) {
   if (selection.line_id >= 0 && findLine(model, selection.line_id) < 0) selection.line_id = -1;
   if (selection.primitive_id >= 0 && findPrimitive(model, selection.primitive_id) < 0) {

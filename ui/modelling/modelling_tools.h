@@ -46,6 +46,8 @@ inline constexpr int kToolCount = 8;
 const char* toolName(Tool tool);
 /// The key that selects the tool ("N", "L", ...).
 const char* toolKey(Tool tool);
+/// What the tool does, in a sentence or two (its tooltip).
+const char* toolHelp(Tool tool);
 
 /// The tools' options, edited in the modelling panel (not part of the undoable document).
 struct ToolOptions {

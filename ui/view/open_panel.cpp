@@ -74,12 +74,11 @@ OpenPanelResult DrawOpenPanel(const char* title, bool* open, OpenPanelState& sta
                               const LoadProgress& progress) {
   OpenPanelResult result;
   if (state.focus_path) ImGui::SetNextWindowFocus();
-  ImGui::SetNextWindowPos(ImVec2(10, 30), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(340, 560), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin(title, open, ImGuiWindowFlags_NoFocusOnAppearing)) {
     ImGui::End();
     return result;
   }
+  ImGui::PushTextWrapPos(0.0f);   // long texts wrap at the panel's edge
   ImGui::PushItemWidth(-110.0f);  // room for the labels
   if (state.focus_path) {
     ImGui::SetKeyboardFocusHere();
@@ -103,6 +102,7 @@ OpenPanelResult DrawOpenPanel(const char* title, bool* open, OpenPanelState& sta
   }
   DrawPanelMessage(state.message, state.message_is_error);
   ImGui::PopItemWidth();
+  ImGui::PopTextWrapPos();
   ImGui::End();
   return result;
 }

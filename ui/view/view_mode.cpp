@@ -75,12 +75,14 @@ void ViewMode::panels(Frame& frame) {
   }
   ProbeDisplay& display = services_.display;
   if (visible.view_panel) {
+    PlaceDocked(frame.dock, DockSide::kRight, "View", /*fill=*/false);
     const ViewPanelResult result =
         DrawViewPanel("View", &visible.view_panel, edited, display.sharpenBusy(),
                       display.shown() ? &display.shown()->auto_exposure : nullptr);
     if (!result.merge_key.empty()) frame.merge_key = result.merge_key;
   }
   if (visible.open_panel) {
+    PlaceDocked(frame.dock, DockSide::kLeft, "Open probe", /*fill=*/false);
     const OpenPanelResult open =
         DrawOpenPanel("Open probe", &visible.open_panel, open_, display.loadProgress());
     if (open.cancel) display.cancelLoad();

@@ -18,15 +18,12 @@ void noteActive(const char* key, ViewPanelResult& result) {
 ViewPanelResult DrawViewPanel(const char* title, bool* open, ViewerSettings& settings,
                               bool sharpen_busy, const AutoExposure* automatic) {
   ViewPanelResult result;
-  const ImGuiViewport* viewport = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(viewport->Size.x - 310, 30), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(300, 0), ImGuiCond_FirstUseEver);
-  if (!ImGui::Begin(title, open,
-                    ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoFocusOnAppearing)) {
+  if (!ImGui::Begin(title, open, ImGuiWindowFlags_NoFocusOnAppearing)) {
     ImGui::End();
     return result;
   }
-  ImGui::PushItemWidth(170.0f);
+  ImGui::PushTextWrapPos(0.0f);   // long texts wrap at the panel's edge
+  ImGui::PushItemWidth(-100.0f);  // room for the labels, the rest for the controls
   ToneMap& tone = settings.tone;
   ImGui::SliderFloat("exposure", &tone.exposure_stops, -10.0f, 10.0f, "%+.2f stops");
   noteActive("exposure", result);
@@ -73,6 +70,7 @@ ViewPanelResult DrawViewPanel(const char* title, bool* open, ViewerSettings& set
   }
   camera = normalizedCamera(camera);
   ImGui::PopItemWidth();
+  ImGui::PopTextWrapPos();
   ImGui::End();
   return result;
 }
