@@ -8,12 +8,13 @@
 
 namespace relume {
 
-DockColumns dockColumns(float width) {
+DockColumns dockColumns(float width, float left_wish, float right_wish) {
   DockColumns c;
-  c.left = std::clamp(0.22f * width, 230.0f, 440.0f);
-  c.right = std::clamp(0.27f * width, 280.0f, 480.0f);
-  // The panorama keeps at least half of a narrow window.
-  const float most = std::max(0.0f, 0.5f * width - 2.0f * DockLayout::kGap);
+  c.left = std::max(std::clamp(0.22f * width, 230.0f, 440.0f), left_wish);
+  c.right = std::max(std::clamp(0.27f * width, 280.0f, 480.0f), right_wish);
+  // The panorama keeps at least half of a narrow window (or kMostWithWishes, for a wide panel).
+  const float share = left_wish > 0.0f || right_wish > 0.0f ? kMostWithWishes : 0.5f;
+  const float most = std::max(0.0f, share * width - 2.0f * DockLayout::kGap);
   const float both = c.left + c.right;
   if (both > most && both > 0.0f) {
     c.left *= most / both;
@@ -26,13 +27,16 @@ void DockLayout::begin(glm::vec2 size, float top, float bottom) {
   size_ = size;
   top_ = top;
   bottom_ = bottom;
-  columns_ = dockColumns(size.x);
+  columns_ = dockColumns(size.x, wish_[0], wish_[1]);
+  wish_[0] = wish_[1] = 0.0f;
   next_y_[0] = next_y_[1] = top + kGap;
   placed_.clear();
 }
 
-DockRect DockLayout::place(DockSide side, const std::string& name, float wanted, bool fill) {
+DockRect DockLayout::place(DockSide side, const std::string& name, float wanted, bool fill,
+                           float width_wish) {
   const int i = side == DockSide::kLeft ? 0 : 1;
+  wish_[i] = std::max(wish_[i], width_wish);
   const float width = i == 0 ? columns_.left : columns_.right;
   const float floor = size_.y - bottom_ - kGap;  // the column's lower end
   const float y = next_y_[i];
@@ -61,7 +65,8 @@ std::string DockLayout::describe() const {
   return out;
 }
 
-void PlaceDocked(DockLayout& layout, DockSide side, const char* name, bool fill) {
+void PlaceDocked(DockLayout& layout, DockSide side, const char* name, bool fill,
+                 float width_wish) {
   // The content's height the frame before (title bar and padding included); before its first
   // frame a panel takes a third of the window's height, which its content corrects next frame.
   float wanted = layout.window().y / 3.0f;
@@ -71,7 +76,7 @@ void PlaceDocked(DockLayout& layout, DockSide side, const char* name, bool fill)
                                      window->TitleBarHeight();
     if (window->Collapsed) fill = false;
   }
-  const DockRect rect = layout.place(side, name, wanted, fill);
+  const DockRect rect = layout.place(side, name, wanted, fill, width_wish);
   ImGui::SetNextWindowPos(ImVec2(rect.pos.x, rect.pos.y), ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(rect.size.x, rect.size.y), ImGuiCond_Always);
 }

@@ -22,11 +22,15 @@ struct DockRect {
 
 /// The columns' widths for a window `width` wide: the left one (the Open probe and Estimate
 /// panels) about a fifth, the right one (View, Modelling: the tools) about a quarter, each within
-/// bounds a panel's controls need, and together never more than half the window.
+/// bounds a panel's controls need, and together never more than half the window. A column
+/// holding a panel that wishes to be wider (the Estimate panel's tables: `left_wish`,
+/// `right_wish`, 0 for none) gets that width, and then the two together take at most
+/// kMostWithWishes of the window.
 struct DockColumns {
   float left = 0.0f, right = 0.0f;
 };
-DockColumns dockColumns(float width);
+inline constexpr float kMostWithWishes = 0.62f;
+DockColumns dockColumns(float width, float left_wish = 0.0f, float right_wish = 0.0f);
 
 class DockLayout {
  public:
@@ -36,7 +40,9 @@ class DockLayout {
   /// The rect of the next panel in `side`'s column: `wanted` high (its content, title bar
   /// included) when it fits, the rest of the column when it fills (at least kMinFill when there
   /// is that much). `name` is kept for the log.
-  DockRect place(DockSide side, const std::string& name, float wanted, bool fill);
+  /// `width_wish` (0: none): the panel would like its column this wide (from the next frame).
+  DockRect place(DockSide side, const std::string& name, float wanted, bool fill,
+                 float width_wish = 0.0f);
   /// The panels placed this frame, in order.
   struct Placed {
     std::string name;
@@ -56,11 +62,13 @@ class DockLayout {
   float top_ = 0.0f, bottom_ = 0.0f;
   DockColumns columns_;
   float next_y_[2] = {0.0f, 0.0f};
+  float wish_[2] = {0.0f, 0.0f};  // the widest wishes so far (the next frame's columns)
   std::vector<Placed> placed_;
 };
 
 /// Places the ImGui window `name`, drawn next, in `side`'s column of `layout` (its height from
 /// its content the frame before when it does not fill). Needs an ImGui frame.
-void PlaceDocked(DockLayout& layout, DockSide side, const char* name, bool fill);
+void PlaceDocked(DockLayout& layout, DockSide side, const char* name, bool fill,
+                 float width_wish = 0.0f);
 
 }  // namespace relume

@@ -19,6 +19,9 @@ void SameLineIfFits(float width) {
   if (last_right + style.ItemSpacing.x + width <= limit) ImGui::SameLine();
 }
 
+NoTextWrap::NoTextWrap() { ImGui::PushTextWrapPos(-1.0f); }
+NoTextWrap::~NoTextWrap() { ImGui::PopTextWrapPos(); }
+
 void ItemTooltip(const char* text) {
   if (!ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) return;
   ImGui::BeginTooltip();

@@ -189,6 +189,45 @@ class XSession {
   std::unique_ptr<Child> xvfb_;
 };
 
+/// A panel of the window's docked layout, as relume logs it with test hooks (window pixels).
+struct PanelRect {
+  std::string name;
+  int x = 0, y = 0, w = 0, h = 0;
+};
+
+struct Layout {
+  int width = 0, height = 0, status_top = 0;
+  std::vector<PanelRect> panels;
+  const PanelRect* find(const std::string& name) const {
+    for (const PanelRect& p : panels) {
+      if (p.name == name) return &p;
+    }
+    return nullptr;
+  }
+};
+
+/// The last "layout WxH (status bar at S): NAME X,Y WxH; ..." line of `log`.
+inline std::optional<Layout> lastLayout(const std::string& log) {
+  const std::regex line("layout ([0-9]+)x([0-9]+) \\(status bar at ([0-9]+)\\):([^\n]*)");
+  std::optional<Layout> found;
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), line); it != std::sregex_iterator();
+       ++it) {
+    Layout layout;
+    layout.width = std::stoi((*it)[1]);
+    layout.height = std::stoi((*it)[2]);
+    layout.status_top = std::stoi((*it)[3]);
+    const std::string panels = (*it)[4];
+    const std::regex panel(" ([A-Za-z ]+) (-?[0-9]+),(-?[0-9]+) ([0-9]+)x([0-9]+);");
+    for (auto p = std::sregex_iterator(panels.begin(), panels.end(), panel);
+         p != std::sregex_iterator(); ++p) {
+      layout.panels.push_back({(*p)[1], std::stoi((*p)[2]), std::stoi((*p)[3]), std::stoi((*p)[4]),
+                               std::stoi((*p)[5])});
+    }
+    found = layout;
+  }
+  return found;
+}
+
 /// The fixture of the window tests: a private 1280x800 X server (the test is skipped without
 /// Xvfb and xdotool), the test's output folder, and the real relume window (RELUME_BINARY)
 /// started there and driven with real X input. What relume prints is how the tests follow it.
@@ -267,6 +306,14 @@ class WindowTest : public ::testing::Test {
       found = glm::ivec2(std::stoi((*it)[1]), std::stoi((*it)[2]));
     }
     return found;
+  }
+
+  /// Clicks the close button of the docked panel `name` (from the last layout logged).
+  void closePanel(const std::string& window, const std::string& name) {
+    const std::optional<Layout> layout = lastLayout(log());
+    const PanelRect* panel = layout ? layout->find(name) : nullptr;
+    ASSERT_NE(panel, nullptr) << "no panel " << name << " in the layout:\n" << log();
+    click(window, {panel->x + panel->w - 12, panel->y + 9});
   }
 
   /// A left click at window pixel `at`, with pauses so that a frame sees each event.

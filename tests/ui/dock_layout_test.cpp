@@ -20,6 +20,24 @@ TEST(DockLayout, ColumnsLeaveThePanoramaTheLargerPart) {
   EXPECT_LE(dockColumns(3840.0f).right, 480.0f);
 }
 
+// A panel that wishes for a wider column gets it from the next frame, within kMostWithWishes.
+TEST(DockLayout, AWideningWishTakesAtMostItsShare) {
+  for (const float width : {1024.0f, 1280.0f, 1920.0f}) {
+    const DockColumns plain = dockColumns(width);
+    const DockColumns wide = dockColumns(width, 470.0f, 0.0f);
+    EXPECT_GT(wide.left, plain.left) << width;
+    EXPECT_LE(wide.left + wide.right, kMostWithWishes * width) << width;
+  }
+  EXPECT_FLOAT_EQ(dockColumns(1920.0f, 470.0f, 0.0f).left, 470.0f);  // room enough: as wished
+  DockLayout dock;
+  dock.begin({1280.0f, 720.0f}, 19.0f, 44.0f);
+  const float before = dock.place(DockSide::kLeft, "Estimate", 0.0f, true, 470.0f).size.x;
+  dock.begin({1280.0f, 720.0f}, 19.0f, 44.0f);
+  const float after = dock.place(DockSide::kLeft, "Estimate", 0.0f, true, 470.0f).size.x;
+  EXPECT_LT(before, after);
+  EXPECT_GT(after, 440.0f);
+}
+
 TEST(DockLayout, PanelsStackFitThenFill) {
   DockLayout dock;
   dock.begin({1024.0f, 700.0f}, 19.0f, 44.0f);

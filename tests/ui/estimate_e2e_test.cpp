@@ -248,7 +248,7 @@ TEST_F(EstimateE2E, EstimateAnImportedRoomSwitchOverlaysUndoASettingReestimateAn
   EXPECT_GE(std::stoi(done[4]), 1);  // the window
   // Close the Modelling panel (its title bar's close button; nothing to model in an imported
   // room), widen the view and turn it towards the box and the window.
-  click(window, {1258, 249});
+  ASSERT_NO_FATAL_FAILURE(closePanel(window, "Modelling"));
   x_->xdotool({"mousemove", "--window", window, "1000", "400", "sleep", "0.3"});
   keys({"minus", "minus", "minus", "Left", "Left"});
   std::this_thread::sleep_for(500ms);
@@ -354,6 +354,7 @@ TEST_F(EstimateE2E, ImportARoomMeshInTheWindowThenUndoIt) {
   click(window, *anchor("menu: Estimate button"));
   ASSERT_TRUE(waitLog("estimate failed: "));
   ASSERT_TRUE(waitLog("Import mesh button at"));
+  std::this_thread::sleep_for(1s);  // the docked panel has its width and height
   click(window, *anchor("Import mesh button"));
   // The dialog's path field has the focus: type the file, Enter imports it.
   std::this_thread::sleep_for(300ms);
@@ -399,7 +400,7 @@ TEST_F(EstimateE2E, BlenderRoomImportedAndEstimated) {
   ASSERT_FALSE(window.empty()) << readFile(err_);
   ASSERT_TRUE(waitLog("relume: loaded "));
   ASSERT_TRUE(estimateFromToolbar(window, 120s));
-  click(window, {1258, 249});  // close the Modelling panel
+  ASSERT_NO_FATAL_FAILURE(closePanel(window, "Modelling"));  // close the Modelling panel
   x_->xdotool({"mousemove", "--window", window, "1000", "400", "sleep", "0.3"});
   keys({"minus", "minus", "Up", "Up"});
   std::this_thread::sleep_for(500ms);
@@ -429,8 +430,9 @@ TEST_F(EstimateE2E, HotelRoomSampleReflectanceOverlay) {
   const std::string out = log();
   ASSERT_TRUE(std::regex_search(out, done, std::regex("estimate: done: ([0-9]+) patches")));
   EXPECT_GT(std::stoi(done[1]), 1000);
-  click(window, {1258, 249});       // close the Modelling panel: more of the photograph
-  std::this_thread::sleep_for(2s);  // frames with the reflectance overlay
+  ASSERT_NO_FATAL_FAILURE(
+      closePanel(window, "Modelling"));  // close the Modelling panel: more of the photograph
+  std::this_thread::sleep_for(2s);       // frames with the reflectance overlay
   screenshot(window, "estimate-hotel-room.png");
   keys({"o", "o", "o", "o"});
   ASSERT_TRUE(waitLog("estimate overlay: off"));

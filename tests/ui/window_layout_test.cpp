@@ -19,45 +19,9 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using test::Child;
+using test::Layout;
+using test::PanelRect;
 using test::readFile;
-
-struct PanelRect {
-  std::string name;
-  int x = 0, y = 0, w = 0, h = 0;
-};
-
-struct Layout {
-  int width = 0, height = 0, status_top = 0;
-  std::vector<PanelRect> panels;
-  const PanelRect* find(const std::string& name) const {
-    for (const PanelRect& p : panels) {
-      if (p.name == name) return &p;
-    }
-    return nullptr;
-  }
-};
-
-// The last "layout WxH (status bar at S): NAME X,Y WxH; ..." line of `log`.
-std::optional<Layout> lastLayout(const std::string& log) {
-  const std::regex line("layout ([0-9]+)x([0-9]+) \\(status bar at ([0-9]+)\\):([^\n]*)");
-  std::optional<Layout> found;
-  for (auto it = std::sregex_iterator(log.begin(), log.end(), line); it != std::sregex_iterator();
-       ++it) {
-    Layout layout;
-    layout.width = std::stoi((*it)[1]);
-    layout.height = std::stoi((*it)[2]);
-    layout.status_top = std::stoi((*it)[3]);
-    const std::string panels = (*it)[4];
-    const std::regex panel(" ([A-Za-z ]+) (-?[0-9]+),(-?[0-9]+) ([0-9]+)x([0-9]+);");
-    for (auto p = std::sregex_iterator(panels.begin(), panels.end(), panel);
-         p != std::sregex_iterator(); ++p) {
-      layout.panels.push_back({(*p)[1], std::stoi((*p)[2]), std::stoi((*p)[3]), std::stoi((*p)[4]),
-                               std::stoi((*p)[5])});
-    }
-    found = layout;
-  }
-  return found;
-}
 
 class WindowLayout : public test::WindowTest {
  protected:
@@ -100,7 +64,7 @@ TEST_F(WindowLayout, PanelsDockedAt1024x700And1920x1080) {
     x_->xdotool({"mousemove", "--window", window, std::to_string(size.x / 2),
                  std::to_string(size.y / 2), "sleep", "0.3"});
     std::this_thread::sleep_for(500ms);
-    const std::optional<Layout> layout = lastLayout(log());
+    const std::optional<Layout> layout = test::lastLayout(log());
     ASSERT_TRUE(layout.has_value()) << log();
     EXPECT_EQ(layout->width, size.x);
     EXPECT_EQ(layout->height, size.y);

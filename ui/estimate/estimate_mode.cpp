@@ -128,7 +128,9 @@ void EstimateMode::panels(Frame& frame) {
   bool show_dialog = frame.menu.import_room_mesh;
   panel_result_ = EstimatePanelResult{};
   if (visible.estimate_panel) {
-    PlaceDocked(frame.dock, DockSide::kLeft, "Estimate", /*fill=*/true);
+    // Its tables (materials, iterations, lights) want about 36 characters.
+    PlaceDocked(frame.dock, DockSide::kLeft, "Estimate", /*fill=*/true,
+                36.0f * ImGui::GetFontSize());
     EstimatePanelInput in;
     in.running = estimator_.running();
     in.progress = estimator_.progress();

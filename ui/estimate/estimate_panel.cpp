@@ -190,6 +190,7 @@ void DrawMaterials(const EstimateResult& r) {
   const std::vector<MaterialGroup>& groups = r.materials();
   constexpr ImGuiTableFlags kFlags =
       ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingFixedFit;
+  const NoTextWrap no_wrap;  // numbers are clipped at their cells, not broken
   if (!ImGui::BeginTable("##materials", 6, kFlags)) return;
   ImGui::TableSetupColumn("");
   ImGui::TableSetupColumn("material");
@@ -250,6 +251,7 @@ void DrawIterations(const EstimateResult& r) {
                                      ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_ScrollX;
   const float height =
       (static_cast<float>(refl.materials.size()) + 2.6f) * ImGui::GetTextLineHeightWithSpacing();
+  const NoTextWrap no_wrap;  // numbers are clipped at their cells, not broken
   if (!ImGui::BeginTable("##iterations", columns, kFlags, ImVec2(0.0f, height))) return;
   ImGui::TableSetupScrollFreeze(1, 1);
   ImGui::TableSetupColumn("material");
@@ -295,6 +297,7 @@ void DrawLights(const EstimateResult& r, EstimatePanelState& state, EstimatePane
                                      ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_ScrollY;
   const float height = std::min(8.0f, static_cast<float>(lights.lights.size()) + 1.5f) *
                        ImGui::GetTextLineHeightWithSpacing();
+  const NoTextWrap no_wrap;  // numbers are clipped at their cells, not broken
   if (!ImGui::BeginTable("##lights", 6, kFlags, ImVec2(0.0f, height))) return;
   ImGui::TableSetupColumn("#");
   ImGui::TableSetupColumn("share");

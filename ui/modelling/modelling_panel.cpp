@@ -80,6 +80,7 @@ void DrawLines(ModelState& model, Selection& selection, const RoomSolution* solu
                                      ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingFixedFit;
   const float height = std::min(8.0f, static_cast<float>(model.lines.size()) + 1.5f) *
                        ImGui::GetTextLineHeightWithSpacing();
+  const NoTextWrap no_wrap;  // numbers are clipped at their cells, not broken
   if (!ImGui::BeginTable("##lines", 4, kFlags, ImVec2(0.0f, height))) return;
   ImGui::TableSetupColumn("line");
   ImGui::TableSetupColumn("axis");
@@ -156,6 +157,7 @@ void DrawPrimitives(ModelState& model, Selection& selection, const RoomSolution*
                                      ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingFixedFit;
   const float height = std::min(8.0f, static_cast<float>(model.primitives.size()) + 1.5f) *
                        ImGui::GetTextLineHeightWithSpacing();
+  const NoTextWrap no_wrap;  // numbers are clipped at their cells, not broken
   if (!ImGui::BeginTable("##primitives", 3, kFlags, ImVec2(0.0f, height))) return;
   ImGui::TableSetupColumn("primitive");
   ImGui::TableSetupColumn("material");
