@@ -35,14 +35,9 @@ std::string windowTitle(const ProjectSession& session, const DocumentState& doc,
 }
 
 ProbeSource projectProbeOf(const ProbeSource& source, const LoadedProbe* loaded) {
+  // Nothing loaded: the source as it is (a project file holds a mapping still to guess, a circle
+  // still to detect and an automatic width as well).
   ProbeSource p = loaded ? resolvedSource(*loaded) : source;
-  if (!loaded) {
-    // Nothing to resolve against: what format 1 assumes for a field it does not hold.
-    const ProbeSource defaults = defaultProjectProbe();
-    if (!p.mapping) p.mapping = defaults.mapping;
-    if (!p.circle) p.detect_circle = defaults.detect_circle;
-    if (p.latlong_width == 0) p.latlong_width = defaults.latlong_width;
-  }
   std::error_code ec;
   p.path = source.path.empty() ? fs::path() : fs::absolute(source.path, ec);
   return p;

@@ -1,7 +1,9 @@
 #pragma once
 // The scene project (DESIGN.md section 2): the inputs of every arrow, saved as one JSON file
-// (docs/project-format.md, format version 1). Everything else (the lat-long map, the
-// calibration, the room model) is derived from it and can be recomputed.
+// (docs/project-format.md, format version 2; version 1 files still open). Everything else (the
+// lat-long map, the calibration, the room model) is derived from it and can be recomputed.
+// One field table (project_fields.h) declares every member of the file: the reader, the writer
+// and the unknown-field warnings are walks of it.
 //
 // Picks are stored as unit directions in the probe's frame (reconstruct/probe/latlong.h: +Z up,
 // +Y forward), never as pixels of the view they were picked in, so a solve never depends on the
@@ -24,8 +26,8 @@
 
 namespace relume {
 
-/// The newest project format this build reads and the one it writes.
-inline constexpr int kProjectFormatVersion = 1;
+/// The newest project format this build reads (it reads 1 as well) and the one it writes.
+inline constexpr int kProjectFormatVersion = 2;
 
 /// The last view, so reopening a project restores what the user was looking at.
 struct ProjectView {
@@ -71,15 +73,18 @@ struct RadiometrySettings {
   bool operator==(const RadiometrySettings&) const = default;
 };
 
-/// A new project's probe, and what a format-1 file's probe fields default to: an equirect
-/// panorama converted at 2048 wide, a disc mapping's circle the inscribed one (not detected).
+/// A new project's probe, and what a file's missing optional probe fields default to: an
+/// equirect panorama converted at 2048 wide, a disc mapping's circle the inscribed one (not
+/// detected).
 ProbeSource defaultProjectProbe();
 
 struct Project {
+  /// The version of the file it was read from; saveProject always writes kProjectFormatVersion.
   int format_version = kProjectFormatVersion;
-  /// The probe photograph and how to read it. A project's probe is resolved when it is saved
-  /// from the window (resolvedSource: the mapping, the circle and the lat-long width as they were
-  /// found), so reopening it guesses and detects nothing.
+  /// The probe photograph and how to read it. The window stores it resolved when it has been
+  /// shown (resolvedSource: the mapping, the circle and the lat-long width as they were found),
+  /// so reopening it guesses and detects nothing; a source not yet resolved (mapping to guess,
+  /// circle to detect, width automatic) is saved as it is.
   ProbeSource probe = defaultProjectProbe();
   std::vector<ModelLine> lines;
   std::optional<KnownDistance> scale;
@@ -105,12 +110,24 @@ struct Project {
 Expected<Project> loadProject(const std::filesystem::path& path,
                               std::vector<std::string>* warnings = nullptr);
 
-/// Writes the project as pretty JSON (2-space indent), atomically (temporary file + rename), the
-/// probe path relative to the project file's folder. save -> load is exact. A project that would
+/// Writes the project as pretty JSON (2-space indent) in format kProjectFormatVersion,
+/// atomically (temporary file + rename), the probe path relative to the project file's folder.
+/// save -> load is exact. A project that would
 /// not load back is refused with the field named: duplicate ids, a support or snap naming a
 /// missing primitive or one of the wrong kind, a material index out of range, a zero or
 /// non-unit pick direction (docs/project-format.md, "Primitives").
 Status saveProject(const Project& project, const std::filesystem::path& path);
+
+/// One member of a project file, as the field table that reads and writes it describes it.
+struct ProjectFieldInfo {
+  std::string path;       // as docs/project-format.md writes it: "probe.circle.centre",
+                          // "lines[i].a", "primitives[i].picks[k].dir"
+  bool required = false;  // required wherever its kind uses it
+};
+
+/// Every member a file of format `version` (1 .. kProjectFormatVersion) may have, in the order
+/// written; empty for another version.
+std::vector<ProjectFieldInfo> projectFieldInfo(int version);
 
 /// The autosave file beside a project: "room.relume.json" -> "room.relume.autosave.json".
 std::filesystem::path autosavePath(const std::filesystem::path& project);

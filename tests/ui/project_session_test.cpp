@@ -52,11 +52,31 @@ TEST(ProjectSession, TheProjectKeepsTheProbeAsResolved) {
   EXPECT_EQ(stored.circle, loaded.geometry.circle);
   EXPECT_FALSE(stored.detect_circle);
   EXPECT_EQ(stored.latlong_width, 360);
-  // Nothing loaded: what a format-1 project assumes for what is still open.
+  // Nothing loaded: the source as it is, still to guess, detect and size (format 2 holds that).
   const ProbeSource unresolved = projectProbeOf(shown_source, nullptr);
-  EXPECT_EQ(unresolved.mapping, defaultProjectProbe().mapping);
-  EXPECT_FALSE(unresolved.detect_circle);
-  EXPECT_EQ(unresolved.latlong_width, defaultProjectProbe().latlong_width);
+  EXPECT_TRUE(unresolved.path.is_absolute());
+  EXPECT_FALSE(unresolved.mapping.has_value());
+  EXPECT_FALSE(unresolved.circle.has_value());
+  EXPECT_TRUE(unresolved.detect_circle);
+  EXPECT_EQ(unresolved.latlong_width, 0);
+}
+
+// An untitled session whose probe never loaded saves its source unresolved, and reopening the
+// project gives back the same source (nothing was guessed in its place).
+TEST(ProjectSession, AnUnresolvedProbeIsSavedAsItIs) {
+  const fs::path file = test::outputDir() / "unresolved.relume.json";
+  DocumentState doc = documentWithALine();
+  ProjectSession session = newProjectSession(doc.settings.probe, nullptr);
+  ASSERT_FALSE(session.base.probe.mapping.has_value());
+  const Status saved = saveProjectTo(session, doc, file);
+  ASSERT_TRUE(saved.ok()) << saved.message();
+  Expected<OpenedProject> opened = openProjectFile(file, ViewerSettings{});
+  ASSERT_TRUE(opened.ok()) << opened.error().message;
+  EXPECT_EQ(opened->session.base.probe, session.base.probe);
+  EXPECT_FALSE(opened->doc.settings.probe.mapping.has_value());
+  EXPECT_TRUE(opened->doc.settings.probe.detect_circle);
+  EXPECT_EQ(opened->doc.settings.probe.latlong_width, 0);
+  EXPECT_FALSE(hasUnsavedChanges(opened->session, opened->doc));
 }
 
 TEST(ProjectSession, SaveThenOpenRestoresTheDocument) {

@@ -1,6 +1,7 @@
 // The scene project file (reconstruct/scene/project.h, docs/project-format.md): exact round trips,
 // relative probe paths, defaults, forward-compatible warnings, an Error naming the field for
-// every kind of malformed input, atomic saves and the autosave choice.
+// every kind of malformed input (in format 1 and 2), atomic saves and the autosave choice. The
+// format-2 changes and the field table: tests/reconstruct/scene/project_format_test.cpp.
 #include "reconstruct/scene/project.h"
 
 #include <algorithm>
@@ -28,7 +29,7 @@ namespace fs = std::filesystem;
 const auto& writeText = test::writeBytes;
 const auto& readText = test::readBytes;
 
-// A valid project touching every field; malformed cases replace one piece of it.
+// A valid format-1 project touching every field; malformed cases replace one piece of it.
 const std::string kValid = R"({
   "format_version": 1,
   "probe": {
@@ -200,7 +201,7 @@ TEST(Project, RoundTripOfEveryFieldIsExact) {
   ASSERT_TRUE(saveProject(*loaded, again));
   EXPECT_EQ(readText(again), first);
   // Pretty JSON with a 2-space indent, in the documented order.
-  EXPECT_EQ(first.rfind("{\n  \"format_version\": 1,\n  \"probe\": {\n    \"path\": ", 0), 0u)
+  EXPECT_EQ(first.rfind("{\n  \"format_version\": 2,\n  \"probe\": {\n    \"path\": ", 0), 0u)
       << first;
 }
 
@@ -300,7 +301,14 @@ TEST(Project, MissingOptionalFieldsTakeDefaults) {
   Expected<Project> loaded = loadProject(file);
   ASSERT_TRUE(loaded) << loaded.error().message;
   Project expected;
+  expected.format_version = 1;
   expected.probe.path = file.parent_path() / "p.exr";
+  EXPECT_TRUE(*loaded == expected);
+  // Format 2: the same defaults.
+  writeText(file, R"({"format_version": 2, "probe": {"path": "p.exr", "mapping": "equirect"}})");
+  loaded = loadProject(file);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  expected.format_version = 2;
   EXPECT_TRUE(*loaded == expected);
 }
 
@@ -540,7 +548,7 @@ TEST(Project, EveryMalformedFieldIsNamed) {
       {"\"mirrorball\"", "\"fisheye\"", "probe.mapping: unknown mapping 'fisheye'"},
       {"\"two_points\"", "\"two_pints\"", "scale.kind: unknown kind 'two_pints'"},
       {"\"format_version\": 1", "\"format_version\": 7",
-       "format_version: format_version 7 is newer than this Relume understands (1)"},
+       "format_version: format_version 7 is newer than this Relume understands (2)"},
       {"\"format_version\": 1", "\"format_version\": 0", "format_version: expected 1 or more"},
       {"\"id\": 7", "\"id\": 4", "lines[1].id: duplicate id 4"},
       {"\"metres\": 2.5", "\"metres\": -2", "scale.metres: expected a positive distance"},
@@ -618,12 +626,20 @@ TEST(Project, EveryMalformedFieldIsNamed) {
        "primitives[1].kind: a second floor (a room has one)"},
   };
   const fs::path file = test::outputDir() / "room.relume.json";
-  for (const Malformed& c : cases) {
-    writeText(file, replaced(kValid, c.from, c.to));
-    Expected<Project> loaded = loadProject(file);
-    ASSERT_FALSE(loaded) << "accepted: " << c.to;
-    EXPECT_EQ(loaded.error().message.rfind(file.string() + ": " + c.message, 0), 0u)
-        << "got: " << loaded.error().message << "\nwanted: " << c.message;
+  // The same document as format 2 gives the same errors (its room mesh and probe spellings are
+  // tested in project_format_test.cpp).
+  const std::string version2 = replaced(kValid, "\"format_version\": 1", "\"format_version\": 2");
+  for (const std::string& valid : {kValid, version2}) {
+    for (const Malformed& c : cases) {
+      if (valid == version2 && std::string(c.from).find("format_version") != std::string::npos) {
+        continue;
+      }
+      writeText(file, replaced(valid, c.from, c.to));
+      Expected<Project> loaded = loadProject(file);
+      ASSERT_FALSE(loaded) << "accepted: " << c.to;
+      EXPECT_EQ(loaded.error().message.rfind(file.string() + ": " + c.message, 0), 0u)
+          << "got: " << loaded.error().message << "\nwanted: " << c.message;
+    }
   }
   writeText(file, "[1, 2]");
   Expected<Project> loaded = loadProject(file);
@@ -781,6 +797,12 @@ TEST(Project, RoomMeshAndRadiometryRoundTripWithARelativeMeshPath) {
   ASSERT_TRUE(saveProject(project, file)) << saveProject(project, file).message();
   EXPECT_NE(readText(file).find("\"path\": \"scans/room.obj\""), std::string::npos)
       << readText(file);
+  // Format 2: the probe's orientation in the mesh is an object, as the probe's own.
+  EXPECT_NE(readText(file).find("\"probe_orientation\": {\n      \"yaw_deg\": 12.5,\n      "
+                                "\"pitch_deg\": -3.0,\n      \"roll_deg\": 0.1\n    }"),
+            std::string::npos)
+      << readText(file);
+  EXPECT_EQ(readText(file).find("probe_yaw_deg"), std::string::npos);
   Expected<Project> loaded = loadProject(file);
   ASSERT_TRUE(loaded) << loaded.error().message;
   ASSERT_TRUE(loaded->room_mesh.has_value());
@@ -859,9 +881,15 @@ TEST(Project, BadRoomMeshAndRadiometryValuesNameTheField) {
        "room_mesh.probe_centre: more than 100 km from the origin: not a room in metres"},
       {R"("room_mesh": {"path": "r.obj", "probe_yaw_deg": "north"},)",
        "room_mesh.probe_yaw_deg: expected a number"},
+      // Format 2 (the version replaced below): the orientation as an object.
+      {R"("format_version": 2, "room_mesh": {"path": "r.obj", "probe_orientation": {"roll_deg": []}},)",
+       "room_mesh.probe_orientation.roll_deg: expected a number"},
+      {R"("format_version": 2, "room_mesh": {"path": "r.obj", "probe_orientation": 3},)",
+       "room_mesh.probe_orientation: expected an object"},
   };
   for (const auto& c : cases) {
-    writeText(file, replaced(kValid, head, head + c.insert));
+    const bool version2 = c.insert.rfind("\"format_version\": 2", 0) == 0;
+    writeText(file, replaced(kValid, head, version2 ? c.insert : head + c.insert));
     Expected<Project> loaded = loadProject(file);
     ASSERT_FALSE(loaded) << c.insert;
     EXPECT_NE(loaded.error().message.find(c.expected), std::string::npos)
