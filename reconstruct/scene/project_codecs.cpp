@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -120,32 +121,36 @@ std::string relativeTo(const fs::path& path, const fs::path& folder) {
 
 }  // namespace
 
-Codec<double> real(std::function<bool(double)> ok, std::string what) {
-  return scalar<double>(
-      [ok, what](const Json& v, const std::string& p, const Reading&) {
-        const double x = number(v, p);
+namespace {
+
+// A number read by `get` (number, numberFloat, integer), checked by `ok` when given.
+template <class V>
+Codec<V> checked(V (*get)(const Json&, const std::string&), Json (*put)(const V&),
+                 std::function<bool(V)> ok, std::string what) {
+  return scalar<V>(
+      [get, ok, what](const Json& v, const std::string& p, const Reading&) {
+        const V x = get(v, p);
         range(!ok || ok(x), p, what);
         return x;
       },
-      [](const double& x) { return Json(x); });
+      put);
+}
+template <class V>
+Json plain(const V& x) {
+  return Json(x);
+}
+Json shortestOf(const float& x) { return Json(shortest(x)); }
+
+}  // namespace
+
+Codec<double> real(std::function<bool(double)> ok, std::string what) {
+  return checked<double>(number, plain<double>, std::move(ok), std::move(what));
 }
 Codec<float> realFloat(std::function<bool(float)> ok, std::string what) {
-  return scalar<float>(
-      [ok, what](const Json& v, const std::string& p, const Reading&) {
-        const float x = numberFloat(v, p);
-        range(!ok || ok(x), p, what);
-        return x;
-      },
-      [](const float& x) { return Json(shortest(x)); });
+  return checked<float>(numberFloat, shortestOf, std::move(ok), std::move(what));
 }
 Codec<int> whole(std::function<bool(int)> ok, std::string what) {
-  return scalar<int>(
-      [ok, what](const Json& v, const std::string& p, const Reading&) {
-        const int x = integer(v, p);
-        range(!ok || ok(x), p, what);
-        return x;
-      },
-      [](const int& x) { return Json(x); });
+  return checked<int>(integer, plain<int>, std::move(ok), std::move(what));
 }
 Codec<bool> boolean() {
   return scalar<bool>(

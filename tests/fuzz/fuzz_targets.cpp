@@ -81,7 +81,10 @@ void project(const uint8_t* data, size_t size) {
   }
   const auto again = loadProject(saved);
   if (!again) invariantBroken("a saved project does not load: " + again.error().message);
-  if (!(*again == *loaded)) invariantBroken("a saved project loads back different");
+  // The format version is the file's, not the user's work: a format-1 file saves as format 2.
+  Project expected = *loaded;
+  expected.format_version = again->format_version;
+  if (!(*again == expected)) invariantBroken("a saved project loads back different");
 }
 
 // A project loaded and solved as `relume solve` does: the joint solve with its covariance

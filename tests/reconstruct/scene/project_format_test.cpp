@@ -10,10 +10,10 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
 #include "reconstruct/scene/project.h"
+#include "support/project_examples.h"
 #include "support/test_support.h"
 
 namespace relume {
@@ -33,59 +33,9 @@ Project asVersion(Project project, int version) {
 
 // Every member different from its default, so that a member the reader skipped shows.
 Project everyMemberSet(const fs::path& dir) {
-  Project p;
-  p.probe.path = dir / "probes" / "room.exr";
-  p.probe.mapping = ProbeMapping::kMirrorBallPerspective;
-  p.probe.circle = BallCircle{{511.25f, 383.7f}, 301.123f};
-  p.probe.camera_fov_y_deg = 17.3f;
-  p.probe.blind_spot_deg = 12.5f;
-  p.probe.yaw_deg = 33.3f;
-  p.probe.pitch_deg = -2.1f;
-  p.probe.roll_deg = 0.7f;
-  p.probe.latlong_width = 4096;
-  p.lines = {{3, Axis::kX, glm::normalize(glm::dvec3(0.3, -0.7, 0.11)), {0.0, 1.0, 0.0}},
-             {11, Axis::kZ, glm::normalize(glm::dvec3(0.0, 1.0, 1.0)), {0.0, 0.0, -1.0}}};
-  p.scale = KnownDistance{ScaleKind::kTwoPoints, 3.25, glm::normalize(glm::dvec3(0.3, 0.4, -1.0)),
-                          glm::normalize(glm::dvec3(-0.3, 0.45, -1.0))};
-  p.view.camera = ViewCamera{-123.456f, 12.75f, 63.3f};
-  p.view.tone = ToneMap{-2.25f, false, 2.4f};
-  p.materials = {{"oak", {0.61f, 0.4321f, 0.1f}}, {"plaster", {0.9f, 0.9f, 0.85f}}};
-  using K = PrimitiveKind;
-  using R = PickRole;
-  using S = SupportRef::Kind;
-  const auto unit = [](double x, double y, double z) {
-    return glm::normalize(glm::dvec3(x, y, z));
-  };
-  p.primitives = {
-      {20, K::kFloor, "floor", 1, Axis::kX, {}, {}, {}},
-      {5, K::kWall, "east", 1, Axis::kY, {}, {}, {{unit(1.0, 0.3, -0.4), R::kFloorEdge, 0}}},
-      {8,
-       K::kBox,
-       "bed",
-       1,
-       Axis::kX,
-       {S::kFloor, -1},
-       {{5}},
-       {{unit(0.5, 0.9, -0.7), R::kCorner, 2}, {unit(0.6, 0.8, -0.1), R::kTop, 3}}},
-      {9,
-       K::kRectangle,
-       "door",
-       1,
-       Axis::kX,
-       {S::kWall, 5},
-       {},
-       {{unit(0.2, 1, -0.3), R::kCorner, 1}}},
-  };
-  ProjectRoomMesh mesh;
-  mesh.path = dir / "scans" / "room.obj";
-  mesh.metres_per_unit = 0.01;
-  mesh.flip_faces = true;
-  mesh.probe_centre_m = {0.1, -0.2, 1.3333333333333333};
-  mesh.probe_yaw_deg = 12.5;
-  mesh.probe_pitch_deg = -3.0;
-  mesh.probe_roll_deg = 0.1;
-  p.room_mesh = mesh;
-  p.radiometry = {0.02, 0.001, 64, 7, 3, 0.75, 8, 32};
+  Project p = test::fullProject(dir);
+  p.room_mesh = test::exampleRoomMesh(dir);
+  p.radiometry = test::exampleRadiometry();
   return p;
 }
 

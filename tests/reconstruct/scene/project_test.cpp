@@ -19,12 +19,16 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
+#include "support/project_examples.h"
 #include "support/test_support.h"
 
 namespace relume {
 namespace {
 
 namespace fs = std::filesystem;
+using test::exampleRadiometry;
+using test::exampleRoomMesh;
+using test::fullProject;
 
 const auto& writeText = test::writeBytes;
 const auto& readText = test::readBytes;
@@ -68,115 +72,6 @@ std::string replaced(const std::string& text, const std::string& from, const std
   EXPECT_NE(at, std::string::npos) << "test bug: '" << from << "' not in the document";
   if (at == std::string::npos) return text;
   return text.substr(0, at) + to + text.substr(at + from.size());
-}
-
-Project fullProject(const fs::path& dir) {
-  Project p;
-  p.probe.path = dir / "probes" / "room.exr";
-  p.probe.mapping = ProbeMapping::kMirrorBallPerspective;
-  p.probe.circle = BallCircle{{511.25f, 383.7f}, 301.123f};
-  p.probe.camera_fov_y_deg = 17.3f;
-  p.probe.blind_spot_deg = 12.5f;
-  p.probe.yaw_deg = 33.3f;
-  p.probe.pitch_deg = -2.1f;
-  p.probe.roll_deg = 0.7f;
-  p.probe.latlong_width = 4096;
-  // Directions with no short decimal form, to check full double precision.
-  p.lines.push_back({3, Axis::kX, glm::normalize(glm::dvec3(0.3, -0.7, 0.11)),
-                     glm::normalize(glm::dvec3(0.1 + 0.2, 0.7, 1.0 / 3.0))});
-  p.lines.push_back({11, Axis::kZ, glm::normalize(glm::dvec3(1e-9, 1.0, 0.9)),
-                     glm::normalize(glm::dvec3(-0.2, 1.0, -std::sqrt(2.0)))});
-  p.lines.push_back(
-      {12, Axis::kY, glm::normalize(glm::dvec3(0.5, 0.5, -0.5)), glm::dvec3(0.0, 0.0, -1.0)});
-  p.scale = KnownDistance{ScaleKind::kTwoPoints, 3.14159265358979,
-                          glm::normalize(glm::dvec3(0.3, 0.4, -1.0)),
-                          glm::normalize(glm::dvec3(-0.3, 0.45, -1.0))};
-  p.view.camera = ViewCamera{-123.456f, 12.75f, 63.3f};
-  p.view.tone = ToneMap{-2.25f, false, 2.4f};
-  p.materials = {{"oak floor", {0.61f, 0.4321f, 0.1f}},
-                 {"plaster", {0.9f, 0.9f, 0.85f}},
-                 {"", {0.0f, 1.0f, 1.0f / 3.0f}}};
-  // Every kind, pick role, support kind and a two-wall snap, with directions that have no
-  // short decimal form; ids neither sorted nor contiguous, and sharing numbers with line ids.
-  const auto unit = [](double x, double y, double z) {
-    return glm::normalize(glm::dvec3(x, y, z));
-  };
-  using K = PrimitiveKind;
-  using R = PickRole;
-  using S = SupportRef::Kind;
-  p.primitives = {
-      {20, K::kFloor, "floor", 0, Axis::kX, {}, {}, {}},
-      {3,
-       K::kCeiling,
-       "ceiling",
-       1,
-       Axis::kX,
-       {},
-       {},
-       {{unit(0.1, 0.7, 1.0 / 3.0), R::kCorner, 0}}},
-      {5,
-       K::kWall,
-       "east",
-       1,
-       Axis::kX,
-       {},
-       {},
-       {{unit(1.0, 0.3, -0.4), R::kFloorEdge, 0}, {unit(1.0, -0.2, 0.45), R::kCeilingEdge, 0}}},
-      {6, K::kWall, "north", 1, Axis::kY, {}, {}, {{unit(-0.1, 1.0, -0.3), R::kFloorEdge, 0}}},
-      {7,
-       K::kRectangle,
-       "door",
-       2,
-       Axis::kX,
-       {S::kWall, 6},
-       {},
-       {{unit(0.2, 1.0, -0.3), R::kCorner, 0}, {unit(0.4, 1.0, 0.2), R::kCorner, 1}}},
-      {8,
-       K::kBox,
-       "bed",
-       2,
-       Axis::kX,
-       {S::kFloor, -1},
-       {{5}, {6}},
-       {{unit(0.5, 0.9, -0.7), R::kCorner, 0},
-        {unit(0.7, 0.8, -0.6), R::kCorner, 1},
-        {unit(0.6, 0.9, -0.5), R::kCorner, 2},
-        {unit(0.6, 0.8, -0.1), R::kTop, 3}}},
-      {9,
-       K::kBox,
-       "lamp",
-       2,
-       Axis::kX,
-       {S::kBoxTop, 8},
-       {},
-       {{unit(0.55, 0.85, -0.4), R::kCorner, 3}, {unit(0.55, 0.85, -0.2), R::kTop, 2}}},
-      {10,
-       K::kRectangle,
-       "rug",
-       0,
-       Axis::kX,
-       {S::kFloor, -1},
-       {},
-       {{unit(-0.2, -0.5, -1.0), R::kCorner, 0}, {unit(0.1, -0.6, -1.0), R::kCorner, 1}}},
-      {11,
-       K::kRectangle,
-       "book",
-       2,
-       Axis::kX,
-       {S::kBoxTop, 8},
-       {},
-       {{unit(0.5, 0.85, -0.55), R::kCorner, 1}}},
-      {12,
-       K::kRectangle,
-       "skylight",
-       2,
-       Axis::kX,
-       {S::kCeiling, -1},
-       {},
-       {{unit(0.1, 0.2, 1.0), R::kCorner, 0}, {unit(-0.1, 0.3, 1.0), R::kCorner, 1}}},
-      {-4, K::kBox, "", 2, Axis::kX, {S::kFloor, -1}, {}, {}},  // no picks yet
-  };
-  return p;
 }
 
 TEST(Project, RoundTripOfEveryFieldIsExact) {
@@ -776,23 +671,9 @@ TEST(Project, RoomMeshAndRadiometryRoundTripWithARelativeMeshPath) {
   const fs::path dir = test::outputDir();
   Project project;
   project.probe.path = dir / "probe.exr";
-  ProjectRoomMesh mesh;
-  mesh.path = dir / "scans" / "room.obj";
-  mesh.metres_per_unit = 0.01;
-  mesh.flip_faces = true;
-  mesh.probe_centre_m = {0.1, -0.2, 1.3333333333333333};
-  mesh.probe_yaw_deg = 12.5;
-  mesh.probe_pitch_deg = -3.0;
-  mesh.probe_roll_deg = 0.1;
+  const ProjectRoomMesh mesh = exampleRoomMesh(dir);
   project.room_mesh = mesh;
-  project.radiometry.patch_area_m2 = 0.02;
-  project.radiometry.min_patch_area_m2 = 0.001;
-  project.radiometry.rays_per_patch = 64;
-  project.radiometry.max_iterations = 7;
-  project.radiometry.light_count = 3;
-  project.radiometry.light_flux_fraction = 0.75;
-  project.radiometry.volume_resolution = 8;
-  project.radiometry.volume_rays = 32;
+  project.radiometry = exampleRadiometry();
   const fs::path file = dir / "room.relume.json";
   ASSERT_TRUE(saveProject(project, file)) << saveProject(project, file).message();
   EXPECT_NE(readText(file).find("\"path\": \"scans/room.obj\""), std::string::npos)
