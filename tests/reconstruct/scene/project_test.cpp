@@ -1,6 +1,7 @@
 // The scene project file (reconstruct/scene/project.h, docs/project-format.md): exact round trips,
 // relative probe paths, defaults, forward-compatible warnings, an Error naming the field for
-// every kind of malformed input, atomic saves and the autosave choice.
+// every kind of malformed input (in format 1 and 2), atomic saves and the autosave choice. The
+// format-2 changes and the field table: tests/reconstruct/scene/project_format_test.cpp.
 #include "reconstruct/scene/project.h"
 
 #include <algorithm>
@@ -18,17 +19,21 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
+#include "support/project_examples.h"
 #include "support/test_support.h"
 
 namespace relume {
 namespace {
 
 namespace fs = std::filesystem;
+using test::exampleRadiometry;
+using test::exampleRoomMesh;
+using test::fullProject;
 
 const auto& writeText = test::writeBytes;
 const auto& readText = test::readBytes;
 
-// A valid project touching every field; malformed cases replace one piece of it.
+// A valid format-1 project touching every field; malformed cases replace one piece of it.
 const std::string kValid = R"({
   "format_version": 1,
   "probe": {
@@ -69,115 +74,6 @@ std::string replaced(const std::string& text, const std::string& from, const std
   return text.substr(0, at) + to + text.substr(at + from.size());
 }
 
-Project fullProject(const fs::path& dir) {
-  Project p;
-  p.probe.path = dir / "probes" / "room.exr";
-  p.probe.mapping = ProbeMapping::kMirrorBallPerspective;
-  p.probe.circle = BallCircle{{511.25f, 383.7f}, 301.123f};
-  p.probe.camera_fov_y_deg = 17.3f;
-  p.probe.blind_spot_deg = 12.5f;
-  p.probe.yaw_deg = 33.3f;
-  p.probe.pitch_deg = -2.1f;
-  p.probe.roll_deg = 0.7f;
-  p.probe.latlong_width = 4096;
-  // Directions with no short decimal form, to check full double precision.
-  p.lines.push_back({3, Axis::kX, glm::normalize(glm::dvec3(0.3, -0.7, 0.11)),
-                     glm::normalize(glm::dvec3(0.1 + 0.2, 0.7, 1.0 / 3.0))});
-  p.lines.push_back({11, Axis::kZ, glm::normalize(glm::dvec3(1e-9, 1.0, 0.9)),
-                     glm::normalize(glm::dvec3(-0.2, 1.0, -std::sqrt(2.0)))});
-  p.lines.push_back(
-      {12, Axis::kY, glm::normalize(glm::dvec3(0.5, 0.5, -0.5)), glm::dvec3(0.0, 0.0, -1.0)});
-  p.scale = KnownDistance{ScaleKind::kTwoPoints, 3.14159265358979,
-                          glm::normalize(glm::dvec3(0.3, 0.4, -1.0)),
-                          glm::normalize(glm::dvec3(-0.3, 0.45, -1.0))};
-  p.view.camera = ViewCamera{-123.456f, 12.75f, 63.3f};
-  p.view.tone = ToneMap{-2.25f, false, 2.4f};
-  p.materials = {{"oak floor", {0.61f, 0.4321f, 0.1f}},
-                 {"plaster", {0.9f, 0.9f, 0.85f}},
-                 {"", {0.0f, 1.0f, 1.0f / 3.0f}}};
-  // Every kind, pick role, support kind and a two-wall snap, with directions that have no
-  // short decimal form; ids neither sorted nor contiguous, and sharing numbers with line ids.
-  const auto unit = [](double x, double y, double z) {
-    return glm::normalize(glm::dvec3(x, y, z));
-  };
-  using K = PrimitiveKind;
-  using R = PickRole;
-  using S = SupportRef::Kind;
-  p.primitives = {
-      {20, K::kFloor, "floor", 0, Axis::kX, {}, {}, {}},
-      {3,
-       K::kCeiling,
-       "ceiling",
-       1,
-       Axis::kX,
-       {},
-       {},
-       {{unit(0.1, 0.7, 1.0 / 3.0), R::kCorner, 0}}},
-      {5,
-       K::kWall,
-       "east",
-       1,
-       Axis::kX,
-       {},
-       {},
-       {{unit(1.0, 0.3, -0.4), R::kFloorEdge, 0}, {unit(1.0, -0.2, 0.45), R::kCeilingEdge, 0}}},
-      {6, K::kWall, "north", 1, Axis::kY, {}, {}, {{unit(-0.1, 1.0, -0.3), R::kFloorEdge, 0}}},
-      {7,
-       K::kRectangle,
-       "door",
-       2,
-       Axis::kX,
-       {S::kWall, 6},
-       {},
-       {{unit(0.2, 1.0, -0.3), R::kCorner, 0}, {unit(0.4, 1.0, 0.2), R::kCorner, 1}}},
-      {8,
-       K::kBox,
-       "bed",
-       2,
-       Axis::kX,
-       {S::kFloor, -1},
-       {{5}, {6}},
-       {{unit(0.5, 0.9, -0.7), R::kCorner, 0},
-        {unit(0.7, 0.8, -0.6), R::kCorner, 1},
-        {unit(0.6, 0.9, -0.5), R::kCorner, 2},
-        {unit(0.6, 0.8, -0.1), R::kTop, 3}}},
-      {9,
-       K::kBox,
-       "lamp",
-       2,
-       Axis::kX,
-       {S::kBoxTop, 8},
-       {},
-       {{unit(0.55, 0.85, -0.4), R::kCorner, 3}, {unit(0.55, 0.85, -0.2), R::kTop, 2}}},
-      {10,
-       K::kRectangle,
-       "rug",
-       0,
-       Axis::kX,
-       {S::kFloor, -1},
-       {},
-       {{unit(-0.2, -0.5, -1.0), R::kCorner, 0}, {unit(0.1, -0.6, -1.0), R::kCorner, 1}}},
-      {11,
-       K::kRectangle,
-       "book",
-       2,
-       Axis::kX,
-       {S::kBoxTop, 8},
-       {},
-       {{unit(0.5, 0.85, -0.55), R::kCorner, 1}}},
-      {12,
-       K::kRectangle,
-       "skylight",
-       2,
-       Axis::kX,
-       {S::kCeiling, -1},
-       {},
-       {{unit(0.1, 0.2, 1.0), R::kCorner, 0}, {unit(-0.1, 0.3, 1.0), R::kCorner, 1}}},
-      {-4, K::kBox, "", 2, Axis::kX, {S::kFloor, -1}, {}, {}},  // no picks yet
-  };
-  return p;
-}
-
 TEST(Project, RoundTripOfEveryFieldIsExact) {
   const fs::path dir = test::outputDir();
   const Project project = fullProject(dir);
@@ -200,7 +96,7 @@ TEST(Project, RoundTripOfEveryFieldIsExact) {
   ASSERT_TRUE(saveProject(*loaded, again));
   EXPECT_EQ(readText(again), first);
   // Pretty JSON with a 2-space indent, in the documented order.
-  EXPECT_EQ(first.rfind("{\n  \"format_version\": 1,\n  \"probe\": {\n    \"path\": ", 0), 0u)
+  EXPECT_EQ(first.rfind("{\n  \"format_version\": 2,\n  \"probe\": {\n    \"path\": ", 0), 0u)
       << first;
 }
 
@@ -300,7 +196,14 @@ TEST(Project, MissingOptionalFieldsTakeDefaults) {
   Expected<Project> loaded = loadProject(file);
   ASSERT_TRUE(loaded) << loaded.error().message;
   Project expected;
+  expected.format_version = 1;
   expected.probe.path = file.parent_path() / "p.exr";
+  EXPECT_TRUE(*loaded == expected);
+  // Format 2: the same defaults.
+  writeText(file, R"({"format_version": 2, "probe": {"path": "p.exr", "mapping": "equirect"}})");
+  loaded = loadProject(file);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  expected.format_version = 2;
   EXPECT_TRUE(*loaded == expected);
 }
 
@@ -540,7 +443,7 @@ TEST(Project, EveryMalformedFieldIsNamed) {
       {"\"mirrorball\"", "\"fisheye\"", "probe.mapping: unknown mapping 'fisheye'"},
       {"\"two_points\"", "\"two_pints\"", "scale.kind: unknown kind 'two_pints'"},
       {"\"format_version\": 1", "\"format_version\": 7",
-       "format_version: format_version 7 is newer than this Relume understands (1)"},
+       "format_version: format_version 7 is newer than this Relume understands (2)"},
       {"\"format_version\": 1", "\"format_version\": 0", "format_version: expected 1 or more"},
       {"\"id\": 7", "\"id\": 4", "lines[1].id: duplicate id 4"},
       {"\"metres\": 2.5", "\"metres\": -2", "scale.metres: expected a positive distance"},
@@ -618,12 +521,20 @@ TEST(Project, EveryMalformedFieldIsNamed) {
        "primitives[1].kind: a second floor (a room has one)"},
   };
   const fs::path file = test::outputDir() / "room.relume.json";
-  for (const Malformed& c : cases) {
-    writeText(file, replaced(kValid, c.from, c.to));
-    Expected<Project> loaded = loadProject(file);
-    ASSERT_FALSE(loaded) << "accepted: " << c.to;
-    EXPECT_EQ(loaded.error().message.rfind(file.string() + ": " + c.message, 0), 0u)
-        << "got: " << loaded.error().message << "\nwanted: " << c.message;
+  // The same document as format 2 gives the same errors (its room mesh and probe spellings are
+  // tested in project_format_test.cpp).
+  const std::string version2 = replaced(kValid, "\"format_version\": 1", "\"format_version\": 2");
+  for (const std::string& valid : {kValid, version2}) {
+    for (const Malformed& c : cases) {
+      if (valid == version2 && std::string(c.from).find("format_version") != std::string::npos) {
+        continue;
+      }
+      writeText(file, replaced(valid, c.from, c.to));
+      Expected<Project> loaded = loadProject(file);
+      ASSERT_FALSE(loaded) << "accepted: " << c.to;
+      EXPECT_EQ(loaded.error().message.rfind(file.string() + ": " + c.message, 0), 0u)
+          << "got: " << loaded.error().message << "\nwanted: " << c.message;
+    }
   }
   writeText(file, "[1, 2]");
   Expected<Project> loaded = loadProject(file);
@@ -760,27 +671,19 @@ TEST(Project, RoomMeshAndRadiometryRoundTripWithARelativeMeshPath) {
   const fs::path dir = test::outputDir();
   Project project;
   project.probe.path = dir / "probe.exr";
-  ProjectRoomMesh mesh;
-  mesh.path = dir / "scans" / "room.obj";
-  mesh.metres_per_unit = 0.01;
-  mesh.flip_faces = true;
-  mesh.probe_centre_m = {0.1, -0.2, 1.3333333333333333};
-  mesh.probe_yaw_deg = 12.5;
-  mesh.probe_pitch_deg = -3.0;
-  mesh.probe_roll_deg = 0.1;
+  const ProjectRoomMesh mesh = exampleRoomMesh(dir);
   project.room_mesh = mesh;
-  project.radiometry.patch_area_m2 = 0.02;
-  project.radiometry.min_patch_area_m2 = 0.001;
-  project.radiometry.rays_per_patch = 64;
-  project.radiometry.max_iterations = 7;
-  project.radiometry.light_count = 3;
-  project.radiometry.light_flux_fraction = 0.75;
-  project.radiometry.volume_resolution = 8;
-  project.radiometry.volume_rays = 32;
+  project.radiometry = exampleRadiometry();
   const fs::path file = dir / "room.relume.json";
   ASSERT_TRUE(saveProject(project, file)) << saveProject(project, file).message();
   EXPECT_NE(readText(file).find("\"path\": \"scans/room.obj\""), std::string::npos)
       << readText(file);
+  // Format 2: the probe's orientation in the mesh is an object, as the probe's own.
+  EXPECT_NE(readText(file).find("\"probe_orientation\": {\n      \"yaw_deg\": 12.5,\n      "
+                                "\"pitch_deg\": -3.0,\n      \"roll_deg\": 0.1\n    }"),
+            std::string::npos)
+      << readText(file);
+  EXPECT_EQ(readText(file).find("probe_yaw_deg"), std::string::npos);
   Expected<Project> loaded = loadProject(file);
   ASSERT_TRUE(loaded) << loaded.error().message;
   ASSERT_TRUE(loaded->room_mesh.has_value());
@@ -859,9 +762,15 @@ TEST(Project, BadRoomMeshAndRadiometryValuesNameTheField) {
        "room_mesh.probe_centre: more than 100 km from the origin: not a room in metres"},
       {R"("room_mesh": {"path": "r.obj", "probe_yaw_deg": "north"},)",
        "room_mesh.probe_yaw_deg: expected a number"},
+      // Format 2 (the version replaced below): the orientation as an object.
+      {R"("format_version": 2, "room_mesh": {"path": "r.obj", "probe_orientation": {"roll_deg": []}},)",
+       "room_mesh.probe_orientation.roll_deg: expected a number"},
+      {R"("format_version": 2, "room_mesh": {"path": "r.obj", "probe_orientation": 3},)",
+       "room_mesh.probe_orientation: expected an object"},
   };
   for (const auto& c : cases) {
-    writeText(file, replaced(kValid, head, head + c.insert));
+    const bool version2 = c.insert.rfind("\"format_version\": 2", 0) == 0;
+    writeText(file, replaced(kValid, head, version2 ? c.insert : head + c.insert));
     Expected<Project> loaded = loadProject(file);
     ASSERT_FALSE(loaded) << c.insert;
     EXPECT_NE(loaded.error().message.find(c.expected), std::string::npos)
