@@ -7,6 +7,7 @@
 #include <exception>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <system_error>
@@ -15,6 +16,7 @@
 
 #include "app/cli_args.h"
 #include "app/cli_estimate.h"
+#include "app/cli_options.h"
 #include "app/cli_probe.h"
 #include "app/cli_solve.h"
 #include "reconstruct/base/exposure.h"
@@ -37,101 +39,12 @@ constexpr int kExitUsage = 2;    // the command line was wrong
 constexpr const char* kLdrWarning =
     "8-bit source: clipped lamps and windows make light estimates unreliable";
 
-// ---------------------------------------------------------------------------------------------
-// Usage texts
-
-constexpr const char* kMappingUsage = R"(
-Probe mapping options:
-  --mapping M        equirect | mirrorball | mirrorball-perspective | angular | cubecross
-                     (default: guessed from the shape: 2:1 is equirect, exactly 4:3 a cube
-                     cross, anything else a mirror ball)
-  --circle C         the ball's (or angular map's) circle: CX,CY,R in pixels (y down),
-                     detect (the default for a mirror ball: found in the image, else the
-                     inscribed circle) or inscribed (the largest centred disc; the only
-                     choice besides CX,CY,R for an angular map)
-  --detect-circle    the same as --circle detect
-  --camera-fov DEG   mirrorball-perspective: the camera's vertical field of view (default 20)
-  --blind-spot DEG   half-angle of the invalid cone behind a mirror ball (default 20)
-  --rotate Y,P,R     the probe's orientation in degrees: probe_from_mapping =
-                     Rz(-yaw) * Rx(pitch) * Ry(roll); applied to a direction, first roll
-                     about forward (+Y, positive tilts up towards right), then pitch about
-                     +X (positive tilts forward up), then yaw about +Z (positive turns right)
-)";
-
-constexpr const char* kConvertUsage = R"(usage: relume convert IN OUT [options]
-
-Converts a light probe IN (EXR, HDR, PFM, PNG, JPEG) to a lat-long map written to OUT
-(.exr, .png, .hdr or .pfm by extension). An EXR gets the confidence as its alpha channel
-unless --confidence writes it separately.
-
-Options:
-  --width W          lat-long width (default: the input's width for an equirect, twice the
-                     ball's diameter for a mirror ball or angular map)
-  --height H         lat-long height (default W / 2)
-  --confidence F     write the confidence (0 = unseen, 1 = well seen) to F
-  --sharpened F      also write a Laplacian-sharpened copy for display to F (paper, sec. 3)
-  --sharpen AMOUNT   sharpening amount for --sharpened (default 0.5)
-  --to M             write OUT in mapping M instead: equirect (default), cubecross,
-                     mirrorball or angular (for inspection; made from the lat-long map)
-  --face N           with --to: cube face size N (the cross is 4N x 3N), or the side of the
-                     ball/disc image (default: lat-long width / 4, or its height)
-  --exposure STOPS   a PNG OUT: multiply radiance by 2^STOPS (default auto: the map's key
-                     brought to middle grey)
-)";
-
-constexpr const char* kViewUsage = R"(usage: relume view IN OUT [options]
-
-Renders a perspective view from the probe centre to OUT: .exr stays linear, .png (and .hdr,
-.pfm) by extension; PNG is tone mapped. Uses the GL renderer on a headless context and falls
-back to the CPU reference renderer when no GL context can be made.
-
-Options:
-  --yaw DEG          turn right from the panorama centre (default 0)
-  --pitch DEG        tilt up (default 0)
-  --fov DEG          vertical field of view of the view (default 70)
-  --size WxH         image size (default 960x540)
-  --exposure STOPS   PNG: multiply radiance by 2^STOPS (default auto: the view's key, its
-                     log-average luminance, brought to middle grey)
-  --srgb             PNG: sRGB transfer curve (the default)
-  --gamma G          PNG: a plain 1/G power curve instead of sRGB
-  --cpu              render with the CPU reference renderer
-)";
-
-constexpr const char* kInfoUsage = R"(usage: relume info IN [--json]
-
-Describes an image: format and encoding, size, luminance range and dynamic range in stops,
-the pixels that were repaired (NaN, Inf, negative), whether it is 8-bit, and the mapping
-`convert` would guess (2:1 -> equirect, else a mirror ball, with or without a detected disc).
-
-Options:
-  --json             print one JSON object instead of text
-)";
-
-constexpr const char* kViewsUsage = R"(usage: relume views OUTDIR [IN] [options]
-
-Renders the standard views of the probe IN (default: the bundled samples/probes/interior.exr,
-searched beside the executable and its parent folders, then in the current folder) into
-OUTDIR (created): front, right, back, left, up and down as PNG and EXR, plus the whole
-lat-long map as latlong.png and latlong.exr; prints the folder and the files.
-
-Options:
-  --size WxH         view size (default 960x540)
-  --fov DEG          vertical field of view of the views (default 90)
-  --exposure STOPS   PNG exposure (default auto: the panorama's key brought to middle grey,
-                     one exposure for all the views)
-  --cpu              render with the CPU reference renderer
-)";
-
 // The command table's lookups (defined with the table, after the commands).
 struct Command;
-const Command* findCommand(const std::string& name);
 void printUsage(std::ostream& out, const Command& command);
-std::string mainUsage();
 
 // ---------------------------------------------------------------------------------------------
 // Shared helpers
-
-bool isHelpFlag(const std::string& arg) { return arg == "--help" || arg == "-h"; }
 
 // Empty when writeImage can write `path`, else the usage error.
 std::string checkOutputPath(const std::string& what, const fs::path& path) {
@@ -174,12 +87,6 @@ Image confidenceAsImage(const ScalarImage& confidence) {
   return image;
 }
 
-// --exposure STOPS or auto: unset means automatic.
-std::optional<float> parseExposure(const std::string& option, const std::string& value) {
-  if (value == "auto") return std::nullopt;
-  return parseFloat(option, value);
-}
-
 // The tone of an 8-bit output: `exposure` when given, else the automatic exposure of `image`
 // (autoExposure; a lat-long map weighted by solid angle), said on stdout.
 ToneMap toneFor(ToneMap tone, const std::optional<float>& exposure, const Image& image,
@@ -204,60 +111,17 @@ ToneMap toneFor(ToneMap tone, const std::optional<float>& exposure, const Image&
 // relume convert
 
 struct ConvertArgs {
-  bool help = false;
   fs::path input, output;
-  ProbeArgs probe;
-  std::optional<int> width, height;
+  ProbeArgs probe;  // with the lat-long size (--width, --height)
   std::optional<fs::path> confidence, sharpened;
-  std::optional<float> sharpen;  // amount; default 0.5 when --sharpened is given
+  float sharpen = 0.5f;  // the amount for --sharpened
   std::optional<ProbeMapping> to;
   std::optional<int> face;
   std::optional<float> exposure;  // 8-bit outputs; unset: automatic
 
-  static ConvertArgs parse(ArgCursor& args) {
-    ConvertArgs a;
-    std::vector<std::string> positionals;
-    while (!args.done()) {
-      const std::string arg = args.next();
-      if (isHelpFlag(arg)) {
-        a.help = true;
-      } else if (a.probe.parse(arg, args)) {
-      } else if (arg == "--fov") {
-        throw UsageError("--fov is a view's field of view; the ball camera's is --camera-fov");
-      } else if (arg == "--width") {
-        a.width = parsePositiveInt(arg, args.value(arg));
-      } else if (arg == "--height") {
-        a.height = parsePositiveInt(arg, args.value(arg));
-      } else if (arg == "--confidence") {
-        a.confidence = args.value(arg);
-      } else if (arg == "--sharpened") {
-        a.sharpened = args.value(arg);
-      } else if (arg == "--sharpen") {
-        a.sharpen = parseFloat(arg, args.value(arg));
-      } else if (arg == "--to") {
-        const std::string name = args.value(arg);
-        a.to = parseMapping(name);
-        if (!a.to) {
-          throw UsageError("--to: expected equirect, cubecross, mirrorball or angular, got '" +
-                           name + "'");
-        }
-      } else if (arg == "--face") {
-        a.face = parsePositiveInt(arg, args.value(arg));
-      } else if (arg == "--exposure") {
-        a.exposure = parseExposure(arg, args.value(arg));
-      } else {
-        collectPositional(arg, &positionals);
-      }
-    }
-    if (a.help) return a;
-    checkPositionalCount(positionals, 2, 2, "IN OUT");
-    a.input = positionals[0];
-    a.output = positionals[1];
-    return a;
-  }
+  static const CommandSpec<ConvertArgs>& spec();
 
   std::string check() const {
-    if (std::string problem = probe.check(); !problem.empty()) return problem;
     if (std::string problem = checkOutputPath("OUT", output); !problem.empty()) return problem;
     if (confidence) {
       if (std::string p = checkOutputPath("--confidence", *confidence); !p.empty()) return p;
@@ -265,17 +129,59 @@ struct ConvertArgs {
     if (sharpened) {
       if (std::string p = checkOutputPath("--sharpened", *sharpened); !p.empty()) return p;
     }
-    if (sharpen && !sharpened) return "--sharpen needs --sharpened FILE";
-    if (sharpen && *sharpen < 0.0f) return "--sharpen: the amount must be >= 0";
-    if (face && (!to || *to == ProbeMapping::kEquirect)) {
+    if (face && to == ProbeMapping::kEquirect) {
       return "--face needs --to cubecross, mirrorball or angular";
-    }
-    if (to && *to == ProbeMapping::kMirrorBallPerspective) {
-      return "--to mirrorball-perspective is not supported (use mirrorball)";
     }
     return {};
   }
 };
+
+const CommandSpec<ConvertArgs>& ConvertArgs::spec() {
+  using A = ConvertArgs;
+  using M = ProbeMapping;
+  static const CommandSpec<A> spec = [] {
+    OptionGroup<A> options = lift(latLongSizeOptions(), &A::probe);
+    append(
+        options.options,
+        {
+            path("--confidence", "F", "write the confidence (0 = unseen, 1 = well seen) to F",
+                 &A::confidence, "conf.exr"),
+            path("--sharpened", "F",
+                 "also write a Laplacian-sharpened copy for display to F (paper, sec. 3)",
+                 &A::sharpened, "sharp.exr"),
+            number("--sharpen", "AMOUNT", "sharpening amount for --sharpened (default {default})",
+                   &A::sharpen, nonNegative(), "0.8"),
+            choice("--to", "M",
+                   "write OUT in mapping M instead: equirect (default), cubecross, mirrorball "
+                   "or angular (for inspection; made from the lat-long map)",
+                   &A::to,
+                   mappingChoices(
+                       {M::kEquirect, M::kCubeCross, M::kMirrorBallOrthographic, M::kAngularMap}),
+                   "equirect", "cubecross"),
+            number("--face", "N",
+                   "with --to: cube face size N (the cross is 4N x 3N), or the side of the "
+                   "ball/disc image (default: lat-long width / 4, or its height)",
+                   &A::face, 0, positive(), "16"),
+            exposureOption("a PNG OUT: multiply radiance by 2^STOPS (default {default}: the "
+                           "map's key brought to middle grey)",
+                           &A::exposure),
+        });
+    options.check = [](const A& a) { return a.check(); };
+    return CommandSpec<A>{
+        {positional("IN", true, &A::input, "in.exr"),
+         positional("OUT", true, &A::output, "out.exr")},
+        R"(Converts a light probe IN (EXR, HDR, PFM, PNG, JPEG) to a lat-long map written to OUT
+(.exr, .png, .hdr or .pfm by extension). An EXR gets the confidence as its alpha channel
+unless --confidence writes it separately.
+)",
+        {options, lift(probeOptions(), &A::probe)},
+        {{{"--sharpen", "--sharpened"}, {"--face", "--to"}},
+         {},
+         {{"--fov", "--fov is a view's field of view; the ball camera's is --camera-fov"}}},
+        ""};
+  }();
+  return spec;
+}
 
 // The image OUT holds for --to: the lat-long map re-projected by latLongToProbe.
 Image reprojected(const Image& latlong, ProbeMapping to, std::optional<int> face,
@@ -298,8 +204,6 @@ Image reprojected(const Image& latlong, ProbeMapping to, std::optional<int> face
 int runConvert(const ConvertArgs& a) {
   ProbeSource source = a.probe.source;
   source.path = a.input;
-  source.latlong_width = a.width.value_or(0);
-  source.latlong_height = a.height.value_or(0);
   Expected<ProbeImage> probe = readProbe(source);
   if (!probe) return commandFailure("convert", probe.error().message);
   reportProbe("convert", *probe);
@@ -339,11 +243,10 @@ int runConvert(const ConvertArgs& a) {
     std::cout << "wrote " << a.confidence->string() << ": confidence\n";
   }
   if (a.sharpened) {
-    const float amount = a.sharpen.value_or(0.5f);
-    if (Status s = writeImage(*a.sharpened, laplacianSharpen(map->radiance, amount)); !s) {
+    if (Status s = writeImage(*a.sharpened, laplacianSharpen(map->radiance, a.sharpen)); !s) {
       return commandFailure("convert", s.message());
     }
-    std::cout << "wrote " << a.sharpened->string() << ": sharpened (amount " << amount << ")\n";
+    std::cout << "wrote " << a.sharpened->string() << ": sharpened (amount " << a.sharpen << ")\n";
   }
   return 0;
 }
@@ -351,68 +254,82 @@ int runConvert(const ConvertArgs& a) {
 // ---------------------------------------------------------------------------------------------
 // relume view
 
+// What view and views share: the image size, the exposure of a PNG and the renderer.
+struct RenderArgs {
+  glm::ivec2 size{960, 540};
+  std::optional<float> exposure;  // unset: automatic
+  bool cpu = false;
+};
+
+// --size, --exposure and --cpu; `automatic` says what the automatic exposure does.
+OptionGroup<RenderArgs> renderOptions(const std::string& automatic) {
+  return {
+      "",
+      {
+          {"--size", "WxH", "image size (default {default})", "40x30", ValueKind::kForm,
+           [](RenderArgs& r, const std::string& v) { r.size = parseSize("--size", v); },
+           [](const RenderArgs& r) {
+             return std::to_string(r.size.x) + "x" + std::to_string(r.size.y);
+           }},
+          exposureOption("PNG: multiply radiance by 2^STOPS (default {default}: " + automatic + ")",
+                         &RenderArgs::exposure),
+          flag("--cpu", "render with the CPU reference renderer", &RenderArgs::cpu),
+      },
+      [](const RenderArgs& r) {
+        return r.size.x > 16384 || r.size.y > 16384 ? "--size: at most 16384 x 16384"
+                                                    : std::string();
+      }};
+}
+
+// --fov DEG: a view's vertical field of view.
+Option<ViewCamera> fovOption(const char* of_what) {
+  return number("--fov", "DEG",
+                std::string("vertical field of view of ") + of_what + " (default {default})",
+                &ViewCamera::fov_y_deg, positiveInRange(1.0, 170.0), "100");
+}
+
 struct ViewArgs {
-  bool help = false;
   fs::path input, output;
   ProbeArgs probe;
   ViewCamera camera;
-  glm::ivec2 size{960, 540};
   ToneMap tone;
-  std::optional<float> exposure;  // unset: automatic
-  bool gamma_given = false, srgb_given = false;
-  bool cpu = false;
+  RenderArgs render;
 
-  static ViewArgs parse(ArgCursor& args) {
-    ViewArgs a;
-    std::vector<std::string> positionals;
-    while (!args.done()) {
-      const std::string arg = args.next();
-      if (isHelpFlag(arg)) {
-        a.help = true;
-      } else if (a.probe.parse(arg, args)) {
-      } else if (arg == "--yaw") {
-        a.camera.yaw_deg = parseFloat(arg, args.value(arg));
-      } else if (arg == "--pitch") {
-        a.camera.pitch_deg = parseFloat(arg, args.value(arg));
-      } else if (arg == "--fov") {
-        a.camera.fov_y_deg = parsePositiveFloat(arg, args.value(arg));
-      } else if (arg == "--size") {
-        a.size = parseSize(arg, args.value(arg));
-      } else if (arg == "--exposure") {
-        a.exposure = parseExposure(arg, args.value(arg));
-      } else if (arg == "--gamma") {
-        a.tone.gamma = parsePositiveFloat(arg, args.value(arg));
-        a.tone.srgb = false;
-        a.gamma_given = true;
-      } else if (arg == "--srgb") {
-        args.noValue(arg);
-        a.srgb_given = true;
-      } else if (arg == "--cpu") {
-        args.noValue(arg);
-        a.cpu = true;
-      } else {
-        collectPositional(arg, &positionals);
-      }
-    }
-    if (a.help) return a;
-    checkPositionalCount(positionals, 2, 2, "IN OUT");
-    a.input = positionals[0];
-    a.output = positionals[1];
-    return a;
-  }
-
-  std::string check() const {
-    if (std::string problem = probe.check(); !problem.empty()) return problem;
-    if (std::string problem = checkOutputPath("OUT", output); !problem.empty()) return problem;
-    if (gamma_given && srgb_given) return "--gamma and --srgb exclude each other";
-    if (!(camera.fov_y_deg >= 1.0f && camera.fov_y_deg <= 170.0f)) {
-      return "--fov: the field of view must be in [1, 170] degrees";
-    }
-    if (camera.pitch_deg < -90.0f || camera.pitch_deg > 90.0f) {
-      return "--pitch: must be in [-90, 90] degrees";
-    }
-    if (size.x > 16384 || size.y > 16384) return "--size: at most 16384 x 16384";
-    return {};
+  static const CommandSpec<ViewArgs>& spec() {
+    using A = ViewArgs;
+    static const CommandSpec<A> spec{
+        {positional("IN", true, &A::input, "in.exr"), positional("OUT", true, &A::output, "v.png")},
+        R"(Renders a perspective view from the probe centre to OUT: .exr stays linear, .png (and .hdr,
+.pfm) by extension; PNG is tone mapped. Uses the GL renderer on a headless context and falls
+back to the CPU reference renderer when no GL context can be made.
+)",
+        {{"",
+          {
+              lift(number("--yaw", "DEG", "turn right from the panorama centre (default {default})",
+                          &ViewCamera::yaw_deg, anyNumber(), "33"),
+                   &A::camera),
+              lift(number("--pitch", "DEG", "tilt up (default {default})", &ViewCamera::pitch_deg,
+                          inRange(-90.0, 90.0), "-20"),
+                   &A::camera),
+              lift(fovOption("the view"), &A::camera),
+              lift(flag("--srgb", "PNG: sRGB transfer curve (the default)", &ToneMap::srgb),
+                   &A::tone),
+              lift(Option<ToneMap>{"--gamma", "G", "PNG: a plain 1/G power curve instead of sRGB",
+                                   "1.8", ValueKind::kNumber,
+                                   [](ToneMap& t, const std::string& v) {
+                                     t.gamma = parseNumber<float>("--gamma", v, positive());
+                                     t.srgb = false;
+                                   },
+                                   [](const ToneMap& t) { return showNumber(t.gamma); }},
+                   &A::tone),
+          },
+          [](const A& a) { return checkOutputPath("OUT", a.output); }},
+         lift(renderOptions("the view's key, its log-average luminance, brought to middle grey"),
+              &A::render),
+         lift(probeOptions(), &A::probe)},
+        {{}, {{"--gamma", "--srgb"}}, {}},
+        ""};
+    return spec;
   }
 };
 
@@ -426,15 +343,16 @@ int runView(const ViewArgs& a) {
   if (!map) return commandFailure("view", map.error().message);
 
   const auto start = std::chrono::steady_clock::now();
-  ViewRenderer renderer(a.cpu);
+  ViewRenderer renderer(a.render.cpu);
   renderer.setEnvironment(map->radiance);
-  const Image view = renderer.render(a.camera, a.size.x, a.size.y);
+  const Image view = renderer.render(a.camera, a.render.size.x, a.render.size.y);
   const std::string elapsed = elapsedSince(start);
-  if (!renderer.usingGl() && !a.cpu) std::cout << "note: ";
+  if (!renderer.usingGl() && !a.render.cpu) std::cout << "note: ";
   std::cout << "renderer: " << renderer.note() << "\n";
 
   const bool eight_bit = lowerExtension(a.output) == ".png";
-  const ToneMap tone = eight_bit ? toneFor(a.tone, a.exposure, view, false, "the view") : a.tone;
+  const ToneMap tone =
+      eight_bit ? toneFor(a.tone, a.render.exposure, view, false, "the view") : a.tone;
   if (Status s = writeImage(a.output, view, tone); !s) return commandFailure("view", s.message());
   std::cout << "wrote " << a.output.string() << ": " << view.width << " x " << view.height
             << " view (yaw " << a.camera.yaw_deg << ", pitch " << a.camera.pitch_deg << ", fov "
@@ -446,31 +364,21 @@ int runView(const ViewArgs& a) {
 // relume info
 
 struct InfoArgs {
-  bool help = false;
-  bool json = false;
   fs::path input;
+  bool json = false;
 
-  static InfoArgs parse(ArgCursor& args) {
-    InfoArgs a;
-    std::vector<std::string> positionals;
-    while (!args.done()) {
-      const std::string arg = args.next();
-      if (isHelpFlag(arg)) {
-        a.help = true;
-      } else if (arg == "--json") {
-        args.noValue(arg);
-        a.json = true;
-      } else {
-        collectPositional(arg, &positionals);
-      }
-    }
-    if (a.help) return a;
-    checkPositionalCount(positionals, 1, 1, "IN");
-    a.input = positionals[0];
-    return a;
+  static const CommandSpec<InfoArgs>& spec() {
+    static const CommandSpec<InfoArgs> spec{
+        {positional("IN", true, &InfoArgs::input, "in.exr")},
+        R"(Describes an image: format and encoding, size, luminance range and dynamic range in stops,
+the pixels that were repaired (NaN, Inf, negative), whether it is 8-bit, and the mapping
+`convert` would guess (2:1 -> equirect, else a mirror ball, with or without a detected disc).
+)",
+        {{"", {flag("--json", "print one JSON object instead of text", &InfoArgs::json)}, {}}},
+        {},
+        ""};
+    return spec;
   }
-
-  std::string check() const { return {}; }
 };
 
 int runInfo(const InfoArgs& a) {
@@ -547,48 +455,29 @@ int runInfo(const InfoArgs& a) {
 // relume views
 
 struct ViewsArgs {
-  bool help = false;
   fs::path folder, input;  // input empty: the bundled sample
   ProbeArgs probe;
-  glm::ivec2 size{960, 540};
-  float fov_deg = 90.0f;
-  ToneMap tone;
-  std::optional<float> exposure;  // unset: automatic, one for all the views
-  bool cpu = false;
+  ViewCamera camera{0.0f, 0.0f, 90.0f};  // the field of view of every view
+  RenderArgs render;                     // one exposure for all the views
 
-  static ViewsArgs parse(ArgCursor& args) {
-    ViewsArgs a;
-    std::vector<std::string> positionals;
-    while (!args.done()) {
-      const std::string arg = args.next();
-      if (isHelpFlag(arg)) {
-        a.help = true;
-      } else if (a.probe.parse(arg, args)) {
-      } else if (arg == "--size") {
-        a.size = parseSize(arg, args.value(arg));
-      } else if (arg == "--fov") {
-        a.fov_deg = parsePositiveFloat(arg, args.value(arg));
-      } else if (arg == "--exposure") {
-        a.exposure = parseExposure(arg, args.value(arg));
-      } else if (arg == "--cpu") {
-        args.noValue(arg);
-        a.cpu = true;
-      } else {
-        collectPositional(arg, &positionals);
-      }
-    }
-    if (a.help) return a;
-    checkPositionalCount(positionals, 1, 2, "OUTDIR [IN]");
-    a.folder = positionals[0];
-    if (positionals.size() > 1) a.input = positionals[1];
-    return a;
-  }
-
-  std::string check() const {
-    if (std::string problem = probe.check(); !problem.empty()) return problem;
-    if (!(fov_deg >= 1.0f && fov_deg <= 170.0f)) return "--fov: must be in [1, 170] degrees";
-    if (size.x > 16384 || size.y > 16384) return "--size: at most 16384 x 16384";
-    return {};
+  static const CommandSpec<ViewsArgs>& spec() {
+    using A = ViewsArgs;
+    static const CommandSpec<A> spec{
+        {positional("OUTDIR", true, &A::folder, "views"),
+         positional("IN", false, &A::input, "in.exr")},
+        R"(Renders the standard views of the probe IN (default: the bundled samples/probes/interior.exr,
+searched beside the executable and its parent folders, then in the current folder) into
+OUTDIR (created): front, right, back, left, up and down as PNG and EXR, plus the whole
+lat-long map as latlong.png and latlong.exr; prints the folder and the files.
+)",
+        {{"", {lift(fovOption("the views"), &A::camera)}, {}},
+         lift(renderOptions("the panorama's key brought to middle grey, one exposure for all "
+                            "the views"),
+              &A::render),
+         lift(probeOptions(), &A::probe)},
+        {},
+        ""};
+    return spec;
   }
 };
 
@@ -653,20 +542,19 @@ int runViews(const ViewsArgs& a) {
 
   std::vector<fs::path> written;
   // One exposure for every view, so that they match: the whole panorama's key.
-  const ToneMap tone = toneFor(a.tone, a.exposure, map->radiance, true, "the panorama");
+  const ToneMap tone = toneFor({}, a.render.exposure, map->radiance, true, "the panorama");
   auto write = [&](const fs::path& path, const Image& image) {
     Status s = writeImage(path, image, tone);
     if (s) written.push_back(path);
     return s;
   };
-  ViewRenderer renderer(a.cpu);
+  ViewRenderer renderer(a.render.cpu);
   renderer.setEnvironment(map->radiance);
   for (const StandardView& v : kStandardViews) {
-    ViewCamera camera;
+    ViewCamera camera = a.camera;
     camera.yaw_deg = v.yaw_deg;
     camera.pitch_deg = v.pitch_deg;
-    camera.fov_y_deg = a.fov_deg;
-    const Image view = renderer.render(camera, a.size.x, a.size.y);
+    const Image view = renderer.render(camera, a.render.size.x, a.render.size.y);
     for (const char* ext : {".png", ".exr"}) {
       if (Status s = write(a.folder / (std::string(v.name) + ext), view); !s) {
         return commandFailure("views", s.message());
@@ -687,60 +575,78 @@ int runViews(const ViewsArgs& a) {
 // ---------------------------------------------------------------------------------------------
 // Dispatch
 
-// Parses, checks and runs one command's arguments with its Args type.
-template <class Args, int (*Run)(const Args&)>
-int parseAndRun(const Command& command, const std::vector<std::string>& rest) {
-  ArgCursor cursor(rest);
-  const Args args = Args::parse(cursor);
-  if (args.help) {
-    printUsage(std::cout, command);
-    return 0;
+// relume help
+
+struct HelpArgs {
+  std::string command;  // empty: the list of commands
+
+  static const CommandSpec<HelpArgs>& spec() {
+    static const CommandSpec<HelpArgs> spec{
+        {{"COMMAND", false, "convert", [](HelpArgs& a, const std::string& v) { a.command = v; }}},
+        "",
+        {},
+        {},
+        ""};
+    return spec;
   }
-  if (const std::string problem = args.check(); !problem.empty()) throw UsageError(problem);
-  return Run(args);
-}
+};
 
-int runHelp(const Command&, const std::vector<std::string>& rest);
+int runHelp(const HelpArgs& a);
 
-// The subcommands: dispatch, `relume help`, every usage text and the unknown-command message
-// come from this one table.
+// The subcommands: dispatch, `relume help`, every usage text, the unknown-command message and
+// the tests' view of every option come from this one table, and each command's options from
+// its settings struct's spec().
 struct Command {
   const char* name;
-  const char* synopsis;  // as `relume help` lists it
   const char* summary;
-  const char* usage;   // `relume help NAME`
-  bool probe_options;  // the usage ends with the probe options (kMappingUsage)
+  CommandDoc (*doc)();
+  // Parses and checks without running: every option's value (for the tests).
+  std::map<std::string, std::string> (*parse)(const std::vector<std::string>& rest);
   int (*run)(const Command& command, const std::vector<std::string>& rest);
 };
 
-constexpr Command kCommands[] = {
-    {"convert", "convert IN OUT",
-     "convert a light probe to a lat-long environment map (or a cube cross)", kConvertUsage, true,
-     parseAndRun<ConvertArgs, runConvert>},
-    {"view", "view IN OUT", "render a perspective view of a probe to EXR (linear) or PNG",
-     kViewUsage, true, parseAndRun<ViewArgs, runView>},
-    {"info", "info IN", "describe an image: format, size, dynamic range, repairs, likely mapping",
-     kInfoUsage, false, parseAndRun<InfoArgs, runInfo>},
-    {"views", "views OUTDIR [IN]",
-     "render the standard views of a probe (default: the bundled sample)", kViewsUsage, true,
-     parseAndRun<ViewsArgs, runViews>},
-    {"solve", "solve PROJECT",
-     "re-solve a scene project: room dimensions, mesh (OBJ/PLY), report (JSON)", nullptr, false,
-     parseAndRun<SolveArgs, runSolve>},
-    {"estimate", "estimate PROJECT",
-     "estimate a project's radiometry: reflectances, lights, irradiance volume", nullptr, false,
-     parseAndRun<EstimateArgs, runEstimate>},
-    {"help", "help [COMMAND]", "this text, or a command's usage ('relume COMMAND --help' too)",
-     nullptr, false, runHelp},
-};
-
-const char* usageText(const Command& command) {
-  // solve's and estimate's texts live beside their commands (cli_solve.cpp, cli_estimate.cpp).
-  if (command.usage) return command.usage;
-  if (std::string(command.name) == "solve") return kSolveUsage;
-  if (std::string(command.name) == "estimate") return kEstimateUsage;
-  return "";
+template <class Args>
+CommandDoc docOf() {
+  return describe(Args::spec());
 }
+
+template <class Args>
+std::map<std::string, std::string> parseOf(const std::vector<std::string>& rest) {
+  return shownValues(Args::spec(), parseCommandLine(Args::spec(), rest).settings);
+}
+
+// Parses and checks one command's arguments by its table, then runs it (or prints its usage).
+template <class Args, int (*Run)(const Args&)>
+int parseAndRun(const Command& command, const std::vector<std::string>& rest) {
+  const Parsed<Args> parsed = parseCommandLine(Args::spec(), rest);
+  if (parsed.help) {
+    printUsage(std::cout, command);
+    return 0;
+  }
+  return Run(parsed.settings);
+}
+
+template <class Args, int (*Run)(const Args&)>
+constexpr Command command(const char* name, const char* summary) {
+  return {name, summary, docOf<Args>, parseOf<Args>, parseAndRun<Args, Run>};
+}
+
+constexpr Command kCommands[] = {
+    command<ConvertArgs, runConvert>(
+        "convert", "convert a light probe to a lat-long environment map (or a cube cross)"),
+    command<ViewArgs, runView>("view",
+                               "render a perspective view of a probe to EXR (linear) or PNG"),
+    command<InfoArgs, runInfo>(
+        "info", "describe an image: format, size, dynamic range, repairs, likely mapping"),
+    command<ViewsArgs, runViews>(
+        "views", "render the standard views of a probe (default: the bundled sample)"),
+    command<SolveArgs, runSolve>(
+        "solve", "re-solve a scene project: room dimensions, mesh (OBJ/PLY), report (JSON)"),
+    command<EstimateArgs, runEstimate>(
+        "estimate", "estimate a project's radiometry: reflectances, lights, irradiance volume"),
+    command<HelpArgs, runHelp>("help",
+                               "this text, or a command's usage ('relume COMMAND --help' too)"),
+};
 
 const Command* findCommand(const std::string& name) {
   for (const Command& c : kCommands) {
@@ -749,14 +655,23 @@ const Command* findCommand(const std::string& name) {
   return nullptr;
 }
 
-void printUsage(std::ostream& out, const Command& command) {
-  if (std::string(command.name) == "help") {
-    out << mainUsage();
-    return;
+std::string mainUsage() {
+  std::ostringstream out;
+  out << "usage: relume [COMMAND [ARGS...]]\n\n"
+         "With no command, relume opens the window. Commands (all headless, no display needed):\n";
+  for (const Command& c : kCommands) {
+    const std::string synopsis = std::string(c.name) + " " + c.doc().positionalSynopsis();
+    out << "  " << std::left << std::setw(18) << synopsis << c.summary << "\n";
   }
-  out << usageText(command);
-  if (command.probe_options) out << kMappingUsage;
+  return out.str();
 }
+
+std::string usageOf(const Command& command) {
+  if (std::string(command.name) == "help") return mainUsage();
+  return usageText(command.name, command.doc());
+}
+
+void printUsage(std::ostream& out, const Command& command) { out << usageOf(command); }
 
 std::string commandList() {
   std::string out;
@@ -765,16 +680,6 @@ std::string commandList() {
     out += (out.empty() ? "" : ", ") + std::string(c.name);
   }
   return out;
-}
-
-std::string mainUsage() {
-  std::ostringstream out;
-  out << "usage: relume [COMMAND [ARGS...]]\n\n"
-         "With no command, relume opens the window. Commands (all headless, no display needed):\n";
-  for (const Command& c : kCommands) {
-    out << "  " << std::left << std::setw(18) << c.synopsis << c.summary << "\n";
-  }
-  return out.str();
 }
 
 // The unknown-command message, with the nearest command when one is close.
@@ -786,14 +691,13 @@ std::string unknownCommand(const std::string& name) {
   return message + "; commands: " + commandList();
 }
 
-int runHelp(const Command&, const std::vector<std::string>& rest) {
-  if (rest.empty()) {
+int runHelp(const HelpArgs& a) {
+  if (a.command.empty()) {
     std::cout << mainUsage();
     return 0;
   }
-  if (rest.size() > 1) throw UsageError("unexpected argument '" + rest[1] + "'");
-  const Command* command = findCommand(rest[0]);
-  if (!command) throw UsageError(unknownCommand(rest[0]));
+  const Command* command = findCommand(a.command);
+  if (!command) throw UsageError(unknownCommand(a.command));
   printUsage(std::cout, *command);
   return 0;
 }
@@ -802,33 +706,30 @@ int runHelp(const Command&, const std::vector<std::string>& rest) {
 
 bool isCommand(const std::string& name) { return findCommand(name) || isHelpFlag(name); }
 
-std::string nearestCommand(const std::string& name) {
-  // Levenshtein distance, with a swap of two neighbours counting as one edit ("veiw").
-  const auto distance = [](const std::string& a, const std::string& b) {
-    std::vector<std::vector<int>> d(a.size() + 1, std::vector<int>(b.size() + 1));
-    for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = static_cast<int>(i);
-    for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = static_cast<int>(j);
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-      for (std::size_t j = 1; j <= b.size(); ++j) {
-        d[i][j] = std::min(
-            {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
-          d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-        }
-      }
-    }
-    return d[a.size()][b.size()];
-  };
-  std::string best;
-  int best_distance = 3;  // at most two edits away
-  for (const Command& c : kCommands) {
-    const int dist = distance(name, c.name);
-    if (dist < best_distance) {
-      best = c.name;
-      best_distance = dist;
-    }
-  }
-  return best;
+std::string nearestCommand(const std::string& name) { return nearestName(name, commandNames()); }
+
+std::vector<std::string> commandNames() {
+  std::vector<std::string> names;
+  for (const Command& c : kCommands) names.emplace_back(c.name);
+  return names;
+}
+
+CommandDoc commandDoc(const std::string& name) {
+  const Command* command = findCommand(name);
+  RELUME_REQUIRE(command != nullptr, "no command '" + name + "'");
+  return command->doc();
+}
+
+std::string commandUsage(const std::string& name) {
+  const Command* command = findCommand(name);
+  return command ? usageOf(*command) : std::string();
+}
+
+std::map<std::string, std::string> parseOnly(const std::vector<std::string>& args) {
+  RELUME_REQUIRE(!args.empty(), "a command line starts with the command");
+  const Command* command = findCommand(args[0]);
+  if (!command) throw UsageError(unknownCommand(args[0]));
+  return command->parse(std::vector<std::string>(args.begin() + 1, args.end()));
 }
 
 int runCommand(const std::vector<std::string>& args) {

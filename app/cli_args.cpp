@@ -125,17 +125,6 @@ glm::ivec2 parseSize(const std::string& option, const std::string& text) {
   return {std::stoi(text.substr(0, x)), std::stoi(text.substr(x + 1))};
 }
 
-void collectPositional(const std::string& arg, std::vector<std::string>* positionals) {
-  if (looksLikeOption(arg)) throw UsageError("unknown option '" + arg + "'");
-  positionals->push_back(arg);
-}
-
-void checkPositionalCount(const std::vector<std::string>& got, size_t min, size_t max,
-                          const char* names) {
-  if (got.size() < min) throw UsageError(std::string("missing arguments: expected ") + names);
-  if (got.size() > max) throw UsageError("unexpected argument '" + got[max] + "'");
-}
-
 int commandFailure(const std::string& command, const std::string& message) {
   std::cerr << "relume " << command << ": " << message << "\n";
   return 1;

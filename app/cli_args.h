@@ -52,13 +52,6 @@ std::vector<float> parseFloatList(const std::string& option, const std::string& 
 /// "WxH" with two positive integers, e.g. "960x540".
 glm::ivec2 parseSize(const std::string& option, const std::string& text);
 
-/// In a subcommand's parse loop, after its options: a positional argument is kept in order, an
-/// unknown option throws UsageError.
-void collectPositional(const std::string& arg, std::vector<std::string>* positionals);
-/// Throws UsageError unless min <= got.size() <= max; `names` lists them ("PROJECT").
-void checkPositionalCount(const std::vector<std::string>& got, size_t min, size_t max,
-                          const char* names);
-
 /// Prints "relume <command>: <message>" on stderr and returns 1, the exit status of a subcommand
 /// whose arguments were fine but whose work failed (a bad file, geometry that does not solve).
 int commandFailure(const std::string& command, const std::string& message);

@@ -12,33 +12,6 @@
 
 namespace relume::cli {
 
-const char* const kEstimateUsage =
-    R"(usage: relume estimate PROJECT [--report OUT.json] [options]
-
-Estimates the radiometry of a scene project (docs/project-format.md) headless: splits the room
-into patches, measures what the probe saw of each, gathers form factors with visibility, and
-from them the diffuse reflectance of every material group (paper sections 3.2, 3.3, 4.1). Fills
-the parts the probe never saw, finds the emitters and the important lights, and computes the
-irradiance volume. The room is the project's imported mesh ("room_mesh") or else its modelled
-primitives, solved. Prints the material table with every hole-filling iteration, the lights,
-the timings and any notes.
-
-  --report FILE        write the estimate report as JSON (docs/project-format.md,
-                       "Estimate report")
-  --patch-area M2      the patches' area threshold, m^2 (project default 0.05)
-  --rays N             hemisphere rays per patch for the form factors (default 256)
-  --iterations N       at most N hole-filling iterations (default 20; 1: no filling)
-  --lights N           the number of important lights (default 0: automatic)
-  --light-fraction F   automatic lights carry this fraction of the direct light (default 0.9)
-  --volume N           irradiance volume points per axis (default 16)
-  --no-volume          skip the irradiance volume
-  --no-cache           neither read nor write the cache beside the project
-                       (<name>.cache/radiometry-<key>.bin, keyed by every input)
-  --quiet              no progress on stderr
-
-Exit status: 0 estimated, 1 the project, its probe or its room fails, 2 a usage error.
-)";
-
 namespace {
 
 std::string rgbText(const glm::dvec3& c, int digits = 3) {
@@ -100,55 +73,52 @@ void printSummary(const Radiometry& r, const std::vector<MaterialGroup>& materia
 
 }  // namespace
 
-EstimateArgs EstimateArgs::parse(ArgCursor& args) {
-  EstimateArgs a;
-  std::vector<std::string> positionals;
-  while (!args.done()) {
-    const std::string arg = args.next();
-    if (arg == "--help" || arg == "-h") {
-      a.help = true;
-    } else if (arg == "--report") {
-      a.report = args.value(arg);
-    } else if (arg == "--patch-area") {
-      a.patch_area_m2 = parsePositiveFloat(arg, args.value(arg));
-    } else if (arg == "--rays") {
-      a.rays_per_patch = parsePositiveInt(arg, args.value(arg));
-    } else if (arg == "--iterations") {
-      a.iterations = parsePositiveInt(arg, args.value(arg));
-    } else if (arg == "--lights") {
-      const std::string text = args.value(arg);
-      a.lights = text == "0" ? 0 : parsePositiveInt(arg, text);
-    } else if (arg == "--light-fraction") {
-      a.light_fraction = parsePositiveFloat(arg, args.value(arg));
-    } else if (arg == "--volume") {
-      a.volume_resolution = parsePositiveInt(arg, args.value(arg));
-    } else if (arg == "--no-volume") {
-      args.noValue(arg);
-      a.no_volume = true;
-    } else if (arg == "--no-cache") {
-      args.noValue(arg);
-      a.no_cache = true;
-    } else if (arg == "--quiet") {
-      args.noValue(arg);
-      a.quiet = true;
-    } else {
-      collectPositional(arg, &positionals);
-    }
-  }
-  if (a.help) return a;
-  checkPositionalCount(positionals, 1, 1, "PROJECT");
-  a.project = positionals[0];
-  return a;
-}
-
-std::string EstimateArgs::check() const {
-  if (report && report->empty()) return "--report: empty file name";
-  if (light_fraction && *light_fraction > 1.0) {
-    return "--light-fraction: expected a fraction in (0, 1], got " + fixed(*light_fraction);
-  }
-  if (volume_resolution && *volume_resolution < 2) return "--volume: expected at least 2 points";
-  if (volume_resolution && no_volume) return "--volume and --no-volume contradict each other";
-  return {};
+const CommandSpec<EstimateArgs>& EstimateArgs::spec() {
+  using A = EstimateArgs;
+  const RadiometrySettings defaults;  // a new project's: what the help shows
+  static const CommandSpec<A> spec{
+      {positional("PROJECT", true, &A::project, "room.relume.json")},
+      R"(Estimates the radiometry of a scene project (docs/project-format.md) headless: splits the room
+into patches, measures what the probe saw of each, gathers form factors with visibility, and
+from them the diffuse reflectance of every material group (paper sections 3.2, 3.3, 4.1). Fills
+the parts the probe never saw, finds the emitters and the important lights, and computes the
+irradiance volume. The room is the project's imported mesh ("room_mesh") or else its modelled
+primitives, solved. Prints the material table with every hole-filling iteration, the lights,
+the timings and any notes. The options override the project's settings.
+)",
+      {{"",
+        {
+            path("--report", "FILE",
+                 "write the estimate report as JSON (docs/project-format.md, \"Estimate report\")",
+                 &A::report, "estimate.json"),
+            number("--patch-area", "M2",
+                   "the patches' area threshold, m^2 (project default {default})",
+                   &A::patch_area_m2, defaults.patch_area_m2, positive(), "0.2"),
+            number("--rays", "N",
+                   "hemisphere rays per patch for the form factors (default {default})",
+                   &A::rays_per_patch, defaults.rays_per_patch, positive(), "64"),
+            number("--iterations", "N",
+                   "at most N hole-filling iterations (default {default}; 1: no filling)",
+                   &A::iterations, defaults.max_iterations, positive(), "5"),
+            number("--lights", "N", "the number of important lights (default {default}: automatic)",
+                   &A::lights, defaults.light_count, nonNegative(), "3"),
+            number("--light-fraction", "F",
+                   "automatic lights carry this fraction of the direct light (default {default})",
+                   &A::light_fraction, defaults.light_flux_fraction, positive(1.0), "0.75"),
+            number("--volume", "N", "irradiance volume points per axis (default {default})",
+                   &A::volume_resolution, defaults.volume_resolution, positiveInRange(2), "8"),
+            flag("--no-volume", "skip the irradiance volume", &A::no_volume),
+            flag("--no-cache",
+                 "neither read nor write the cache beside the project "
+                 "(<name>.cache/radiometry-<key>.bin, keyed by every input)",
+                 &A::no_cache),
+            flag("--quiet", "no progress on stderr", &A::quiet),
+        },
+        {}}},
+      {{}, {{"--volume", "--no-volume"}}, {}},
+      R"(Exit status: 0 estimated, 1 the project, its probe or its room fails, 2 a usage error.
+)"};
+  return spec;
 }
 
 int runEstimate(const EstimateArgs& a) {

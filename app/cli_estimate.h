@@ -7,13 +7,11 @@
 #include <string>
 
 #include "app/cli_args.h"
+#include "app/cli_options.h"
 
 namespace relume::cli {
 
-extern const char* const kEstimateUsage;
-
 struct EstimateArgs {
-  bool help = false;
   std::filesystem::path project;
   std::optional<std::filesystem::path> report;
   /// Overrides of the project's radiometry settings (unset: the project's).
@@ -27,10 +25,9 @@ struct EstimateArgs {
   bool quiet = false;     // no progress on stderr
   bool no_cache = false;  // neither read nor write the project's radiometry cache
 
-  /// Throws UsageError on an unknown option, a malformed value or a missing PROJECT.
-  static EstimateArgs parse(ArgCursor& args);
-  /// Empty when usable, else the usage problem.
-  std::string check() const;
+  /// The positionals and options (app/cli_options.h); the defaults shown are a new project's
+  /// (RadiometrySettings).
+  static const CommandSpec<EstimateArgs>& spec();
 };
 
 /// Runs the estimate; 0, or 1 when the project, its probe or its room fails (named).

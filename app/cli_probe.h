@@ -3,15 +3,18 @@
 // geometry (guessing the mapping, detecting the ball), conversion to a lat-long map, and
 // rendering perspective views headless on GL with a CPU fallback.
 #include <filesystem>
+#include <initializer_list>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
 #include "app/cli_args.h"
+#include "app/cli_options.h"
 #include "reconstruct/base/image.h"
 #include "reconstruct/base/result.h"
 #include "reconstruct/io/hdr_io.h"
@@ -26,18 +29,28 @@ class PanoramaRenderer;
 
 namespace relume::cli {
 
-/// The probe options of `convert`, `view` and `views`, parsed into a ProbeSource
-/// (reconstruct/probe/probe_source.h).
+/// What the probe options of `convert`, `view` and `views` parse into: a ProbeSource
+/// (reconstruct/probe/probe_source.h), and which circle options were given (they exclude each
+/// other, which the source alone cannot tell).
 struct ProbeArgs {
   ProbeSource source;
   bool circle_given = false;  // --circle CX,CY,R
   bool detect_given = false;  // --detect-circle or --circle detect
-
-  /// Empty when consistent, else what is wrong (a usage error).
-  std::string check() const;
-  /// When `option` is a probe option, consumes its value and returns true.
-  bool parse(const std::string& option, ArgCursor& args);
 };
+
+/// The probe mapping options (--mapping, --circle, --detect-circle, --camera-fov, --blind-spot,
+/// --rotate), checked by checkProbeArgs.
+OptionGroup<ProbeArgs> probeOptions();
+/// `convert`'s --width and --height: the source's lat-long size (0: automatic).
+OptionGroup<ProbeArgs> latLongSizeOptions();
+/// Empty when the options agree, else the usage problem: the circle options that exclude each
+/// other, or ProbeSource::check()'s message with the field named by its option ("blind spot:
+/// must be in [0, 180) degrees" reads "--blind-spot: must be in [0, 180) degrees").
+std::string checkProbeArgs(const ProbeArgs& args);
+
+/// The named mappings of a --mapping or --to option, by mappingName().
+std::vector<std::pair<std::string, ProbeMapping>> mappingChoices(
+    std::initializer_list<ProbeMapping> mappings);
 
 /// One-line report of a probe's read: "read F: EXR (half RGBA, ...), 1024 x 512".
 std::string describeRead(const ProbeImage& probe);

@@ -16,23 +16,6 @@
 
 namespace relume::cli {
 
-const char* const kSolveUsage =
-    R"(usage: relume solve PROJECT [--mesh OUT.obj|OUT.ply]... [--report OUT.json]
-
-Re-solves a scene project (docs/project-format.md) headless: the room's axes from the lines, the
-scale from the known distance, and every primitive from its picks, in one least-squares solve.
-Prints the axes, the scale, the room's dimensions with their uncertainty, each primitive's size,
-the worst pick residuals and any warnings.
-
-  --mesh FILE     write the room mesh: Wavefront OBJ (with an .mtl beside it) or binary PLY
-                  with per-face material and primitive ids; may be given more than once
-  --report FILE   write the solve report as JSON (axes, scale, planes, primitives, residuals,
-                  uncertainties; docs/project-format.md, "Solve report")
-
-Exit status: 0 solved, 1 the project does not load or solve or an output cannot be written,
-2 a usage error.
-)";
-
 namespace {
 
 namespace fs = std::filesystem;
@@ -145,25 +128,32 @@ void printSummary(const Project& project, const RoomSolution& s) {
 
 }  // namespace
 
-SolveArgs SolveArgs::parse(ArgCursor& args) {
-  SolveArgs a;
-  std::vector<std::string> positionals;
-  while (!args.done()) {
-    const std::string arg = args.next();
-    if (arg == "--help" || arg == "-h") {
-      a.help = true;
-    } else if (arg == "--mesh") {
-      a.meshes.emplace_back(args.value(arg));
-    } else if (arg == "--report") {
-      a.report = args.value(arg);
-    } else {
-      collectPositional(arg, &positionals);
-    }
-  }
-  if (a.help) return a;
-  checkPositionalCount(positionals, 1, 1, "PROJECT");
-  a.project = positionals[0];
-  return a;
+const CommandSpec<SolveArgs>& SolveArgs::spec() {
+  using A = SolveArgs;
+  static const CommandSpec<A> spec{
+      {positional("PROJECT", true, &A::project, "room.relume.json")},
+      R"(Re-solves a scene project (docs/project-format.md) headless: the room's axes from the lines, the
+scale from the known distance, and every primitive from its picks, in one least-squares solve.
+Prints the axes, the scale, the room's dimensions with their uncertainty, each primitive's size,
+the worst pick residuals and any warnings.
+)",
+      {{"",
+        {
+            path("--mesh", "FILE",
+                 "write the room mesh: Wavefront OBJ (with an .mtl beside it) or binary PLY with "
+                 "per-face material and primitive ids; may be given more than once",
+                 &A::meshes, "room.obj"),
+            path("--report", "FILE",
+                 "write the solve report as JSON (axes, scale, planes, primitives, residuals, "
+                 "uncertainties; docs/project-format.md, \"Solve report\")",
+                 &A::report, "solve.json"),
+        },
+        [](const A& a) { return a.check(); }}},
+      {},
+      R"(Exit status: 0 solved, 1 the project does not load or solve or an output cannot be written,
+2 a usage error.
+)"};
+  return spec;
 }
 
 std::string SolveArgs::check() const {
@@ -174,7 +164,6 @@ std::string SolveArgs::check() const {
              "' (use .obj or .ply)";
     }
   }
-  if (report && report->empty()) return "--report: empty file name";
   return {};
 }
 

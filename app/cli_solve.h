@@ -8,21 +8,19 @@
 #include <vector>
 
 #include "app/cli_args.h"
+#include "app/cli_options.h"
 
 namespace relume::cli {
 
-extern const char* const kSolveUsage;
-
 struct SolveArgs {
-  bool help = false;
   std::filesystem::path project;
   std::vector<std::filesystem::path> meshes;  // each .obj or .ply
   std::optional<std::filesystem::path> report;
 
-  /// Throws UsageError on an unknown option or a missing PROJECT.
-  static SolveArgs parse(ArgCursor& args);
+  /// The positionals and options (app/cli_options.h).
+  static const CommandSpec<SolveArgs>& spec();
   /// Empty when the arguments are usable, else the usage problem (a mesh extension that is not
-  /// .obj or .ply, a report that is not .json).
+  /// .obj or .ply).
   std::string check() const;
 };
 
