@@ -2,7 +2,9 @@
 // every option of its table with the default read from its settings struct; every option
 // parses its example back to the same value; a missing value, a malformed value and an unknown
 // option (with the nearest known one) are usage errors that name the option.
+#include <algorithm>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,13 +32,11 @@ std::vector<std::string> validLine(const std::string& command) {
   return args;
 }
 
-const cli::OptionDoc* findOption(const cli::CommandDoc& doc, const std::string& name) {
-  static std::vector<cli::OptionDoc> keep;  // the docs outlive the call
-  keep = doc.options();
-  for (const cli::OptionDoc& o : keep) {
-    if (o.name == name) return &o;
+std::optional<cli::OptionDoc> findOption(const cli::CommandDoc& doc, const std::string& name) {
+  for (const cli::OptionDoc& o : doc.options()) {
+    if (o.name == name) return o;
   }
-  return nullptr;
+  return std::nullopt;
 }
 
 // `args` with the option and its example, and the options it needs (OptionRules::needs).
@@ -46,8 +46,8 @@ std::vector<std::string> withOption(std::vector<std::string> args, const cli::Co
   if (option.kind != cli::ValueKind::kFlag) args.push_back(option.example);
   for (const auto& [needs, needed] : doc.rules.needs) {
     if (needs != option.name) continue;
-    const cli::OptionDoc* other = findOption(doc, needed);
-    EXPECT_NE(other, nullptr) << needed;
+    const std::optional<cli::OptionDoc> other = findOption(doc, needed);
+    EXPECT_TRUE(other.has_value()) << needed;
     if (!other) continue;
     args.push_back(other->name);
     if (other->kind != cli::ValueKind::kFlag) args.push_back(other->example);
