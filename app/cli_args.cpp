@@ -1,5 +1,7 @@
 #include "app/cli_args.h"
 
+#include "app/cli_options.h"
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -65,26 +67,17 @@ bool parseFloatText(const std::string& text, float* out) {
 
 }  // namespace
 
+// The option tables' number parser (cli_options.h), for the callers that parse by hand.
 int parsePositiveInt(const std::string& option, const std::string& text) {
-  int value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (text.empty() || ec != std::errc() || ptr != end || value <= 0) {
-    badValue(option, "a positive integer", text);
-  }
-  return value;
+  return parseNumber<int>(option, text, positive());
 }
 
 float parseFloat(const std::string& option, const std::string& text) {
-  float value = 0.0f;
-  if (!parseFloatText(text, &value)) badValue(option, "a number", text);
-  return value;
+  return parseNumber<float>(option, text, anyNumber());
 }
 
 float parsePositiveFloat(const std::string& option, const std::string& text) {
-  float value = 0.0f;
-  if (!parseFloatText(text, &value) || value <= 0.0f) badValue(option, "a positive number", text);
-  return value;
+  return parseNumber<float>(option, text, positive());
 }
 
 std::vector<float> parseFloatList(const std::string& option, const std::string& text,
