@@ -1,5 +1,7 @@
 #include "app/cli_args.h"
 
+#include "app/cli_options.h"
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -65,26 +67,17 @@ bool parseFloatText(const std::string& text, float* out) {
 
 }  // namespace
 
+// The option tables' number parser (cli_options.h), for the callers that parse by hand.
 int parsePositiveInt(const std::string& option, const std::string& text) {
-  int value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (text.empty() || ec != std::errc() || ptr != end || value <= 0) {
-    badValue(option, "a positive integer", text);
-  }
-  return value;
+  return parseNumber<int>(option, text, positive());
 }
 
 float parseFloat(const std::string& option, const std::string& text) {
-  float value = 0.0f;
-  if (!parseFloatText(text, &value)) badValue(option, "a number", text);
-  return value;
+  return parseNumber<float>(option, text, anyNumber());
 }
 
 float parsePositiveFloat(const std::string& option, const std::string& text) {
-  float value = 0.0f;
-  if (!parseFloatText(text, &value) || value <= 0.0f) badValue(option, "a positive number", text);
-  return value;
+  return parseNumber<float>(option, text, positive());
 }
 
 std::vector<float> parseFloatList(const std::string& option, const std::string& text,
@@ -123,17 +116,6 @@ glm::ivec2 parseSize(const std::string& option, const std::string& text) {
     badValue(option, "WIDTHxHEIGHT with positive integers (e.g. 960x540)", text);
   }
   return {std::stoi(text.substr(0, x)), std::stoi(text.substr(x + 1))};
-}
-
-void collectPositional(const std::string& arg, std::vector<std::string>* positionals) {
-  if (looksLikeOption(arg)) throw UsageError("unknown option '" + arg + "'");
-  positionals->push_back(arg);
-}
-
-void checkPositionalCount(const std::vector<std::string>& got, size_t min, size_t max,
-                          const char* names) {
-  if (got.size() < min) throw UsageError(std::string("missing arguments: expected ") + names);
-  if (got.size() > max) throw UsageError("unexpected argument '" + got[max] + "'");
 }
 
 int commandFailure(const std::string& command, const std::string& message) {
