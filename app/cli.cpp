@@ -97,13 +97,14 @@ ToneMap toneFor(ToneMap tone, const std::optional<float>& exposure, const Image&
   }
   const AutoExposure automatic = autoExposure(image, latlong);
   tone.exposure_stops = automatic.exposure_stops;
+  // Formatted on its own stream, so std::cout's precision stays as it was for later lines.
   std::ostringstream out;
-  out << std::showpos << std::fixed << std::setprecision(2) << automatic.exposure_stops;
-  std::cout << "exposure: auto " << out.str() << " stops (the key of " << of_what << ", "
-            << std::setprecision(3) << automatic.key << ", to middle grey; " << std::setprecision(1)
-            << std::fixed << 100.0 * automatic.clipped_fraction
-            << " % clipped; --exposure overrides)\n";
-  std::cout.unsetf(std::ios::fixed);
+  out << "exposure: auto " << std::showpos << std::fixed << std::setprecision(2)
+      << automatic.exposure_stops << std::noshowpos << " stops (the key of " << of_what << ", "
+      << std::defaultfloat << std::setprecision(3) << automatic.key << ", to middle grey; "
+      << std::fixed << std::setprecision(1) << 100.0 * automatic.clipped_fraction
+      << " % clipped; --exposure overrides)\n";
+  std::cout << out.str();
   return tone;
 }
 

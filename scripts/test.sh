@@ -22,9 +22,9 @@ run_suite() {
 mkdir -p build
 echo "== optimised build and tests =="
 run_suite build -DCMAKE_BUILD_TYPE=RelWithDebInfo
-echo "== sanitizer build and tests (ASan + UBSan) =="
+echo "== sanitizer build and tests (ASan + UBSan), at ${SECONDS} s =="
 run_suite build-asan -DCMAKE_BUILD_TYPE=Debug -DRELUME_SANITIZE=ON -DRELUME_BUILD_BENCH=OFF \
   -DRELUME_BUILD_TOOLS=OFF -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
-echo "== fuzzing: every reader for a bounded time (scripts/fuzz.sh) =="
+echo "== fuzzing: every reader for a bounded time (scripts/fuzz.sh), at ${SECONDS} s =="
 bash scripts/fuzz.sh --seconds "${RELUME_FUZZ_SECONDS:-20}" --build build-asan
-echo "all tests passed in both builds"
+echo "all tests passed in both builds (${SECONDS} s in all)"

@@ -283,9 +283,12 @@ TEST(CliView, ConstantMapGivesAConstantExrAndAPngOfTheRightSize) {
 TEST(CliView, APngStartsAtTheAutomaticExposure) {
   const fs::path dir = test::outputDir();
   const fs::path in = writeFixture(dir / "in.exr", Image(64, 32, glm::vec3(0.02f)));
-  const RunResult png = runCli({"view", str(in), str(dir / "v.png"), "--size", "24x12"});
+  const RunResult png =
+      runCli({"view", str(in), str(dir / "v.png"), "--size", "24x12", "--fov", "80"});
   ASSERT_EQ(png.code, 0) << png.err;
   EXPECT_NE(png.out.find("exposure: auto +3.17 stops"), std::string::npos) << png.out;
+  // The exposure line leaves the output's number format alone (it once made this "8e+01").
+  EXPECT_NE(png.out.find("fov 80)"), std::string::npos) << png.out;
   const LoadedImage p = readBack(dir / "v.png");
   EXPECT_NEAR(luminance(p.image.at(5, 5)), 0.18f, 0.01f);  // middle grey, +-1 code
   // The views share one exposure: the panorama's.
