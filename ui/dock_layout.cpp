@@ -30,6 +30,7 @@ void DockLayout::begin(glm::vec2 size, float top, float bottom) {
   columns_ = dockColumns(size.x, wish_[0], wish_[1]);
   wish_[0] = wish_[1] = 0.0f;
   next_y_[0] = next_y_[1] = top + kGap;
+  previous_ = std::move(placed_);
   placed_.clear();
 }
 
@@ -51,6 +52,16 @@ DockRect DockLayout::place(DockSide side, const std::string& name, float wanted,
   return rect;
 }
 
+bool DockLayout::changed() const {
+  if (placed_.size() != previous_.size()) return true;
+  for (size_t i = 0; i < placed_.size(); ++i) {
+    const Placed& a = placed_[i];
+    const Placed& b = previous_[i];
+    if (a.name != b.name || a.rect.pos != b.rect.pos || a.rect.size != b.rect.size) return true;
+  }
+  return false;
+}
+
 std::string DockLayout::describe() const {
   char buf[160];
   std::snprintf(buf, sizeof buf, "layout %dx%d (status bar at %d):", static_cast<int>(size_.x),
@@ -65,8 +76,7 @@ std::string DockLayout::describe() const {
   return out;
 }
 
-void PlaceDocked(DockLayout& layout, DockSide side, const char* name, bool fill,
-                 float width_wish) {
+void PlaceDocked(DockLayout& layout, DockSide side, const char* name, bool fill, float width_wish) {
   // The content's height the frame before (title bar and padding included); before its first
   // frame a panel takes a third of the window's height, which its content corrects next frame.
   float wanted = layout.window().y / 3.0f;

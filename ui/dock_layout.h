@@ -53,6 +53,9 @@ class DockLayout {
   /// "layout 1024x700: View 778,19 246x204; Modelling ..." (window pixels), for the test log.
   std::string describe() const;
   glm::vec2 window() const { return size_; }
+  /// True when this frame placed the panels otherwise than the frame before (a panel's content
+  /// grew, the window was resized): the window keeps drawing until the layout settles.
+  bool changed() const;
 
   static constexpr float kGap = 4.0f;  // between panels and from the edges
   static constexpr float kMinFill = 120.0f;
@@ -64,6 +67,7 @@ class DockLayout {
   float next_y_[2] = {0.0f, 0.0f};
   float wish_[2] = {0.0f, 0.0f};  // the widest wishes so far (the next frame's columns)
   std::vector<Placed> placed_;
+  std::vector<Placed> previous_;  // the frame before's, for changed()
 };
 
 /// Places the ImGui window `name`, drawn next, in `side`'s column of `layout` (its height from

@@ -146,7 +146,8 @@ Expected<int> runViewer(const ViewerOptions& options) {
   while (true) {
     // Wait for input when nothing moves, so an idle viewer costs no CPU; keep drawing a few
     // frames after input so ImGui's hover and layout settle.
-    bool busy = options.continuous || display.busy() || frames_since_input < 3;
+    // ...and while the docked layout settles (a panel's content changed its height).
+    bool busy = options.continuous || display.busy() || frames_since_input < 3 || dock.changed();
     forEachMode([&](const ModeController& mode) { busy |= mode.busy(); });
     if (busy) {
       glfwPollEvents();

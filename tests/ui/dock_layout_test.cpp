@@ -38,6 +38,24 @@ TEST(DockLayout, AWideningWishTakesAtMostItsShare) {
   EXPECT_GT(after, 440.0f);
 }
 
+// The window keeps drawing while the layout changes, and idles once it stays the same.
+TEST(DockLayout, ChangedUntilTheLayoutSettles) {
+  DockLayout dock;
+  const auto frame = [&](float view_height) {
+    dock.begin({1280.0f, 720.0f}, 19.0f, 44.0f);
+    dock.place(DockSide::kRight, "View", view_height, false);
+    dock.place(DockSide::kRight, "Modelling", 0.0f, true);
+  };
+  frame(240.0f);
+  EXPECT_TRUE(dock.changed());  // the first frame: nothing was placed before
+  frame(160.0f);                // the View panel's content shrank: Modelling moves up
+  EXPECT_TRUE(dock.changed());
+  frame(160.0f);
+  EXPECT_FALSE(dock.changed());
+  frame(160.0f);
+  EXPECT_FALSE(dock.changed());
+}
+
 TEST(DockLayout, PanelsStackFitThenFill) {
   DockLayout dock;
   dock.begin({1024.0f, 700.0f}, 19.0f, 44.0f);

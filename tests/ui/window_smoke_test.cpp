@@ -196,6 +196,9 @@ class WindowSmoke : public ::testing::Test {
     // No window manager: keyboard focus follows the pointer, so keep it over the view.
     xdotool({"mousemove", "--window", window, "540", "360"});
     xdotool({"windowfocus", window});
+    // The docked panels settle on their content's heights in the frames after the load (the
+    // window keeps drawing until they do): the first screenshot is of the settled layout.
+    std::this_thread::sleep_for(1500ms);
     return window;
   }
   std::string log() const { return readFile(dir_ / "relume.out"); }
