@@ -18,8 +18,11 @@ endif()
 
 add_library(relume_sanitizers INTERFACE)
 if(RELUME_SANITIZE)
+  # Line tables are all ASan's and UBSan's reports need (file:line in every frame); full debug
+  # info only made the sanitizer build slower to compile and link.
   target_compile_options(relume_sanitizers INTERFACE
-    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+    $<$<CXX_COMPILER_ID:Clang>:-gline-tables-only>)
   target_link_options(relume_sanitizers INTERFACE -fsanitize=address,undefined)
   # Eigen's allocator must be the one Debian's Ceres was compiled with. Eigen switches from
   # glibc's malloc to its own offset-storing aligned malloc when __SANITIZE_ADDRESS__ is defined

@@ -21,7 +21,10 @@ run_suite() {
 
 mkdir -p build
 echo "== optimised build and tests =="
-run_suite build -DCMAKE_BUILD_TYPE=RelWithDebInfo
+# -g1: line tables and functions for backtraces, without the full debug info that made linking
+# the test executables a large part of CI's time.
+run_suite build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG"
 echo "== sanitizer build and tests (ASan + UBSan), at ${SECONDS} s =="
 run_suite build-asan -DCMAKE_BUILD_TYPE=Debug -DRELUME_SANITIZE=ON -DRELUME_BUILD_BENCH=OFF \
   -DRELUME_BUILD_TOOLS=OFF -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
