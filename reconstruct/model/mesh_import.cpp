@@ -540,17 +540,20 @@ Expected<RawMesh> readPly(const fs::path& path, std::vector<std::string>* warnin
         if (p.is_list) {
           double count = 0.0;
           if (!body.read(p.count_type, &count)) return ended_early();
-          if (count < 0 || count > 1e6) {
+          // Written so that NaN fails too (a float count can be NaN, and casting it to int is
+          // undefined behaviour); a fractional count is no count either.
+          if (!(count >= 0.0 && count <= 1e6) || count != std::floor(count)) {
             return Error{file + ": " + element.name + " " + std::to_string(n) +
-                         ": bad list length " + std::to_string(count)};
+                         ": bad list length " + formatNumber(count)};
           }
           for (int c = 0; c < static_cast<int>(count); ++c) {
             double value = 0.0;
             if (!body.read(p.type, &value)) return ended_early();
             if (i == indices) {
-              if (value < 0 || value >= static_cast<double>(raw.points.size())) {
+              if (!(value >= 0.0 && value < static_cast<double>(raw.points.size())) ||
+                  value != std::floor(value)) {
                 return Error{file + ": face " + std::to_string(n) + ": vertex index " +
-                             std::to_string(static_cast<long long>(value)) + " out of range (" +
+                             formatNumber(value) + " out of range (" +
                              std::to_string(raw.points.size()) + " vertices)"};
               }
               face.vertices.push_back(static_cast<int>(value));
