@@ -1,6 +1,7 @@
 #include "render/gl_util.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -8,6 +9,7 @@
 #include <epoxy/gl.h>
 
 #include "reconstruct/base/result.h"
+#include "render/gl_context.h"
 
 namespace relume::gl {
 namespace {
@@ -131,6 +133,58 @@ uint32_t linkProgram(const char* name, const char* vertex_source, const char* fr
     throw PreconditionError(std::string(name) + ": program does not link:\n" + log);
   }
   return program;
+}
+
+const char* const kFullScreenTriangleVertex = R"glsl(#version 450 core
+void main() {
+  vec2 corner = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+  gl_Position = vec4(corner * 2.0 - 1.0, 0.0, 1.0);
+}
+)glsl";
+
+Expected<uint32_t> createLatlongTexture(const Image& latlong, const std::string& what) {
+  const std::string size = std::to_string(latlong.width) + "x" + std::to_string(latlong.height);
+  if (latlong.empty() ||
+      latlong.pixels.size() != static_cast<size_t>(latlong.width) * latlong.height) {
+    return Error{what + ": the lat-long map is empty or malformed (" + size + ")"};
+  }
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+  if (latlong.width > max_size || latlong.height > max_size) {
+    return Error{what + ": the lat-long map is " + size + ", larger than GL_MAX_TEXTURE_SIZE " +
+                 std::to_string(max_size)};
+  }
+  const float* source = latlong.data();
+  std::vector<float> cleaned;
+  const size_t count = latlong.pixels.size() * 3;
+  if (!std::all_of(source, source + count, [](float x) { return std::isfinite(x); })) {
+    cleaned.assign(source, source + count);
+    for (float& x : cleaned) {
+      if (std::isnan(x) || x == -INFINITY) x = 0.0f;
+      if (x == INFINITY) x = 65504.0f;
+    }
+    source = cleaned.data();
+  }
+  (void)takeGlErrors("");
+  const int levels =
+      1 + static_cast<int>(std::floor(std::log2(std::max(latlong.width, latlong.height))));
+  GLuint texture = 0;
+  glCreateTextures(GL_TEXTURE_2D, 1, &texture);
+  glTextureStorage2D(texture, levels, GL_RGB32F, latlong.width, latlong.height);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+  glTextureSubImage2D(texture, 0, 0, 0, latlong.width, latlong.height, GL_RGB, GL_FLOAT, source);
+  glGenerateTextureMipmap(texture);
+  glTextureParameteri(texture, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTextureParameteri(texture, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTextureParameteri(texture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  const std::string errors = takeGlErrors("GL");
+  if (!errors.empty()) {
+    glDeleteTextures(1, &texture);
+    return Error{what + ": cannot upload the " + size + " lat-long map: " + errors};
+  }
+  return texture;
 }
 
 }  // namespace relume::gl

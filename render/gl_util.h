@@ -3,7 +3,21 @@
 #include <cstdint>
 #include <string>
 
+#include "reconstruct/base/image.h"
+#include "reconstruct/base/result.h"
+
 namespace relume::gl {
+
+/// A vertex shader drawing one triangle that covers the viewport from gl_VertexID alone (no
+/// vertex buffer; corners (-1,-1), (3,-1), (-1,3)): glDrawArrays(GL_TRIANGLES, 0, 3).
+extern const char* const kFullScreenTriangleVertex;
+
+/// Uploads a lat-long map as an RGB32F texture with its full mip chain, longitude wrapping
+/// (GL_REPEAT), latitude clamped, trilinear. Image row 0 (the top, v = 0) is texture row 0, so
+/// shaders sample (u, v) directly. Non-finite radiance would spread through filtering and every
+/// mip level: NaN and -inf become 0, +inf the largest half float. Errors name `what` and the
+/// size when the map is empty or larger than GL_MAX_TEXTURE_SIZE, or GL fails.
+Expected<uint32_t> createLatlongTexture(const Image& latlong, const std::string& what);
 
 /// "GL_INVALID_ENUM" etc. for a glGetError code; the hex value for an unknown one.
 std::string errorName(uint32_t error);

@@ -14,15 +14,6 @@
 namespace relume {
 namespace {
 
-// One triangle that covers the viewport, from gl_VertexID alone (no vertex buffer):
-// corners (-1,-1), (3,-1), (-1,3).
-constexpr const char* kVertexShader = R"glsl(#version 450 core
-void main() {
-  vec2 corner = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-  gl_Position = vec4(corner * 2.0 - 1.0, 0.0, 1.0);
-}
-)glsl";
-
 // The view ray is ViewCamera::rayDirection, the (u, v) latlong::uvFromDirection, the curve
 // toneMapChannel (reconstruct/probe/view_camera.cpp, latlong.cpp, tonemap.cpp); tests compare.
 //
@@ -43,7 +34,10 @@ layout(location = 4) uniform int tone_map;       // 0: linear radiance out
 layout(location = 5) uniform float exposure;     // 2^stops
 layout(location = 6) uniform vec4 curve;         // linear_limit, linear_slope, scale, power
 layout(location = 7) uniform float curve_offset; // subtracted after the power
+layout(location = 8) uniform int layers_on;       // ViewLayers given
 layout(binding = 0) uniform sampler2D latlong;
+layout(binding = 1) uniform sampler2D overlay;
+layout(binding = 2) uniform sampler2D shadow;
 layout(location = 0) out vec4 colour;
 
 const float kInvTwoPi = 0.15915494309189535;
@@ -74,6 +68,13 @@ void main() {
   vec2 grad_y = vec2((d.y * ey.x - d.x * ey.y) * u_scale,
                      (h2 * ey.z - d.z * (d.x * ey.x + d.y * ey.y)) * v_scale);
   vec3 c = textureGrad(latlong, uv, grad_x, grad_y).rgb;
+  if (layers_on != 0) {
+    // Render mode (panorama_renderer.h ViewLayers): where nothing changed this is c exactly.
+    ivec2 q = ivec2(p);
+    vec4 o = texelFetch(overlay, q, 0);
+    vec3 s = texelFetch(shadow, q, 0).rgb;
+    c = (1.0 - o.a) * (c - min(s, max(c, vec3(0.0)))) + o.rgb;
+  }
 
   if (tone_map != 0) {
     // sRGB: 12.92 x below 0.0031308, else 1.055 x^(1/2.4) - 0.055; gamma: x^(1/gamma).
@@ -88,7 +89,7 @@ void main() {
 
 // Uniform locations, as in kFragmentShader.
 constexpr GLint kProbeFromView = 0, kViewport = 1, kFocal = 2, kMaxStretch = 3, kToneMapOn = 4,
-                kExposure = 5, kCurve = 6, kCurveOffset = 7;
+                kExposure = 5, kCurve = 6, kCurveOffset = 7, kLayersOn = 8;
 
 /// The largest anisotropy used: 16 is where quality stops improving visibly, and llvmpipe's cost
 /// grows with the number of taps.
@@ -117,7 +118,7 @@ float supportedAnisotropy() {
 }  // namespace
 
 PanoramaRenderer::PanoramaRenderer() {
-  program_ = gl::linkProgram("PanoramaRenderer", kVertexShader, kFragmentShader);
+  program_ = gl::linkProgram("PanoramaRenderer", gl::kFullScreenTriangleVertex, kFragmentShader);
   glCreateVertexArrays(1, &vao_);
   // Warm-up: the first draw with a new program compiles its code on llvmpipe (75-310 ms,
   // DESIGN.md section 6); draw one pixel now so the first real frame is not slow.
@@ -156,65 +157,19 @@ PanoramaRenderer::~PanoramaRenderer() {
 }
 
 Status PanoramaRenderer::setEnvironment(const Image& latlong) {
-  if (latlong.empty() ||
-      latlong.pixels.size() != static_cast<size_t>(latlong.width) * latlong.height) {
-    return Error{"panorama: the lat-long map is empty or malformed (" +
-                 std::to_string(latlong.width) + "x" + std::to_string(latlong.height) + ")"};
-  }
-  GLint max_size = 0;
-  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
-  if (latlong.width > max_size || latlong.height > max_size) {
-    return Error{"panorama: the lat-long map is " + std::to_string(latlong.width) + "x" +
-                 std::to_string(latlong.height) + ", larger than GL_MAX_TEXTURE_SIZE " +
-                 std::to_string(max_size)};
-  }
-  // Non-finite radiance would spread through filtering and every mip level: NaN and -inf
-  // become 0, +inf the largest half float (which saturates any display exposure).
-  const float* source = latlong.data();
-  std::vector<float> cleaned;
-  const size_t count = latlong.pixels.size() * 3;
-  if (!std::all_of(source, source + count, [](float x) { return std::isfinite(x); })) {
-    cleaned.assign(source, source + count);
-    for (float& x : cleaned) {
-      if (std::isnan(x) || x == -INFINITY) x = 0.0f;
-      if (x == INFINITY) x = 65504.0f;
-    }
-    source = cleaned.data();
-  }
-
-  (void)takeGlErrors("");
-  const int levels =
-      1 + static_cast<int>(std::floor(std::log2(std::max(latlong.width, latlong.height))));
-  GLuint texture = 0;
-  glCreateTextures(GL_TEXTURE_2D, 1, &texture);
-  glTextureStorage2D(texture, levels, GL_RGB32F, latlong.width, latlong.height);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
-  // Image row 0 is the top (v = 0); uploading it as GL row 0 (t = 0) keeps t == v, so the
-  // shader samples (u, v) directly.
-  glTextureSubImage2D(texture, 0, 0, 0, latlong.width, latlong.height, GL_RGB, GL_FLOAT, source);
-  glGenerateTextureMipmap(texture);
-  // Longitude wraps across the seam; latitude stops at the poles (as sampleBilinear does).
-  glTextureParameteri(texture, GL_TEXTURE_WRAP_S, GL_REPEAT);
-  glTextureParameteri(texture, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  glTextureParameteri(texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  glTextureParameteri(texture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  Expected<uint32_t> texture = gl::createLatlongTexture(latlong, "panorama");
+  if (!texture) return texture.error();
   const float anisotropy = supportedAnisotropy();
-  if (anisotropy > 1.0f) glTextureParameterf(texture, GL_TEXTURE_MAX_ANISOTROPY, anisotropy);
-  const std::string errors = takeGlErrors("GL");
-  if (!errors.empty()) {
-    glDeleteTextures(1, &texture);
-    return Error{"panorama: cannot upload the " + std::to_string(latlong.width) + "x" +
-                 std::to_string(latlong.height) + " lat-long map: " + errors};
-  }
+  if (anisotropy > 1.0f) glTextureParameterf(*texture, GL_TEXTURE_MAX_ANISOTROPY, anisotropy);
   glDeleteTextures(1, &texture_);
-  texture_ = texture;
+  texture_ = *texture;
   env_width_ = latlong.width;
   env_height_ = latlong.height;
   return Status::success();
 }
 
-void PanoramaRenderer::draw(const PanoramaView& view, int width, int height) const {
+void PanoramaRenderer::draw(const PanoramaView& view, int width, int height,
+                            const ViewLayers& layers) const {
   RELUME_REQUIRE(hasEnvironment(), "no lat-long map: call setEnvironment first");
   RELUME_REQUIRE(width > 0 && height > 0,
                  "view size " + std::to_string(width) + "x" + std::to_string(height));
@@ -250,7 +205,12 @@ void PanoramaRenderer::draw(const PanoramaView& view, int width, int height) con
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
   glUseProgram(program_);
+  glProgramUniform1i(program_, kLayersOn, layers.empty() ? 0 : 1);
   glBindTextureUnit(0, texture_);
+  if (!layers.empty()) {
+    glBindTextureUnit(1, layers.overlay);
+    glBindTextureUnit(2, layers.shadow);
+  }
   glBindVertexArray(vao_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);

@@ -20,6 +20,15 @@ struct PanoramaView {
   bool operator==(const PanoramaView&) const = default;
 };
 
+/// What render mode draws over the photograph (render/augment_renderer.h): RGBA16F textures of
+/// the view's size, `overlay` premultiplied colour with its coverage in alpha, `shadow` the
+/// radiance taken away in rgb. Composited as (1 - alpha) (photo - min(shadow, photo)) + overlay,
+/// before tone mapping. Both 0: none.
+struct ViewLayers {
+  uint32_t overlay = 0, shadow = 0;
+  bool empty() const { return overlay == 0 || shadow == 0; }
+};
+
 class PanoramaRenderer {
  public:
   /// Needs a current GL 4.5 context; compiles the shaders (errors throw with the log).
@@ -31,8 +40,9 @@ class PanoramaRenderer {
   /// Uploads a lat-long map (RGB32F, full mip chain). Replaces the previous one.
   Status setEnvironment(const Image& latlong);
   bool hasEnvironment() const { return texture_ != 0; }
-  /// Draws the view into the currently bound framebuffer's viewport (width x height).
-  void draw(const PanoramaView& view, int width, int height) const;
+  /// Draws the view into the currently bound framebuffer's viewport (width x height), with
+  /// `layers` (of the same size) composited over the photograph when given.
+  void draw(const PanoramaView& view, int width, int height, const ViewLayers& layers = {}) const;
 
  private:
   uint32_t program_ = 0, vao_ = 0, texture_ = 0;

@@ -1,0 +1,767 @@
+#include "render/augment_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <epoxy/gl.h>
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "render/gl_context.h"
+#include "render/gl_util.h"
+
+namespace relume {
+namespace {
+
+constexpr float kPiF = 3.14159265358979f;
+
+// What the object and shadow shaders share: the lights, their real (room) and virtual (object)
+// visibility, and the irradiance volume. Binding points and uniform locations 20.. are fixed.
+constexpr const char* kCommonGlsl = R"glsl(
+struct Light { vec4 centre_area; vec4 normal; vec4 radiance; };
+layout(std430, binding = 0) readonly buffer Lights { Light lights[]; };
+// Per shadowed light: the objects' map. params: x near, y tan(half fov), z disk radius, w 1.
+struct ShadowMap { mat4 clip_from_world; vec4 params; vec4 eye; };
+layout(std430, binding = 1) readonly buffer ShadowMaps { ShadowMap shadow_maps[]; };
+layout(binding = 1) uniform samplerCubeArray real_shadows;
+layout(binding = 2) uniform sampler2DArray object_shadows;
+layout(binding = 3) uniform sampler3D volume;
+layout(location = 20) uniform int light_count;   // lights evaluated
+layout(location = 21) uniform int shadow_count;  // the first lights, with the objects' maps
+layout(location = 22) uniform ivec3 volume_size;
+layout(location = 23) uniform vec3 volume_origin;
+layout(location = 24) uniform vec3 volume_spacing;
+
+const float kPi = 3.14159265358979;
+const float kLightLift = 0.01;  // render_scene.cpp
+
+// 16 points of a Poisson disk in the unit disk.
+const vec2 kDisk[16] = vec2[](
+  vec2(-0.94201624, -0.39906216), vec2(0.94558609, -0.76890725), vec2(-0.09418410, -0.92938870),
+  vec2(0.34495938, 0.29387760), vec2(-0.91588581, 0.45771432), vec2(-0.81544232, -0.87912464),
+  vec2(-0.38277543, 0.27676845), vec2(0.97484398, 0.75648379), vec2(0.44323325, -0.97511554),
+  vec2(0.53742981, -0.47373420), vec2(-0.26496911, -0.41893023), vec2(0.79197514, 0.19090188),
+  vec2(-0.24188840, 0.99706507), vec2(-0.81409955, 0.91437590), vec2(0.19984126, 0.78641367),
+  vec2(0.14383161, -0.14100790));
+
+// A per-pixel rotation of the disk (interleaved gradient noise): banding becomes fine noise.
+mat2 diskRotation() {
+  float a = 6.2831853 * fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
+  float c = cos(a), s = sin(a);
+  return mat2(c, s, -s, c);
+}
+
+// render_scene.h diskLightIrradiance.
+vec3 lightIrradiance(int i, vec3 p, vec3 n) {
+  vec3 to_light = lights[i].centre_area.xyz - p;
+  float d2 = dot(to_light, to_light);
+  if (!(d2 > 0.0)) return vec3(0.0);
+  float d = sqrt(d2);
+  float area = lights[i].centre_area.w;
+  float cos_r = max(dot(n, to_light) / d, 0.0);
+  float cos_l = max(-dot(lights[i].normal.xyz, to_light) / d, 0.0);
+  return lights[i].radiance.rgb * (area * cos_r * cos_l / (d2 + area / kPi));
+}
+
+// How much of light i reaches p past the real room: the distance cube map, 5 taps across a
+// small cone (about the light's angular radius, at least 0.5 degrees).
+float realVisibility(int i, vec3 p) {
+  vec3 eye = lights[i].centre_area.xyz + kLightLift * lights[i].normal.xyz;
+  vec3 d = p - eye;
+  float dist = length(d);
+  if (!(dist > 0.0)) return 1.0;
+  vec3 w = d / dist;
+  vec3 a = normalize(abs(w.x) < 0.9 ? cross(w, vec3(1, 0, 0)) : cross(w, vec3(0, 1, 0)));
+  vec3 b = cross(w, a);
+  float radius = sqrt(lights[i].centre_area.w / kPi);
+  float spread = clamp(radius / dist, 0.009, 0.2);
+  float bias = 0.02 + 0.01 * dist;
+  float lit = 0.0;
+  vec2 taps[5] = vec2[](vec2(0.0), vec2(1, 0), vec2(-1, 0), vec2(0, 1), vec2(0, -1));
+  for (int k = 0; k < 5; ++k) {
+    vec3 dir = w + spread * 0.5 * (taps[k].x * a + taps[k].y * b);
+    float stored = texture(real_shadows, vec4(dir, float(i))).r;
+    lit += dist < stored + bias ? 1.0 : 0.0;
+  }
+  return lit / 5.0;
+}
+
+// The fraction of light i the virtual objects block at p: percentage-closer soft shadows in the
+// light's object map. `bias` in metres along the light's view axis.
+float objectOcclusion(int i, vec3 p, float bias) {
+  if (i >= shadow_count) return 0.0;
+  vec4 clip = shadow_maps[i].clip_from_world * vec4(p, 1.0);
+  if (clip.w <= 1e-6) return 0.0;
+  vec2 ndc = clip.xy / clip.w;
+  if (any(greaterThan(abs(ndc), vec2(1.0)))) return 0.0;
+  vec2 uv = ndc * 0.5 + 0.5;
+  float z_r = clip.w;  // depth along the light's axis
+  float near = shadow_maps[i].params.x;
+  float tan_half = shadow_maps[i].params.y;
+  float radius = shadow_maps[i].params.z;
+  float layer = float(i);
+  mat2 rot = diskRotation();
+  // Blocker search: the receiver's cone to the light's disk, as wide as it is at the near plane.
+  float search = clamp(radius * (z_r - near) / (z_r * near * 2.0 * tan_half), 0.0, 0.25);
+  vec2 texel = 1.0 / vec2(textureSize(object_shadows, 0).xy);
+  search = max(search, 2.0 * texel.x);
+  float blockers = 0.0, blocker_depth = 0.0;
+  for (int k = 0; k < 16; ++k) {
+    float z = textureLod(object_shadows, vec3(uv + search * (rot * kDisk[k]), layer), 0.0).r;
+    if (z < z_r - bias) { blockers += 1.0; blocker_depth += z; }
+  }
+  if (blockers == 0.0) return 0.0;
+  blocker_depth /= blockers;
+  // The penumbra the disk gives at that blocker depth, in the map's uv at the blockers.
+  float filter_radius = radius * (z_r - blocker_depth) /
+                        (z_r * max(blocker_depth, 1e-4) * 2.0 * tan_half);
+  filter_radius = clamp(filter_radius, 1.5 * texel.x, 0.25);
+  float blocked = 0.0;
+  for (int k = 0; k < 16; ++k) {
+    float z = textureLod(object_shadows, vec3(uv + filter_radius * (rot * kDisk[k]), layer), 0.0).r;
+    blocked += z < z_r - bias ? 1.0 : 0.0;
+  }
+  return blocked / 16.0;
+}
+
+// The volume's irradiance for normal n at p: set 0 all light, set 1 all but the important
+// lights (render_scene.cpp: 18 slabs along z).
+vec3 volumeIrradiance(vec3 p, vec3 n, int set) {
+  vec3 size = vec3(volume_size);
+  vec3 g = clamp((p - volume_origin) / volume_spacing, vec3(0.0), size - 1.0);
+  vec3 t = (g + 0.5) / vec3(size.x, size.y, size.z * 18.0);
+  float slab = 1.0 / 18.0;
+  float y[9] = float[](0.282095, 0.488603 * n.y, 0.488603 * n.z, 0.488603 * n.x,
+                       1.092548 * n.x * n.y, 1.092548 * n.y * n.z,
+                       0.315392 * (3.0 * n.z * n.z - 1.0), 1.092548 * n.x * n.z,
+                       0.546274 * (n.x * n.x - n.y * n.y));
+  vec3 e = vec3(0.0);
+  for (int k = 0; k < 9; ++k) {
+    e += y[k] * textureLod(volume, vec3(t.xy, t.z + float(set * 9 + k) * slab), 0.0).rgb;
+  }
+  return max(e, vec3(0.0));
+}
+)glsl";
+
+constexpr const char* kSceneVertex = R"glsl(#version 450 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+layout(location = 2) in vec3 attribute2;  // room: reflectance; object: uv in xy
+layout(location = 0) uniform mat4 clip_from_world;
+layout(location = 1) uniform mat4 world_from_model;
+out vec3 world;
+out vec3 world_normal;
+out vec3 extra;
+void main() {
+  vec4 w = world_from_model * vec4(position, 1.0);
+  world = w.xyz;
+  world_normal = mat3(world_from_model) * normal;  // uniform scale: no inverse transpose
+  extra = attribute2;
+  gl_Position = clip_from_world * w;
+}
+)glsl";
+
+// The objects' colour: diffuse from the volume (fast) or the volume without the important lights
+// plus every light with its visibility (accurate), glossy from the photograph.
+constexpr const char* kObjectFragmentHead = R"glsl(#version 450 core
+layout(location = 2) uniform vec3 diffuse;
+layout(location = 3) uniform vec3 specular;
+layout(location = 4) uniform float roughness;
+layout(location = 5) uniform int textured;
+layout(location = 6) uniform int accurate;
+layout(location = 7) uniform vec3 eye;
+layout(location = 8) uniform mat3 probe_from_world;
+layout(location = 9) uniform float self_bias;
+layout(binding = 0) uniform sampler2D latlong;
+layout(binding = 4) uniform sampler2D albedo_map;
+in vec3 world;
+in vec3 world_normal;
+in vec3 extra;
+layout(location = 0) out vec4 colour;
+)glsl";
+
+constexpr const char* kObjectFragmentMain = R"glsl(
+vec3 environment(vec3 dir_world, float lod) {
+  vec3 d = probe_from_world * dir_world;
+  float h = length(d.xy);
+  vec2 uv = vec2(h > 0.0 ? atan(d.x, d.y) / (2.0 * kPi) + 0.5 : 0.5, 0.5 - atan(d.z, h) / kPi);
+  return textureLod(latlong, uv, lod).rgb;
+}
+
+void main() {
+  vec3 n = normalize(world_normal);
+  vec3 v = normalize(eye - world);
+  if (dot(n, v) < 0.0) n = -n;  // open meshes and the inside of an object: both sides shade
+  vec3 albedo = diffuse;
+  if (textured != 0) albedo *= texture(albedo_map, vec2(extra.x, 1.0 - extra.y)).rgb;
+  vec3 e;
+  if (accurate != 0) {
+    e = volumeIrradiance(world, n, 1);
+    vec3 p = world + self_bias * n;
+    for (int i = 0; i < light_count; ++i) {
+      vec3 ei = lightIrradiance(i, world, n);
+      if (ei == vec3(0.0)) continue;
+      e += ei * realVisibility(i, p) * (1.0 - objectOcclusion(i, p, self_bias));
+    }
+  } else {
+    e = volumeIrradiance(world, n, 0);
+  }
+  vec3 c = albedo / kPi * e;
+  if (any(greaterThan(specular, vec3(0.0)))) {
+    float levels = float(textureQueryLevels(latlong));
+    c += specular * environment(reflect(-v, n), roughness * (levels - 1.0));
+  }
+  colour = vec4(c, 1.0);
+}
+)glsl";
+
+// The light the objects take away from the real surfaces (see the header).
+constexpr const char* kShadowFragmentHead = R"glsl(#version 450 core
+in vec3 world;
+in vec3 world_normal;
+in vec3 extra;
+layout(location = 0) out vec4 colour;
+)glsl";
+
+constexpr const char* kShadowFragmentMain = R"glsl(
+void main() {
+  vec3 rho = extra;
+  vec3 n = normalize(world_normal);
+  vec3 lost = vec3(0.0);
+  if (rho != vec3(0.0)) {
+    vec3 p = world + 0.005 * n;
+    for (int i = 0; i < shadow_count; ++i) {
+      vec3 ei = lightIrradiance(i, world, n);
+      if (ei == vec3(0.0)) continue;
+      float blocked = objectOcclusion(i, p, 0.01);
+      if (blocked == 0.0) continue;
+      lost += ei * blocked * realVisibility(i, p);
+    }
+  }
+  colour = vec4(rho / kPi * lost, 0.0);
+}
+)glsl";
+
+// Depth only (the room in the overlay, the objects in the shadow layer).
+constexpr const char* kDepthFragment = R"glsl(#version 450 core
+void main() {}
+)glsl";
+
+// The objects' shadow maps: depth along the light's axis.
+constexpr const char* kMapVertex = R"glsl(#version 450 core
+layout(location = 0) in vec3 position;
+layout(location = 0) uniform mat4 clip_from_world;
+layout(location = 1) uniform mat4 world_from_model;
+out float depth;
+void main() {
+  gl_Position = clip_from_world * (world_from_model * vec4(position, 1.0));
+  depth = gl_Position.w;
+}
+)glsl";
+
+constexpr const char* kMapFragment = R"glsl(#version 450 core
+in float depth;
+layout(location = 0) out float depth_out;
+void main() { depth_out = depth; }
+)glsl";
+
+// The lat-long composite: the photograph's pixel (exact when the sizes agree), the layers from
+// the six faces.
+constexpr const char* kPanoramaFragment = R"glsl(#version 450 core
+layout(location = 0) uniform ivec2 size;
+layout(location = 1) uniform int exact;  // the panorama has the map's size: texelFetch
+layout(location = 2) uniform float lod;
+layout(location = 3) uniform float tan_half;  // of the faces
+layout(location = 4) uniform int layers_on;
+layout(location = 5) uniform mat3 face_from_probe[6];  // rows: right, up, forward
+layout(binding = 0) uniform sampler2D latlong;
+layout(binding = 5) uniform sampler2DArray face_overlay;
+layout(binding = 6) uniform sampler2DArray face_shadow;
+layout(location = 0) out vec4 colour;
+const float kPi = 3.14159265358979;
+void main() {
+  int x = int(gl_FragCoord.x);
+  int row = size.y - 1 - int(gl_FragCoord.y);  // Image row 0 is the top
+  vec2 uv = vec2((float(x) + 0.5) / float(size.x), (float(row) + 0.5) / float(size.y));
+  vec3 c = exact != 0 ? texelFetch(latlong, ivec2(x, row), 0).rgb : textureLod(latlong, uv, lod).rgb;
+  if (layers_on != 0) {
+    float phi = 2.0 * kPi * (uv.x - 0.5), theta = kPi * (0.5 - uv.y);
+    vec3 d = vec3(cos(theta) * sin(phi), cos(theta) * cos(phi), sin(theta));
+    vec3 a = abs(d);
+    int face = a.x >= a.y && a.x >= a.z ? (d.x > 0.0 ? 0 : 1)
+             : a.y >= a.z ? (d.y > 0.0 ? 2 : 3) : (d.z > 0.0 ? 4 : 5);
+    vec3 v = face_from_probe[face] * d;
+    vec2 f = (v.xy / v.z) / tan_half * 0.5 + 0.5;
+    vec4 o = texture(face_overlay, vec3(f, float(face)));
+    vec3 s = texture(face_shadow, vec3(f, float(face))).rgb;
+    c = (1.0 - o.a) * (c - min(s, max(c, vec3(0.0)))) + o.rgb;
+  }
+  colour = vec4(c, 1.0);
+}
+)glsl";
+
+std::string join(const char* a, const char* b, const char* c) { return std::string(a) + b + c; }
+
+/// The bounding sphere of every object's box, world metres.
+bool objectsSphere(const std::vector<AugmentObject>& objects, glm::vec3* centre, float* radius) {
+  glm::vec3 lo(0.0f), hi(0.0f);
+  bool any = false;
+  for (const AugmentObject& o : objects) {
+    if (o.mesh == nullptr) continue;
+    const glm::vec3 a = o.mesh->boundsMin(), b = o.mesh->boundsMax();
+    for (int corner = 0; corner < 8; ++corner) {
+      const glm::vec3 p((corner & 1) ? b.x : a.x, (corner & 2) ? b.y : a.y,
+                        (corner & 4) ? b.z : a.z);
+      const glm::vec3 w = glm::vec3(o.world_from_object * glm::vec4(p, 1.0f));
+      lo = any ? glm::min(lo, w) : w;
+      hi = any ? glm::max(hi, w) : w;
+      any = true;
+    }
+  }
+  if (!any) return false;
+  *centre = 0.5f * (lo + hi);
+  *radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
+  return true;
+}
+
+/// std430 layout of kCommonGlsl's ShadowMap.
+struct GpuShadowMap {
+  glm::mat4 clip_from_world{1.0f};
+  glm::vec4 params{0.0f};
+  glm::vec4 eye{0.0f};
+};
+
+glm::vec3 anyPerpendicular(const glm::vec3& w) {
+  return glm::normalize(std::abs(w.z) < 0.9f ? glm::cross(w, glm::vec3(0, 0, 1))
+                                             : glm::cross(w, glm::vec3(1, 0, 0)));
+}
+
+// Uniform locations shared by the scene programs.
+constexpr GLint kClipFromWorld = 0, kWorldFromModel = 1, kDiffuse = 2, kSpecular = 3,
+                kRoughness = 4, kTextured = 5, kAccurate = 6, kEye = 7, kProbeFromWorld = 8,
+                kSelfBias = 9, kLightCount = 20, kShadowCount = 21, kVolumeSize = 22,
+                kVolumeOrigin = 23, kVolumeSpacing = 24;
+
+}  // namespace
+
+/// The render targets of one view size: the multisampled overlay, its resolve, the shadow layer.
+struct AugmentRenderer::Targets {
+  int width = 0, height = 0, samples = 0;
+  GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;
+  GLuint overlay_fbo = 0, overlay = 0;
+  GLuint shadow_fbo = 0, shadow = 0, shadow_depth = 0;
+
+  Targets(int w, int h, int s) : width(w), height(h), samples(s) {
+    glCreateRenderbuffers(1, &msaa_colour);
+    glCreateRenderbuffers(1, &msaa_depth);
+    glNamedRenderbufferStorageMultisample(msaa_colour, s, GL_RGBA16F, w, h);
+    glNamedRenderbufferStorageMultisample(msaa_depth, s, GL_DEPTH24_STENCIL8, w, h);
+    glCreateFramebuffers(1, &msaa_fbo);
+    glNamedFramebufferRenderbuffer(msaa_fbo, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_colour);
+    glNamedFramebufferRenderbuffer(msaa_fbo, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                                   msaa_depth);
+    overlay = texture(w, h);
+    glCreateFramebuffers(1, &overlay_fbo);
+    glNamedFramebufferTexture(overlay_fbo, GL_COLOR_ATTACHMENT0, overlay, 0);
+    shadow = texture(w, h);
+    glCreateRenderbuffers(1, &shadow_depth);
+    glNamedRenderbufferStorage(shadow_depth, GL_DEPTH24_STENCIL8, w, h);
+    glCreateFramebuffers(1, &shadow_fbo);
+    glNamedFramebufferTexture(shadow_fbo, GL_COLOR_ATTACHMENT0, shadow, 0);
+    glNamedFramebufferRenderbuffer(shadow_fbo, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                                   shadow_depth);
+    for (GLuint fbo : {msaa_fbo, overlay_fbo, shadow_fbo}) {
+      const GLenum status = glCheckNamedFramebufferStatus(fbo, GL_DRAW_FRAMEBUFFER);
+      RELUME_REQUIRE(status == GL_FRAMEBUFFER_COMPLETE,
+                     "augment targets " + std::to_string(w) + "x" + std::to_string(h) +
+                         " incomplete: " + gl::framebufferStatusName(status));
+    }
+  }
+  static GLuint texture(int w, int h) {
+    GLuint t = 0;
+    glCreateTextures(GL_TEXTURE_2D, 1, &t);
+    glTextureStorage2D(t, 1, GL_RGBA16F, w, h);
+    glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTextureParameteri(t, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(t, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    return t;
+  }
+  ~Targets() {
+    glDeleteFramebuffers(1, &msaa_fbo);
+    glDeleteFramebuffers(1, &overlay_fbo);
+    glDeleteFramebuffers(1, &shadow_fbo);
+    glDeleteRenderbuffers(1, &msaa_colour);
+    glDeleteRenderbuffers(1, &msaa_depth);
+    glDeleteRenderbuffers(1, &shadow_depth);
+    glDeleteTextures(1, &overlay);
+    glDeleteTextures(1, &shadow);
+  }
+};
+
+AugmentRenderer::AugmentRenderer() {
+  object_program_ =
+      gl::linkProgram("AugmentObjects", kSceneVertex,
+                      join(kObjectFragmentHead, kCommonGlsl, kObjectFragmentMain).c_str());
+  shadow_program_ =
+      gl::linkProgram("AugmentShadows", kSceneVertex,
+                      join(kShadowFragmentHead, kCommonGlsl, kShadowFragmentMain).c_str());
+  depth_program_ = gl::linkProgram("AugmentDepth", kSceneVertex, kDepthFragment);
+  map_program_ = gl::linkProgram("AugmentShadowMaps", kMapVertex, kMapFragment);
+  panorama_program_ =
+      gl::linkProgram("AugmentPanorama", gl::kFullScreenTriangleVertex, kPanoramaFragment);
+  glCreateVertexArrays(1, &empty_vao_);
+  glCreateBuffers(1, &shadow_buffer_);
+  glCreateQueries(GL_TIMESTAMP, 5, queries_);
+}
+
+AugmentRenderer::~AugmentRenderer() {
+  for (GLuint p :
+       {object_program_, shadow_program_, depth_program_, map_program_, panorama_program_}) {
+    glDeleteProgram(p);
+  }
+  glDeleteVertexArrays(1, &empty_vao_);
+  glDeleteBuffers(1, &shadow_buffer_);
+  glDeleteTextures(1, &shadow_maps_);
+  glDeleteRenderbuffers(1, &shadow_depth_);
+  glDeleteFramebuffers(1, &shadow_fbo_);
+  glDeleteTextures(1, &face_overlay_);
+  glDeleteTextures(1, &face_shadow_);
+  glDeleteQueries(5, queries_);
+}
+
+void AugmentRenderer::beginTimers() { glQueryCounter(queries_[0], GL_TIMESTAMP); }
+void AugmentRenderer::stamp(int index) { glQueryCounter(queries_[index], GL_TIMESTAMP); }
+
+void AugmentRenderer::endTimers(int lights) {
+  GLuint64 t[5] = {0, 0, 0, 0, 0};
+  for (int i = 0; i < 5; ++i) glGetQueryObjectui64v(queries_[i], GL_QUERY_RESULT, &t[i]);
+  const auto ms = [&](int a, int b) { return t[b] > t[a] ? (t[b] - t[a]) * 1e-6 : 0.0; };
+  timings_.shadow_maps_ms = ms(0, 1);
+  timings_.objects_ms = ms(1, 2);
+  timings_.shadows_ms = ms(2, 3);
+  timings_.composite_ms = ms(3, 4);
+  timings_.total_ms = ms(0, 4);
+  timings_.lights = lights;
+}
+
+void AugmentRenderer::bindCommon(const RenderScene& scene, GLuint program, int light_count,
+                                 int shadow_count) const {
+  glProgramUniform1i(program, kLightCount, light_count);
+  glProgramUniform1i(program, kShadowCount, shadow_count);
+  const glm::ivec3 size = scene.volumeSize();
+  glProgramUniform3i(program, kVolumeSize, size.x, size.y, size.z);
+  const glm::vec3 origin = scene.volumeOrigin(), spacing = scene.volumeSpacing();
+  glProgramUniform3fv(program, kVolumeOrigin, 1, &origin[0]);
+  glProgramUniform3fv(program, kVolumeSpacing, 1, &spacing[0]);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, scene.lightBuffer());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, shadow_buffer_);
+  glBindTextureUnit(0, scene.latlongTexture());
+  glBindTextureUnit(1, scene.realShadowTexture());
+  glBindTextureUnit(2, shadow_maps_);
+  glBindTextureUnit(3, scene.volumeTexture());
+}
+
+void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
+                                       const std::vector<AugmentObject>& objects, int count,
+                                       int resolution) {
+  const int layers = std::max(count, 1);
+  if (shadow_map_resolution_ != resolution || shadow_map_layers_ < layers) {
+    glDeleteTextures(1, &shadow_maps_);
+    glDeleteRenderbuffers(1, &shadow_depth_);
+    glDeleteFramebuffers(1, &shadow_fbo_);
+    glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &shadow_maps_);
+    glTextureStorage3D(shadow_maps_, 1, GL_R32F, resolution, resolution, layers);
+    glTextureParameteri(shadow_maps_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(shadow_maps_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTextureParameteri(shadow_maps_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(shadow_maps_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glCreateRenderbuffers(1, &shadow_depth_);
+    glNamedRenderbufferStorage(shadow_depth_, GL_DEPTH24_STENCIL8, resolution, resolution);
+    glCreateFramebuffers(1, &shadow_fbo_);
+    glNamedFramebufferRenderbuffer(shadow_fbo_, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                                   shadow_depth_);
+    shadow_map_resolution_ = resolution;
+    shadow_map_layers_ = layers;
+  }
+  std::vector<GpuShadowMap> maps(static_cast<size_t>(layers));
+  glm::vec3 centre(0.0f);
+  float radius = 0.0f;
+  const bool any = objectsSphere(objects, &centre, &radius);
+  const float room = glm::length(scene.boundsMax() - scene.boundsMin()) + 1.0f;
+  glUseProgram(map_program_);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);
+  glViewport(0, 0, resolution, resolution);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_fbo_);
+  for (int i = 0; i < count && any; ++i) {
+    const RenderLight& light = scene.lights()[static_cast<size_t>(i)];
+    const glm::vec3 eye = light.centre + 0.01f * light.normal;
+    const glm::vec3 to_objects = centre - eye;
+    const float d = glm::length(to_objects);
+    glm::vec3 forward;
+    float tan_half, near, far;
+    if (d > 1.02f * radius) {
+      // A frustum just around the objects' sphere: every texel on them.
+      forward = to_objects / d;
+      const float half = std::asin(std::min(radius / d, 0.9999f));
+      tan_half = std::tan(std::min(half * 1.02f, glm::radians(85.0f)));
+      near = std::max(d - radius, 1e-3f) * 0.98f;
+      far = d + radius;
+    } else {
+      // The light lies in the objects' sphere (touching or inside an object): its hemisphere.
+      forward = light.normal;
+      tan_half = std::tan(glm::radians(80.0f));
+      near = 1e-3f;
+      far = room;
+    }
+    const glm::mat4 view = glm::lookAt(eye, eye + forward, anyPerpendicular(forward));
+    const glm::mat4 projection = glm::perspective(2.0f * std::atan(tan_half), 1.0f, near, far);
+    GpuShadowMap& m = maps[static_cast<size_t>(i)];
+    m.clip_from_world = projection * view;
+    m.params = glm::vec4(near, tan_half, std::sqrt(light.area_m2 / kPiF), 1.0f);
+    m.eye = glm::vec4(eye, 1.0f);
+    glNamedFramebufferTextureLayer(shadow_fbo_, GL_COLOR_ATTACHMENT0, shadow_maps_, 0, i);
+    const float cleared = 1e30f, one = 1.0f;
+    glClearNamedFramebufferfv(shadow_fbo_, GL_COLOR, 0, &cleared);
+    glClearNamedFramebufferfv(shadow_fbo_, GL_DEPTH, 0, &one);
+    glProgramUniformMatrix4fv(map_program_, kClipFromWorld, 1, GL_FALSE, &m.clip_from_world[0][0]);
+    for (const AugmentObject& o : objects) {
+      if (o.mesh == nullptr) continue;
+      glProgramUniformMatrix4fv(map_program_, kWorldFromModel, 1, GL_FALSE,
+                                &o.world_from_object[0][0]);
+      glBindVertexArray(o.mesh->vao());
+      glDrawArrays(GL_TRIANGLES, 0, 3 * o.mesh->triangleCount());
+    }
+  }
+  glBindVertexArray(0);
+  glNamedBufferData(shadow_buffer_, static_cast<GLsizeiptr>(maps.size() * sizeof(GpuShadowMap)),
+                    maps.data(), GL_DYNAMIC_DRAW);
+}
+
+void AugmentRenderer::renderFace(const RenderScene& scene,
+                                 const std::vector<AugmentObject>& objects,
+                                 const AugmentSettings& settings, int shadow_count,
+                                 const Face& face, const Targets& t) {
+  const GLuint overlay_fbo = t.overlay_fbo, shadow_fbo = t.shadow_fbo;
+  const glm::mat3 world_from_view = glm::mat3(scene.pose().world_from_probe) * face.probe_from_view;
+  const glm::vec3 eye(scene.pose().centre_in_world);
+  glm::mat4 view_from_world(glm::transpose(world_from_view));
+  view_from_world = view_from_world * glm::translate(glm::mat4(1.0f), -eye);
+  const float room = glm::length(scene.boundsMax() - scene.boundsMin()) + 1.0f;
+  const float aspect = static_cast<float>(face.width) / static_cast<float>(face.height);
+  const glm::mat4 projection =
+      glm::perspective(2.0f * std::atan(face.tan_half_fov_y), aspect, 0.01f, 2.0f * room);
+  const glm::mat4 clip_from_world = projection * view_from_world;
+  const glm::mat3 probe_from_world = glm::transpose(glm::mat3(scene.pose().world_from_probe));
+
+  // 2. Overlay: the room's depth, then the objects shaded, multisampled.
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.msaa_fbo);
+  glViewport(0, 0, face.width, face.height);
+  const float clear[4] = {0.0f, 0.0f, 0.0f, 0.0f}, one = 1.0f;
+  glClearNamedFramebufferfv(t.msaa_fbo, GL_COLOR, 0, clear);
+  glClearNamedFramebufferfv(t.msaa_fbo, GL_DEPTH, 0, &one);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);
+  const glm::mat4 identity(1.0f);
+  glUseProgram(depth_program_);
+  glProgramUniformMatrix4fv(depth_program_, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
+  glProgramUniformMatrix4fv(depth_program_, kWorldFromModel, 1, GL_FALSE, &identity[0][0]);
+  // The room a little behind its true depth: an object touching a wall or standing on the floor
+  // (a face in the room's plane) wins over it instead of fighting it pixel by pixel.
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.0f, 4.0f);
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  scene.drawRoom();
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+
+  const int light_count = settings.mode == ShadingMode::kAccurate ? scene.lightCount() : 0;
+  bindCommon(scene, object_program_, light_count, shadow_count);
+  glUseProgram(object_program_);
+  glProgramUniformMatrix4fv(object_program_, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
+  glProgramUniform1i(object_program_, kAccurate, settings.mode == ShadingMode::kAccurate ? 1 : 0);
+  glProgramUniform3fv(object_program_, kEye, 1, &eye[0]);
+  glProgramUniformMatrix3fv(object_program_, kProbeFromWorld, 1, GL_FALSE, &probe_from_world[0][0]);
+  for (const AugmentObject& o : objects) {
+    if (o.mesh == nullptr) continue;
+    glProgramUniformMatrix4fv(object_program_, kWorldFromModel, 1, GL_FALSE,
+                              &o.world_from_object[0][0]);
+    const float scale = glm::length(glm::vec3(o.world_from_object[0]));
+    glProgramUniform1f(object_program_, kSelfBias, 0.01f * std::max(scale, 0.1f));
+    glBindVertexArray(o.mesh->vao());
+    for (const ObjectGpuMesh::Range& r : o.mesh->ranges()) {
+      glProgramUniform3fv(object_program_, kDiffuse, 1, &r.diffuse[0]);
+      glProgramUniform3fv(object_program_, kSpecular, 1, &r.specular[0]);
+      glProgramUniform1f(object_program_, kRoughness, r.roughness);
+      glProgramUniform1i(object_program_, kTextured, r.texture != 0 ? 1 : 0);
+      if (r.texture != 0) glBindTextureUnit(4, r.texture);
+      glDrawArrays(GL_TRIANGLES, r.first, r.count);
+    }
+  }
+  glBindVertexArray(0);
+  glBlitNamedFramebuffer(t.msaa_fbo, overlay_fbo, 0, 0, face.width, face.height, 0, 0, face.width,
+                         face.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  stamp(2);
+
+  // 3. Shadow layer: the objects' depth, then the room's lost light where it is visible.
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_fbo);
+  glViewport(0, 0, face.width, face.height);
+  glClearNamedFramebufferfv(shadow_fbo, GL_COLOR, 0, clear);
+  glClearNamedFramebufferfv(shadow_fbo, GL_DEPTH, 0, &one);
+  glUseProgram(depth_program_);
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  for (const AugmentObject& o : objects) {
+    if (o.mesh == nullptr) continue;
+    glProgramUniformMatrix4fv(depth_program_, kWorldFromModel, 1, GL_FALSE,
+                              &o.world_from_object[0][0]);
+    glBindVertexArray(o.mesh->vao());
+    glDrawArrays(GL_TRIANGLES, 0, 3 * o.mesh->triangleCount());
+  }
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glBindVertexArray(0);
+  if (shadow_count > 0) {
+    bindCommon(scene, shadow_program_, light_count, shadow_count);
+    glUseProgram(shadow_program_);
+    glProgramUniformMatrix4fv(shadow_program_, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
+    glProgramUniformMatrix4fv(shadow_program_, kWorldFromModel, 1, GL_FALSE, &identity[0][0]);
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.0f, 4.0f);  // as in the overlay: an object's face in a wall hides it
+    scene.drawRoom();
+    glDisable(GL_POLYGON_OFFSET_FILL);
+  }
+  glDisable(GL_DEPTH_TEST);
+  stamp(3);
+}
+
+AugmentLayers AugmentRenderer::renderLayers(const RenderScene& scene,
+                                            const std::vector<AugmentObject>& objects,
+                                            const AugmentSettings& settings,
+                                            const ViewCamera& camera, int width, int height) {
+  RELUME_REQUIRE(width > 0 && height > 0,
+                 "view size " + std::to_string(width) + "x" + std::to_string(height));
+  const bool any = std::any_of(objects.begin(), objects.end(),
+                               [](const AugmentObject& o) { return o.mesh != nullptr; });
+  if (settings.before || !any) {
+    timings_ = AugmentTimings{};
+    return {};
+  }
+  GLint previous_framebuffer = 0, previous_viewport[4] = {0, 0, 0, 0};
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous_framebuffer);
+  glGetIntegerv(GL_VIEWPORT, previous_viewport);
+  const int samples = std::clamp(settings.samples, 1, 8);
+  if (!view_targets_ || view_targets_->width != width || view_targets_->height != height ||
+      view_targets_->samples != samples) {
+    view_targets_ = std::make_unique<Targets>(width, height, samples);
+  }
+  const int shadow_count =
+      settings.lights < 0 ? scene.lightCount() : std::min(settings.lights, scene.lightCount());
+  beginTimers();
+  renderShadowMaps(scene, objects, shadow_count, std::clamp(settings.shadow_resolution, 16, 4096));
+  stamp(1);
+  Face face;
+  face.probe_from_view = camera.probeFromView();
+  face.tan_half_fov_y = std::tan(glm::radians(std::clamp(camera.fov_y_deg, 1.0f, 170.0f)) * 0.5f);
+  face.width = width;
+  face.height = height;
+  renderFace(scene, objects, settings, shadow_count, face, *view_targets_);
+  stamp(4);
+  endTimers(shadow_count);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(previous_framebuffer));
+  glViewport(previous_viewport[0], previous_viewport[1], previous_viewport[2],
+             previous_viewport[3]);
+  return {view_targets_->overlay, view_targets_->shadow};
+}
+
+void AugmentRenderer::drawPanorama(const RenderScene& scene,
+                                   const std::vector<AugmentObject>& objects,
+                                   const AugmentSettings& settings, int width, int height) {
+  RELUME_REQUIRE(width > 0 && height > 0,
+                 "panorama size " + std::to_string(width) + "x" + std::to_string(height));
+  GLint viewport[4] = {0, 0, 0, 0};
+  glGetIntegerv(GL_VIEWPORT, viewport);
+  GLint previous_framebuffer = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous_framebuffer);
+  const bool any = std::any_of(objects.begin(), objects.end(),
+                               [](const AugmentObject& o) { return o.mesh != nullptr; });
+  const bool layers_on = any && !settings.before;
+  // Faces of width / 4 (the panorama's equator resolution), widened by 1.5 texels on each side
+  // so bilinear lookups at a face's edge stay inside it.
+  const int size = std::clamp((width + 3) / 4, 16, 4096);
+  const float tan_half = static_cast<float>(size) / static_cast<float>(size - 3);
+  // Rows of face_from_probe: right, up, forward (probe frame); the view frame looks down -Z.
+  const glm::vec3 forward[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+  const glm::vec3 up[6] = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 1, 0}, {0, -1, 0}};
+  glm::mat3 face_from_probe[6];
+  timings_ = AugmentTimings{};
+  if (layers_on) {
+    const int samples = std::clamp(settings.samples, 1, 8);
+    if (!face_targets_ || face_size_ != size || face_targets_->samples != samples) {
+      face_targets_ = std::make_unique<Targets>(size, size, samples);
+      glDeleteTextures(1, &face_overlay_);
+      glDeleteTextures(1, &face_shadow_);
+      for (GLuint* t : {&face_overlay_, &face_shadow_}) {
+        glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, t);
+        glTextureStorage3D(*t, 1, GL_RGBA16F, size, size, 6);
+        glTextureParameteri(*t, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        glTextureParameteri(*t, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        glTextureParameteri(*t, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        glTextureParameteri(*t, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      }
+      face_size_ = size;
+    }
+    const int shadow_count =
+        settings.lights < 0 ? scene.lightCount() : std::min(settings.lights, scene.lightCount());
+    beginTimers();
+    renderShadowMaps(scene, objects, shadow_count,
+                     std::clamp(settings.shadow_resolution, 16, 4096));
+    stamp(1);
+    for (int f = 0; f < 6; ++f) {
+      const glm::vec3 right = glm::cross(forward[f], up[f]);
+      Face face;
+      face.probe_from_view = glm::mat3(right, up[f], -forward[f]);
+      face.tan_half_fov_y = tan_half;
+      face.width = face.height = size;
+      face_from_probe[f] = glm::transpose(glm::mat3(right, up[f], forward[f]));
+      renderFace(scene, objects, settings, shadow_count, face, *face_targets_);
+      glCopyImageSubData(face_targets_->overlay, GL_TEXTURE_2D, 0, 0, 0, 0, face_overlay_,
+                         GL_TEXTURE_2D_ARRAY, 0, 0, 0, f, size, size, 1);
+      glCopyImageSubData(face_targets_->shadow, GL_TEXTURE_2D, 0, 0, 0, 0, face_shadow_,
+                         GL_TEXTURE_2D_ARRAY, 0, 0, 0, f, size, size, 1);
+    }
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(previous_framebuffer));
+    glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+  }
+  // 4. The composite, per panorama pixel.
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  glUseProgram(panorama_program_);
+  glProgramUniform2i(panorama_program_, 0, width, height);
+  const bool exact = width == scene.mapWidth() && height == scene.mapHeight();
+  glProgramUniform1i(panorama_program_, 1, exact ? 1 : 0);
+  glProgramUniform1f(
+      panorama_program_, 2,
+      std::max(0.0f, std::log2(static_cast<float>(scene.mapWidth()) / static_cast<float>(width))));
+  glProgramUniform1f(panorama_program_, 3, tan_half);
+  glProgramUniform1i(panorama_program_, 4, layers_on ? 1 : 0);
+  glProgramUniformMatrix3fv(panorama_program_, 5, 6, GL_FALSE, &face_from_probe[0][0][0]);
+  glBindTextureUnit(0, scene.latlongTexture());
+  glBindTextureUnit(5, face_overlay_);
+  glBindTextureUnit(6, face_shadow_);
+  glBindVertexArray(empty_vao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  if (layers_on) {
+    stamp(4);
+    endTimers(settings.lights < 0 ? scene.lightCount()
+                                  : std::min(settings.lights, scene.lightCount()));
+  }
+}
+
+}  // namespace relume

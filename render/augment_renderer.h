@@ -1,0 +1,115 @@
+#pragma once
+// Render mode's passes (issue 11; paper section 4.1): virtual objects drawn into the photograph,
+// lit by the room, casting differential shadows onto the real surfaces.
+//
+// A frame renders two layers for a view from the probe centre, then composites them over the
+// photograph:
+//   1. object shadow maps: per important light (the first N), the virtual objects' depth seen
+//      from the light, in a frustum fitted to the objects' bounding sphere (a 160-degree one
+//      along the light's normal when the light lies inside that sphere);
+//   2. overlay (4x multisampled): the room's depth, then the objects shaded (fast: the volume's
+//      total irradiance; accurate: the volume without the important lights plus each light
+//      with its real and virtual visibility; glossy from the photograph), resolved to
+//      premultiplied colour and coverage: anti-aliased edges against the photograph;
+//   3. shadow layer: on every visible real surface, the light the objects newly take away,
+//      dL = rho / pi * sum_i E_i V_real,i B_virt,i, where V_real is the room's own visibility of
+//      light i (so light that real geometry already blocks is not taken twice, and no shadow
+//      reaches through a wall) and B_virt the fraction of light i the objects block, from its
+//      shadow map with percentage-closer soft shadows (blocker search, then a filter as wide as
+//      the penumbra the light's disk gives at that blocker depth);
+//   4. composite: out = (1 - alpha) (photo - min(dL, photo)) + overlay, where photo is the
+//      probe's radiance in the pixel's direction. Where nothing changed (alpha = 0, dL = 0) out
+//      is the photograph bit for bit.
+// The perspective composite is PanoramaRenderer's (it samples the photograph exactly as the
+// viewer does); the lat-long panorama renders the layers into six cube faces and composites them
+// per panorama pixel.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+
+#include "reconstruct/probe/view_camera.h"
+#include "reconstruct/scene/augmentation.h"
+#include "render/panorama_renderer.h"
+#include "render/render_scene.h"
+
+namespace relume {
+
+struct AugmentObject {
+  const ObjectGpuMesh* mesh = nullptr;
+  glm::mat4 world_from_object{1.0f};
+};
+
+struct AugmentSettings {
+  /// Lights with shadows: -1 all of the scene's, else at most this many (>= 0).
+  int lights = -1;
+  ShadingMode mode = ShadingMode::kAccurate;
+  /// The photograph alone (objects and their shadows left out): the window's before/after.
+  bool before = false;
+  int shadow_resolution = 512;  // per light, for the objects' shadow maps
+  int samples = 4;              // multisampling of the overlay (1: off)
+};
+
+/// GPU time per stage of the last frame (timer queries), milliseconds.
+struct AugmentTimings {
+  double shadow_maps_ms = 0.0, objects_ms = 0.0, shadows_ms = 0.0, composite_ms = 0.0;
+  double total_ms = 0.0;
+  int lights = 0;  // with shadows
+};
+
+/// The layers of a perspective view, for PanoramaRenderer::draw (panorama_renderer.h).
+using AugmentLayers = ViewLayers;
+
+class AugmentRenderer {
+ public:
+  /// Needs a current GL 4.5 context; compiles and warms up the shaders.
+  AugmentRenderer();
+  ~AugmentRenderer();
+  AugmentRenderer(const AugmentRenderer&) = delete;
+  AugmentRenderer& operator=(const AugmentRenderer&) = delete;
+
+  /// The layers of a perspective view from the probe centre, width x height. Empty layers (both
+  /// 0) when there is nothing to draw: no object, or `before`.
+  AugmentLayers renderLayers(const RenderScene& scene, const std::vector<AugmentObject>& objects,
+                             const AugmentSettings& settings, const ViewCamera& camera, int width,
+                             int height);
+
+  /// The full lat-long panorama (width x height, probe frame as reconstruct/probe/latlong.h)
+  /// into the bound framebuffer's viewport, linear radiance.
+  void drawPanorama(const RenderScene& scene, const std::vector<AugmentObject>& objects,
+                    const AugmentSettings& settings, int width, int height);
+
+  const AugmentTimings& timings() const { return timings_; }
+
+ private:
+  struct Targets;
+  struct Face {
+    glm::mat3 probe_from_view{1.0f};
+    float tan_half_fov_y = 1.0f;
+    int width = 1, height = 1;
+  };
+  void renderShadowMaps(const RenderScene& scene, const std::vector<AugmentObject>& objects,
+                        int count, int resolution);
+  void renderFace(const RenderScene& scene, const std::vector<AugmentObject>& objects,
+                  const AugmentSettings& settings, int shadow_count, const Face& face,
+                  const Targets& targets);
+  void bindCommon(const RenderScene& scene, uint32_t program, int light_count,
+                  int shadow_count) const;
+  void beginTimers();
+  void stamp(int index);
+  void endTimers(int lights);
+
+  uint32_t object_program_ = 0, shadow_program_ = 0, depth_program_ = 0, map_program_ = 0,
+           panorama_program_ = 0, empty_vao_ = 0;
+  uint32_t shadow_maps_ = 0, shadow_depth_ = 0, shadow_fbo_ = 0, shadow_buffer_ = 0;
+  int shadow_map_resolution_ = 0, shadow_map_layers_ = 0;
+  std::unique_ptr<Targets> view_targets_, face_targets_;
+  uint32_t face_overlay_ = 0, face_shadow_ = 0;
+  int face_size_ = 0;
+  uint32_t queries_[5] = {0, 0, 0, 0, 0};
+  AugmentTimings timings_;
+};
+
+}  // namespace relume

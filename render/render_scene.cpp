@@ -1,0 +1,407 @@
+#include "render/render_scene.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include <epoxy/gl.h>
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "render/gl_context.h"
+#include "render/gl_util.h"
+
+namespace relume {
+namespace {
+
+struct RoomVertex {
+  glm::vec3 position, normal, reflectance;
+};
+
+struct ObjectVertex {
+  glm::vec3 position, normal;
+  glm::vec2 uv;
+};
+
+/// std430 layout of one light in the light buffer (render/augment_shaders.h, `Light`).
+struct GpuLight {
+  glm::vec4 centre_area;  // xyz centre, w area
+  glm::vec4 normal;       // xyz unit normal
+  glm::vec4 radiance;     // rgb
+};
+
+/// Non-finite radiance would spread through filtering and every mip level: NaN and -inf become
+/// 0, +inf the largest half float (as PanoramaRenderer::setEnvironment does).
+std::vector<float> finiteCopy(const Image& image) {
+  std::vector<float> values(image.data(), image.data() + image.pixels.size() * 3);
+  for (float& x : values) {
+    if (std::isnan(x) || x == -INFINITY) x = 0.0f;
+    if (x == INFINITY) x = 65504.0f;
+  }
+  return values;
+}
+
+// The room's distance from a light, per cube face: a distance (not depth) so the lookup needs
+// no projection.
+constexpr const char* kDistanceVertex = R"glsl(#version 450 core
+layout(location = 0) in vec3 position;
+layout(location = 0) uniform mat4 clip_from_world;
+out vec3 world;
+void main() {
+  world = position;
+  gl_Position = clip_from_world * vec4(position, 1.0);
+}
+)glsl";
+
+constexpr const char* kDistanceFragment = R"glsl(#version 450 core
+layout(location = 1) uniform vec3 light_position;
+in vec3 world;
+layout(location = 0) out float distance_out;
+void main() { distance_out = length(world - light_position); }
+)glsl";
+
+/// The real shadow maps' eye sits this far in front of the light's surface, metres, so the
+/// surface it lies on is not its own occluder.
+constexpr float kLightLift = 0.01f;
+
+}  // namespace
+
+std::vector<RenderLight> renderLights(const ImportantLights& lights) {
+  std::vector<RenderLight> out;
+  for (const ImportantLight& l : lights.lights) {
+    if (!(l.area_m2 > 0.0)) continue;
+    RenderLight r;
+    r.centre = glm::vec3(l.centroid);
+    const double n = glm::length(l.normal);
+    r.normal = n > 0.0 ? glm::vec3(l.normal / n) : glm::vec3(0.0f, 0.0f, -1.0f);
+    r.area_m2 = static_cast<float>(l.area_m2);
+    r.radiance = glm::vec3(glm::max(l.flux, glm::dvec3(0.0)) / (M_PI * l.area_m2));
+    out.push_back(r);
+  }
+  return out;
+}
+
+glm::vec3 diskLightIrradiance(const RenderLight& light, const glm::vec3& point,
+                              const glm::vec3& normal) {
+  const glm::vec3 to_light = light.centre - point;
+  const float d2 = glm::dot(to_light, to_light);
+  if (!(d2 > 0.0f)) return glm::vec3(0.0f);
+  const float d = std::sqrt(d2);
+  const float cos_r = std::max(glm::dot(normal, to_light) / d, 0.0f);
+  const float cos_l = std::max(-glm::dot(light.normal, to_light) / d, 0.0f);
+  return light.radiance * (light.area_m2 * cos_r * cos_l / (d2 + light.area_m2 / float(M_PI)));
+}
+
+Expected<std::unique_ptr<RenderScene>> RenderScene::build(const RoomMesh& mesh,
+                                                          const Radiometry& radiometry,
+                                                          const Image& latlong,
+                                                          const ProbePose& pose,
+                                                          const RenderSceneOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  if (latlong.empty()) return Error{"render scene: the probe's lat-long map is empty"};
+  if (!radiometry.volume) {
+    return Error{"render scene: the estimate has no irradiance volume (estimate it with one)"};
+  }
+  if (options.real_shadow_resolution < 8 || options.real_shadow_resolution > 4096) {
+    return Error{"render scene: real shadow resolution " +
+                 std::to_string(options.real_shadow_resolution) + " is outside [8, 4096]"};
+  }
+  std::unique_ptr<RenderScene> scene(new RenderScene());
+  scene->pose_ = pose;
+  scene->lights_ = renderLights(radiometry.lights);
+  (void)takeGlErrors("");
+
+  // The photograph, sampled as the viewer samples it (gl_util.h).
+  Expected<uint32_t> texture = gl::createLatlongTexture(latlong, "render scene");
+  if (!texture) return texture.error();
+  scene->latlong_ = *texture;
+  scene->map_width_ = latlong.width;
+  scene->map_height_ = latlong.height;
+
+  if (Status s = scene->uploadRoom(mesh, radiometry); !s) return *s.failure;
+  if (Status s = scene->uploadVolume(*radiometry.volume); !s) return *s.failure;
+  if (Status s = scene->uploadLights(); !s) return *s.failure;
+  if (Status s = scene->renderRealShadows(options.real_shadow_resolution); !s) return *s.failure;
+  const std::string errors = takeGlErrors("GL");
+  if (!errors.empty()) return Error{"render scene: " + errors};
+  scene->build_ms_ =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return scene;
+}
+
+RenderScene::~RenderScene() {
+  glDeleteTextures(1, &latlong_);
+  glDeleteTextures(1, &volume_);
+  glDeleteTextures(1, &real_shadows_);
+  glDeleteBuffers(1, &light_buffer_);
+  glDeleteBuffers(1, &room_vbo_);
+  glDeleteVertexArrays(1, &room_vao_);
+}
+
+Status RenderScene::uploadRoom(const RoomMesh& mesh, const Radiometry& radiometry) {
+  const std::vector<MaterialReflectance>& materials = radiometry.reflectance.materials;
+  std::vector<RoomVertex> vertices;
+  bool first = true;
+  for (const auto face : mesh.mesh.faces()) {
+    const int material = mesh.mesh.property(mesh.material, face);
+    glm::vec3 rho(0.0f);
+    if (material >= 0 && material < static_cast<int>(materials.size())) {
+      rho = glm::clamp(glm::vec3(materials[static_cast<size_t>(material)].reflectance), 0.0f, 1.0f);
+    }
+    const auto n = mesh.mesh.normal(face);
+    const glm::vec3 normal(static_cast<float>(n[0]), static_cast<float>(n[1]),
+                           static_cast<float>(n[2]));
+    std::vector<glm::vec3> corners;
+    for (const auto v : mesh.mesh.fv_range(face)) {
+      const auto p = mesh.mesh.point(v);
+      corners.emplace_back(static_cast<float>(p[0]), static_cast<float>(p[1]),
+                           static_cast<float>(p[2]));
+      if (first) {
+        bounds_min_ = bounds_max_ = corners.back();
+        first = false;
+      }
+      bounds_min_ = glm::min(bounds_min_, corners.back());
+      bounds_max_ = glm::max(bounds_max_, corners.back());
+    }
+    // Faces are planar and convex (room_mesh.h, mesh_import.h): a fan.
+    for (size_t i = 1; i + 1 < corners.size(); ++i) {
+      vertices.push_back({corners[0], normal, rho});
+      vertices.push_back({corners[i], normal, rho});
+      vertices.push_back({corners[i + 1], normal, rho});
+    }
+  }
+  if (vertices.empty()) return Error{"render scene: the room mesh has no faces"};
+  room_vertex_count_ = static_cast<int>(vertices.size());
+  glCreateBuffers(1, &room_vbo_);
+  glNamedBufferStorage(room_vbo_, static_cast<GLsizeiptr>(vertices.size() * sizeof(RoomVertex)),
+                       vertices.data(), 0);
+  glCreateVertexArrays(1, &room_vao_);
+  glVertexArrayVertexBuffer(room_vao_, 0, room_vbo_, 0, sizeof(RoomVertex));
+  for (GLuint a = 0; a < 3; ++a) {
+    glEnableVertexArrayAttrib(room_vao_, a);
+    glVertexArrayAttribFormat(room_vao_, a, 3, GL_FLOAT, GL_FALSE,
+                              static_cast<GLuint>(a * sizeof(glm::vec3)));
+    glVertexArrayAttribBinding(room_vao_, a, 0);
+  }
+  return Status::success();
+}
+
+void RenderScene::drawRoom() const {
+  glBindVertexArray(room_vao_);
+  glDrawArrays(GL_TRIANGLES, 0, room_vertex_count_);
+  glBindVertexArray(0);
+}
+
+Status RenderScene::uploadVolume(const IrradianceVolume& volume) {
+  const size_t count = static_cast<size_t>(volume.nx) * volume.ny * volume.nz;
+  if (volume.nx < 1 || volume.ny < 1 || volume.nz < 1 || volume.all.size() != count ||
+      volume.unimportant.size() != count) {
+    return Error{"render scene: the irradiance volume's grid and coefficients disagree"};
+  }
+  // Both sets' nine coefficients as 18 slabs along z (slab k holds coefficient k % 9 of the set
+  // k / 9): lookups clamp to the grid's box, so trilinear filtering never mixes two slabs.
+  volume_size_ = glm::ivec3(volume.nx, volume.ny, volume.nz);
+  volume_origin_ = glm::vec3(volume.origin);
+  volume_spacing_ = glm::vec3(volume.spacing);
+  std::vector<glm::vec3> texels(count * 18);
+  for (int set = 0; set < 2; ++set) {
+    const std::vector<IrradianceSH>& sh = set == 0 ? volume.all : volume.unimportant;
+    for (int k = 0; k < 9; ++k) {
+      const size_t slab = static_cast<size_t>(set * 9 + k) * count;
+      for (size_t i = 0; i < count; ++i) texels[slab + i] = sh[i][static_cast<size_t>(k)];
+    }
+  }
+  glCreateTextures(GL_TEXTURE_3D, 1, &volume_);
+  glTextureStorage3D(volume_, 1, GL_RGB32F, volume.nx, volume.ny, volume.nz * 18);
+  glTextureSubImage3D(volume_, 0, 0, 0, 0, volume.nx, volume.ny, volume.nz * 18, GL_RGB, GL_FLOAT,
+                      texels.data());
+  glTextureParameteri(volume_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(volume_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R}) {
+    glTextureParameteri(volume_, wrap, GL_CLAMP_TO_EDGE);
+  }
+  return Status::success();
+}
+
+Status RenderScene::uploadLights() {
+  std::vector<GpuLight> gpu;
+  for (const RenderLight& l : lights_) {
+    gpu.push_back(
+        {glm::vec4(l.centre, l.area_m2), glm::vec4(l.normal, 0.0f), glm::vec4(l.radiance, 0.0f)});
+  }
+  if (gpu.empty()) gpu.push_back({});  // a buffer of size 0 cannot be bound
+  glCreateBuffers(1, &light_buffer_);
+  glNamedBufferStorage(light_buffer_, static_cast<GLsizeiptr>(gpu.size() * sizeof(GpuLight)),
+                       gpu.data(), 0);
+  return Status::success();
+}
+
+Status RenderScene::renderRealShadows(int resolution) {
+  const int layers = std::max(lightCount(), 1);
+  glCreateTextures(GL_TEXTURE_CUBE_MAP_ARRAY, 1, &real_shadows_);
+  glTextureStorage3D(real_shadows_, 1, GL_R32F, resolution, resolution, layers * 6);
+  glTextureParameteri(real_shadows_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(real_shadows_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  const float far_distance = 4.0f * glm::length(bounds_max_ - bounds_min_) + 1.0f;
+  // No light: every lookup is "lit" (an infinite distance).
+  const float cleared = 1e30f;
+  glClearTexImage(real_shadows_, 0, GL_RED, GL_FLOAT, &cleared);
+  if (lightCount() == 0) return Status::success();
+
+  const GLuint program = gl::linkProgram("RealShadows", kDistanceVertex, kDistanceFragment);
+  GLuint depth = 0, fbo = 0;
+  glCreateRenderbuffers(1, &depth);
+  glNamedRenderbufferStorage(depth, GL_DEPTH24_STENCIL8, resolution, resolution);
+  glCreateFramebuffers(1, &fbo);
+  glNamedFramebufferRenderbuffer(fbo, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth);
+  GLint previous_framebuffer = 0, previous_viewport[4] = {0, 0, 0, 0};
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous_framebuffer);
+  glGetIntegerv(GL_VIEWPORT, previous_viewport);
+
+  // The cube faces' cameras, in GL's cube-map order (+X, -X, +Y, -Y, +Z, -Z) with its up axes.
+  const glm::vec3 forward[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+  const glm::vec3 up[6] = {{0, -1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {0, -1, 0}, {0, -1, 0}};
+  const glm::mat4 projection = glm::perspective(glm::radians(90.0f), 1.0f, 0.002f, far_distance);
+  glUseProgram(program);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);  // a light sees the backs of boxes that block it too
+  glViewport(0, 0, resolution, resolution);
+  Status status = Status::success();
+  for (int light = 0; light < lightCount() && status; ++light) {
+    const glm::vec3 eye = lights_[static_cast<size_t>(light)].centre +
+                          kLightLift * lights_[static_cast<size_t>(light)].normal;
+    glProgramUniform3fv(program, 1, 1, &eye[0]);
+    for (int face = 0; face < 6; ++face) {
+      glNamedFramebufferTextureLayer(fbo, GL_COLOR_ATTACHMENT0, real_shadows_, 0, light * 6 + face);
+      const GLenum fb_status = glCheckNamedFramebufferStatus(fbo, GL_DRAW_FRAMEBUFFER);
+      if (fb_status != GL_FRAMEBUFFER_COMPLETE) {
+        status = Error{"render scene: the real shadow maps' framebuffer is incomplete: " +
+                       gl::framebufferStatusName(fb_status)};
+        break;
+      }
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo);
+      glClearNamedFramebufferfv(fbo, GL_COLOR, 0, &cleared);
+      const float one = 1.0f;
+      glClearNamedFramebufferfv(fbo, GL_DEPTH, 0, &one);
+      const glm::mat4 view = glm::lookAt(eye, eye + forward[face], up[face]);
+      const glm::mat4 clip_from_world = projection * view;
+      glProgramUniformMatrix4fv(program, 0, 1, GL_FALSE, &clip_from_world[0][0]);
+      drawRoom();
+    }
+  }
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(previous_framebuffer));
+  glViewport(previous_viewport[0], previous_viewport[1], previous_viewport[2],
+             previous_viewport[3]);
+  glDeleteFramebuffers(1, &fbo);
+  glDeleteRenderbuffers(1, &depth);
+  glDeleteProgram(program);
+  glDisable(GL_DEPTH_TEST);
+  return status;
+}
+
+Expected<std::unique_ptr<ObjectGpuMesh>> ObjectGpuMesh::upload(const ObjectMesh& mesh) {
+  if (mesh.triangles.empty() || mesh.positions.empty()) {
+    return Error{"object: the mesh has no triangles"};
+  }
+  if (mesh.triangle_material.size() != mesh.triangles.size() || mesh.materials.empty() ||
+      mesh.normals.size() != mesh.positions.size() ||
+      (!mesh.uvs.empty() && mesh.uvs.size() != mesh.positions.size())) {
+    return Error{"object: the mesh's attributes disagree in size"};
+  }
+  std::unique_ptr<ObjectGpuMesh> gpu(new ObjectGpuMesh());
+  (void)takeGlErrors("");
+  // Triangles grouped by material, one draw range each.
+  const int material_count = static_cast<int>(mesh.materials.size());
+  const auto material_of = [&](int t) {
+    return std::clamp(mesh.triangle_material[static_cast<size_t>(t)], 0, material_count - 1);
+  };
+  std::vector<int> order(mesh.triangles.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return material_of(a) < material_of(b); });
+  std::vector<ObjectVertex> vertices;
+  vertices.reserve(order.size() * 3);
+  std::vector<int> range_material;
+  for (const int t : order) {
+    const int material = material_of(t);
+    if (range_material.empty() || range_material.back() != material) {
+      const ObjectMaterial& m = mesh.materials[static_cast<size_t>(material)];
+      Range range;
+      range.first = static_cast<int>(vertices.size());
+      range.diffuse = glm::clamp(m.diffuse, 0.0f, 1.0f);
+      range.specular = glm::clamp(m.specular, 0.0f, 1.0f);
+      range.roughness = std::clamp(m.roughness, 0.0f, 1.0f);
+      gpu->ranges_.push_back(range);
+      range_material.push_back(material);
+    }
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t v = mesh.triangles[static_cast<size_t>(t)][c];
+      if (v >= mesh.positions.size()) return Error{"object: a triangle's index is out of range"};
+      vertices.push_back(
+          {mesh.positions[v], mesh.normals[v], mesh.uvs.empty() ? glm::vec2(0.0f) : mesh.uvs[v]});
+    }
+    gpu->ranges_.back().count += 3;
+  }
+  // A texture per range whose material has one (and the mesh texture coordinates).
+  for (size_t r = 0; r < gpu->ranges_.size() && !mesh.uvs.empty(); ++r) {
+    const Image& image = mesh.materials[static_cast<size_t>(range_material[r])].texture;
+    if (image.empty()) continue;
+    GLuint texture = 0;
+    const std::vector<float> texels = finiteCopy(image);
+    const int levels =
+        1 + static_cast<int>(std::floor(std::log2(std::max(image.width, image.height))));
+    glCreateTextures(GL_TEXTURE_2D, 1, &texture);
+    glTextureStorage2D(texture, levels, GL_RGB16F, image.width, image.height);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    // Image row 0 is the top and goes to t = 0; OBJ's v points up, so the shader samples
+    // (u, 1 - v).
+    glTextureSubImage2D(texture, 0, 0, 0, image.width, image.height, GL_RGB, GL_FLOAT,
+                        texels.data());
+    glGenerateTextureMipmap(texture);
+    glTextureParameteri(texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTextureParameteri(texture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(texture, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTextureParameteri(texture, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    gpu->textures_.push_back(texture);
+    gpu->ranges_[r].texture = texture;
+  }
+
+  gpu->vertex_count_ = static_cast<int>(vertices.size());
+  glCreateBuffers(1, &gpu->vbo_);
+  glNamedBufferStorage(gpu->vbo_, static_cast<GLsizeiptr>(vertices.size() * sizeof(ObjectVertex)),
+                       vertices.data(), 0);
+  glCreateVertexArrays(1, &gpu->vao_);
+  glVertexArrayVertexBuffer(gpu->vao_, 0, gpu->vbo_, 0, sizeof(ObjectVertex));
+  const GLuint sizes[3] = {3, 3, 2};
+  const GLuint offsets[3] = {0, sizeof(glm::vec3), 2 * sizeof(glm::vec3)};
+  for (GLuint a = 0; a < 3; ++a) {
+    glEnableVertexArrayAttrib(gpu->vao_, a);
+    glVertexArrayAttribFormat(gpu->vao_, a, static_cast<GLint>(sizes[a]), GL_FLOAT, GL_FALSE,
+                              offsets[a]);
+    glVertexArrayAttribBinding(gpu->vao_, a, 0);
+  }
+  gpu->bounds_min_ = mesh.positions.front();
+  gpu->bounds_max_ = mesh.positions.front();
+  for (const glm::vec3& p : mesh.positions) {
+    gpu->bounds_min_ = glm::min(gpu->bounds_min_, p);
+    gpu->bounds_max_ = glm::max(gpu->bounds_max_, p);
+  }
+  const std::string errors = takeGlErrors("GL");
+  if (!errors.empty()) return Error{"object: cannot upload the mesh: " + errors};
+  return gpu;
+}
+
+ObjectGpuMesh::~ObjectGpuMesh() {
+  if (!textures_.empty()) {
+    glDeleteTextures(static_cast<GLsizei>(textures_.size()), textures_.data());
+  }
+  glDeleteBuffers(1, &vbo_);
+  glDeleteVertexArrays(1, &vao_);
+}
+
+}  // namespace relume

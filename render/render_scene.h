@@ -1,0 +1,137 @@
+#pragma once
+// The read-only render scene of an augmentation session (DESIGN.md section 3, render mode): the
+// GPU copy of what the estimate knows of the real room, built once after the estimate and shared
+// by every frame: the room's triangles with their reflectance, the photograph as a float
+// lat-long texture, the irradiance volume (both sets), and the important lights with the real
+// room's shadow maps of each. Virtual objects are separate (ObjectGpuMesh): they change while the
+// room does not.
+//
+// Lights: each important light (reconstruct/radiometry/important_lights.h) is a cluster of
+// patches, kept on the GPU as a disk of its area at its centroid facing its normal, with the
+// radiance L = flux / (pi A) it sends. Its irradiance at a receiver is the disk's on-axis form,
+// L A cos_r cos_l / (d^2 + A / pi), exact on the axis of a disk and finite as d goes to 0.
+//
+// Real shadows: per light a distance cube map of the room seen from the light (rendered once, a
+// cube-map array); a receiver is lit by the light where its distance to it is not beyond the
+// map's, filtered over a few taps so the test is not a hard step.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "reconstruct/base/image.h"
+#include "reconstruct/base/result.h"
+#include "reconstruct/model/object_mesh.h"
+#include "reconstruct/model/room_mesh.h"
+#include "reconstruct/radiometry/radiometry.h"
+
+namespace relume {
+
+/// An important light as the renderer sees it.
+struct RenderLight {
+  glm::vec3 centre{0.0f};  // world metres, on the emitting surface
+  glm::vec3 normal{0.0f, 0.0f, -1.0f};
+  float area_m2 = 0.0f;
+  glm::vec3 radiance{0.0f};  // L = flux / (pi A), per channel
+};
+
+/// The renderer's light list from an estimate: its important lights in order of share.
+std::vector<RenderLight> renderLights(const ImportantLights& lights);
+
+/// The irradiance of a disk light at a receiver (point, unit normal), the formula the shaders use.
+glm::vec3 diskLightIrradiance(const RenderLight& light, const glm::vec3& point,
+                              const glm::vec3& normal);
+
+struct RenderSceneOptions {
+  int real_shadow_resolution = 256;  // per cube face
+};
+
+class RenderScene {
+ public:
+  /// Needs a current GL 4.5 context. `latlong` is the probe's map (probe frame), `pose` where it
+  /// was taken. The radiometry must come from this mesh (its volume present). Errors name what
+  /// is missing or cannot be uploaded.
+  static Expected<std::unique_ptr<RenderScene>> build(const RoomMesh& mesh,
+                                                      const Radiometry& radiometry,
+                                                      const Image& latlong, const ProbePose& pose,
+                                                      const RenderSceneOptions& options = {});
+  ~RenderScene();
+  RenderScene(const RenderScene&) = delete;
+  RenderScene& operator=(const RenderScene&) = delete;
+
+  const ProbePose& pose() const { return pose_; }
+  const std::vector<RenderLight>& lights() const { return lights_; }
+  int lightCount() const { return static_cast<int>(lights_.size()); }
+  int mapWidth() const { return map_width_; }
+  int mapHeight() const { return map_height_; }
+  glm::vec3 boundsMin() const { return bounds_min_; }
+  glm::vec3 boundsMax() const { return bounds_max_; }
+  int roomTriangles() const { return room_vertex_count_ / 3; }
+  double buildMilliseconds() const { return build_ms_; }
+
+  // For render/ passes.
+  uint32_t latlongTexture() const { return latlong_; }
+  uint32_t volumeTexture() const { return volume_; }
+  uint32_t lightBuffer() const { return light_buffer_; }
+  uint32_t realShadowTexture() const { return real_shadows_; }
+  /// Draws the room's triangles (attributes 0 position, 1 normal, 2 reflectance).
+  void drawRoom() const;
+  glm::ivec3 volumeSize() const { return volume_size_; }
+  glm::vec3 volumeOrigin() const { return volume_origin_; }
+  glm::vec3 volumeSpacing() const { return volume_spacing_; }
+
+ private:
+  RenderScene() = default;
+  Status uploadRoom(const RoomMesh& mesh, const Radiometry& radiometry);
+  Status uploadVolume(const IrradianceVolume& volume);
+  Status uploadLights();
+  Status renderRealShadows(int resolution);
+
+  ProbePose pose_;
+  std::vector<RenderLight> lights_;
+  int map_width_ = 0, map_height_ = 0;
+  glm::vec3 bounds_min_{0.0f}, bounds_max_{0.0f};
+  uint32_t latlong_ = 0, volume_ = 0, light_buffer_ = 0, real_shadows_ = 0;
+  uint32_t room_vao_ = 0, room_vbo_ = 0;
+  int room_vertex_count_ = 0;
+  glm::ivec3 volume_size_{0};
+  glm::vec3 volume_origin_{0.0f}, volume_spacing_{1.0f};
+  double build_ms_ = 0.0;
+};
+
+/// A virtual object's mesh on the GPU (one vertex buffer, one draw range per material).
+class ObjectGpuMesh {
+ public:
+  /// Needs a current GL context. Errors when the mesh is empty or a texture cannot be uploaded.
+  static Expected<std::unique_ptr<ObjectGpuMesh>> upload(const ObjectMesh& mesh);
+  ~ObjectGpuMesh();
+  ObjectGpuMesh(const ObjectGpuMesh&) = delete;
+  ObjectGpuMesh& operator=(const ObjectGpuMesh&) = delete;
+
+  struct Range {
+    int first = 0, count = 0;  // vertices
+    glm::vec3 diffuse{0.8f}, specular{0.0f};
+    float roughness = 1.0f;
+    uint32_t texture = 0;  // 0: none
+  };
+  const std::vector<Range>& ranges() const { return ranges_; }
+  uint32_t vao() const { return vao_; }
+  int triangleCount() const { return vertex_count_ / 3; }
+  /// Bounds in the object frame, and the bounding sphere's centre and radius.
+  glm::vec3 boundsMin() const { return bounds_min_; }
+  glm::vec3 boundsMax() const { return bounds_max_; }
+
+ private:
+  ObjectGpuMesh() = default;
+  uint32_t vao_ = 0, vbo_ = 0;
+  int vertex_count_ = 0;
+  std::vector<Range> ranges_;
+  std::vector<uint32_t> textures_;
+  glm::vec3 bounds_min_{0.0f}, bounds_max_{0.0f};
+};
+
+}  // namespace relume

@@ -1,0 +1,424 @@
+// Render mode's passes (render/augment_renderer.h) on a room whose radiometry is set by hand, so
+// every expected value is analytic: one small ceiling light of known radiance and area, known
+// reflectances, and an irradiance volume that is constant (all light) and zero (without the
+// important light).
+#include "render/augment_renderer.h"
+
+#include <cmath>
+#include <memory>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/probe/latlong.h"
+#include "render/gl_context.h"
+#include "render/panorama_renderer.h"
+#include "render/render_scene.h"
+#include "render/render_target.h"
+#include "support/radiometry_rooms.h"
+#include "support/test_support.h"
+
+namespace relume {
+namespace {
+
+using test::addRect;
+
+constexpr float kPhoto = 1.0f;     // the photograph's radiance everywhere
+constexpr float kRho = 0.5f;       // every real surface's reflectance
+constexpr float kAllLight = 2.0f;  // the volume's irradiance from all light, any normal
+const glm::vec3 kLightCentre(-1.5f, 0.0f, 3.0f);
+constexpr float kLightArea = 0.0004f;  // 2 x 2 cm
+constexpr float kLightRadiance = 20000.0f;
+const glm::vec3 kProbe(1.5f, 0.0f, 1.2f);
+
+// A 4 x 4 x 3 m room, x and y in [-2, 2]; a tall real pillar x in [-0.2, 0.2], y in [1.2, 1.6]
+// (real shadows); materials: floor 0, walls 1, ceiling 2, lamp 3.
+RoomMesh testRoom() {
+  RoomMesh room;
+  for (const char* m : {"floor", "walls", "ceiling", "lamp", "pillar"})
+    room.materials.push_back({m});
+  const double h = 3.0;
+  addRect(&room, {-2, -2, 0}, {4, 0, 0}, {0, 4, 0}, 0);
+  addRect(&room, {-2, -2, h}, {0, 4, 0}, {4, 0, 0}, 2);
+  addRect(&room, {-2, -2, 0}, {0, 4, 0}, {0, 0, h}, 1);
+  addRect(&room, {2, -2, 0}, {0, 0, h}, {0, 4, 0}, 1);
+  addRect(&room, {-2, -2, 0}, {0, 0, h}, {4, 0, 0}, 1);
+  addRect(&room, {-2, 2, 0}, {4, 0, 0}, {0, 0, h}, 1);
+  // The pillar's four sides, facing out.
+  const double x0 = -0.2, x1 = 0.2, y0 = 1.2, y1 = 1.6, top = 2.5;
+  addRect(&room, {x0, y0, 0}, {x1 - x0, 0, 0}, {0, 0, top}, 4);
+  addRect(&room, {x1, y0, 0}, {0, y1 - y0, 0}, {0, 0, top}, 4);
+  addRect(&room, {x1, y1, 0}, {x0 - x1, 0, 0}, {0, 0, top}, 4);
+  addRect(&room, {x0, y1, 0}, {0, y0 - y1, 0}, {0, 0, top}, 4);
+  addRect(&room, {x0, y0, top}, {0, y1 - y0, 0}, {x1 - x0, 0, 0}, 4);
+  room.mesh.update_face_normals();
+  return room;
+}
+
+Radiometry testRadiometry(int lights = 1) {
+  Radiometry r;
+  r.reflectance.materials.resize(5);
+  for (int m : {0, 1, 2, 4})
+    r.reflectance.materials[static_cast<size_t>(m)].reflectance = glm::dvec3(kRho);
+  for (int i = 0; i < lights; ++i) {
+    ImportantLight l;
+    l.centroid = glm::dvec3(kLightCentre);
+    l.normal = glm::dvec3(0, 0, -1);
+    l.area_m2 = kLightArea;
+    l.flux = glm::dvec3(M_PI * kLightRadiance * kLightArea);
+    r.lights.lights.push_back(l);
+  }
+  IrradianceVolume v;
+  v.nx = v.ny = v.nz = 2;
+  v.origin = glm::dvec3(-2, -2, 0);
+  v.spacing = glm::dvec3(4, 4, 3);
+  IrradianceSH constant{};
+  for (auto& c : constant) c = glm::vec3(0.0f);
+  IrradianceSH zero = constant;
+  constant[0] = glm::vec3(kAllLight / 0.282095f);
+  v.all.assign(8, constant);
+  v.unimportant.assign(8, zero);
+  v.invalid.assign(8, 0);
+  r.volume = std::move(v);
+  return r;
+}
+
+Image uniformMap(int w = 256, int h = 128) { return Image(w, h, glm::vec3(kPhoto)); }
+
+// A flat-shaded box, bottom centred on the origin (until the object import's makeBoxObject).
+ObjectMesh box(glm::vec3 size, glm::vec3 albedo) {
+  ObjectMesh m;
+  const glm::vec3 lo(-0.5f * size.x, -0.5f * size.y, 0.0f),
+      hi(0.5f * size.x, 0.5f * size.y, size.z);
+  const glm::vec3 n[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int f = 0; f < 6; ++f) {
+    const int axis = f / 2;
+    const glm::vec3 u = axis == 0   ? glm::vec3(0, 1, 0)
+                        : axis == 1 ? glm::vec3(0, 0, 1)
+                                    : glm::vec3(1, 0, 0);
+    glm::vec3 v = glm::cross(n[f], u);
+    const glm::vec3 c = 0.5f * (lo + hi) + 0.5f * n[f] * (hi - lo);
+    const glm::vec3 hu = 0.5f * u * (hi - lo), hv = 0.5f * v * (hi - lo);
+    const uint32_t base = static_cast<uint32_t>(m.positions.size());
+    for (glm::vec2 s : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)}) {
+      m.positions.push_back(c + s.x * hu + s.y * hv);
+      m.normals.push_back(n[f]);
+    }
+    m.triangles.push_back({base, base + 1, base + 2});
+    m.triangles.push_back({base, base + 2, base + 3});
+    m.triangle_material.insert(m.triangle_material.end(), 2, 0);
+  }
+  ObjectMaterial material;
+  material.diffuse = albedo;
+  m.materials.push_back(material);
+  m.bounds_min = lo;
+  m.bounds_max = hi;
+  return m;
+}
+
+class AugmentRendererTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto context = createHeadlessContext();
+    ASSERT_TRUE(context.ok()) << context.error().message;
+    context_ = std::move(context).value();
+    room_ = std::make_unique<RoomMesh>(testRoom());
+    ProbePose pose;
+    pose.centre_in_world = glm::dvec3(kProbe);
+    auto scene = RenderScene::build(*room_, testRadiometry(), uniformMap(), pose);
+    ASSERT_TRUE(scene.ok()) << scene.error().message;
+    scene_ = std::move(scene).value();
+    renderer_ = std::make_unique<AugmentRenderer>();
+  }
+  void TearDown() override {
+    meshes_.clear();
+    renderer_.reset();
+    scene_.reset();
+    context_.reset();
+  }
+  AugmentObject place(const ObjectMesh& mesh, glm::vec3 position) {
+    auto gpu = ObjectGpuMesh::upload(mesh);
+    EXPECT_TRUE(gpu.ok()) << gpu.error().message;
+    meshes_.push_back(std::move(gpu).value());
+    return {meshes_.back().get(), glm::translate(glm::mat4(1.0f), position)};
+  }
+  Image panorama(const std::vector<AugmentObject>& objects, const AugmentSettings& settings = {}) {
+    RenderTarget target(scene_->mapWidth(), scene_->mapHeight());
+    target.bind();
+    renderer_->drawPanorama(*scene_, objects, settings, scene_->mapWidth(), scene_->mapHeight());
+    return target.readback();
+  }
+  // The panorama pixel that shows world point p from the probe.
+  static glm::ivec2 pixelOf(const Image& image, glm::vec3 p) {
+    const glm::vec2 q = latlong::pixelFromDirection(p - kProbe, image.width, image.height);
+    return glm::ivec2(q);
+  }
+  std::unique_ptr<GlContext> context_;
+  std::unique_ptr<RoomMesh> room_;
+  std::unique_ptr<RenderScene> scene_;
+  std::unique_ptr<AugmentRenderer> renderer_;
+  std::vector<std::unique_ptr<ObjectGpuMesh>> meshes_;
+};
+
+// The floor point whose line to the light passes through the box standing at `at` (height h)
+// near its top, where that line meets z = 0: beyond the box seen from the light.
+glm::vec3 shadowPoint(glm::vec3 at, float h) {
+  const glm::vec3 through = at + glm::vec3(0, 0, 0.9f * h);
+  const glm::vec3 d = through - kLightCentre;
+  return kLightCentre + d * (-kLightCentre.z / d.z);
+}
+
+size_t changedPixels(const Image& a, const Image& b) {
+  size_t n = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i) n += a.pixels[i] != b.pixels[i] ? 1 : 0;
+  return n;
+}
+
+TEST_F(AugmentRendererTest, NoObjectIsThePhotographBitForBit) {
+  const Image photo = panorama({});
+  ASSERT_EQ(photo.width, 256);
+  for (const glm::vec3& p : photo.pixels) ASSERT_EQ(p, glm::vec3(kPhoto));
+  // With an object, then removed: the same pixels.
+  const AugmentObject o = place(box({0.3f, 0.3f, 0.3f}, glm::vec3(0.6f)), {0.3f, 0.0f, 0.0f});
+  const Image with = panorama({o});
+  EXPECT_GT(changedPixels(with, photo), 100u);
+  EXPECT_EQ(changedPixels(panorama({}), photo), 0u);
+  // Before (the window's toggle) is the photograph too.
+  AugmentSettings before;
+  before.before = true;
+  EXPECT_EQ(changedPixels(panorama({o}, before), photo), 0u);
+}
+
+TEST_F(AugmentRendererTest, SmallLightAndABoxGiveTheAnalyticShadowAndIrradiance) {
+  const glm::vec3 at(0.3f, -0.6f, 0.0f);
+  const float h = 0.5f;
+  const AugmentObject o = place(box({h, h, h}, glm::vec3(0.6f)), at);
+  const Image image = panorama({o});
+  // In the umbra: the photograph less rho/pi E of the light (a 2 cm light: the disk formula is
+  // the point light's within 1e-4).
+  const glm::vec3 floor_point = shadowPoint(at, h);
+  RenderLight light = scene_->lights()[0];
+  const glm::vec3 n(0, 0, 1);
+  const glm::vec3 e = diskLightIrradiance(light, floor_point, n);
+  const glm::vec3 to = kLightCentre - floor_point;
+  const float point_e = kLightRadiance * kLightArea * (to.z / glm::length(to)) *
+                        (to.z / glm::length(to)) / glm::dot(to, to);
+  EXPECT_NEAR(e.x, point_e, 1e-3f * point_e);
+  const glm::ivec2 px = pixelOf(image, floor_point);
+  const glm::vec3 expected = glm::vec3(kPhoto) - kRho / float(M_PI) * e;
+  EXPECT_NEAR(image.at(px.x, px.y).x, expected.x, 0.01f * expected.x)
+      << "floor point " << floor_point.x << "," << floor_point.y << " pixel " << px.x << ","
+      << px.y;
+  // Outside the shadow (the other side of the box from the light), untouched.
+  const glm::vec3 lit_point = at + glm::vec3(0.0f, 0.6f, 0.0f);
+  const glm::ivec2 lit = pixelOf(image, lit_point);
+  EXPECT_EQ(image.at(lit.x, lit.y), glm::vec3(kPhoto));
+  if (HasFailure()) (void)writeExr(test::outputDir() / "panorama.exr", image);
+  // The box top, accurate: no unimportant light, only the light, unshadowed.
+  const glm::vec3 top = at + glm::vec3(0, 0, h);
+  const glm::vec3 e_top = diskLightIrradiance(light, top, n);
+  const glm::ivec2 tp = pixelOf(image, top);
+  EXPECT_NEAR(image.at(tp.x, tp.y).x, 0.6f / float(M_PI) * e_top.x,
+              0.02f * 0.6f / float(M_PI) * e_top.x);
+  // Fast: the volume's total irradiance, kAllLight for any normal.
+  AugmentSettings fast;
+  fast.mode = ShadingMode::kFast;
+  const Image fast_image = panorama({o}, fast);
+  EXPECT_NEAR(fast_image.at(tp.x, tp.y).x, 0.6f / float(M_PI) * kAllLight, 1e-3f);
+}
+
+// Whether the segment a-b passes through the axis-aligned box [lo, hi] (slab test).
+bool segmentHitsBox(glm::vec3 a, glm::vec3 b, glm::vec3 lo, glm::vec3 hi) {
+  float t0 = 0.0f, t1 = 1.0f;
+  for (int k = 0; k < 3; ++k) {
+    const float d = b[k] - a[k];
+    if (std::abs(d) < 1e-9f) {
+      if (a[k] < lo[k] || a[k] > hi[k]) return false;
+      continue;
+    }
+    float u = (lo[k] - a[k]) / d, v = (hi[k] - a[k]) / d;
+    if (u > v) std::swap(u, v);
+    t0 = std::max(t0, u);
+    t1 = std::min(t1, v);
+  }
+  return t0 <= t1;
+}
+
+bool allFinite(const Image& image) {
+  for (const glm::vec3& p : image.pixels) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return false;
+  }
+  return true;
+}
+
+// Pixels that differ from the photograph and are not the object itself: the object drawn with
+// two albedos differs between the renders exactly where it is seen (render them in the fast mode,
+// where no object is black: the volume's total light is kAllLight everywhere).
+size_t changedOffObject(const Image& a, const Image& b, const Image& photo) {
+  size_t n = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i) {
+    if (a.pixels[i] == b.pixels[i] && a.pixels[i] != photo.pixels[i]) ++n;
+  }
+  return n;
+}
+
+TEST_F(AugmentRendererTest, AnObjectBehindARealWallChangesNothing) {
+  const Image photo = panorama({});
+  const AugmentObject o = place(box({0.5f, 0.5f, 0.5f}, glm::vec3(0.6f)), {3.0f, 0.0f, 0.0f});
+  EXPECT_EQ(changedPixels(panorama({o}), photo), 0u);
+}
+
+TEST_F(AugmentRendererTest, AnObjectInsideARealShadowAddsNoShadowFromTheBlockedLight) {
+  const Image photo = panorama({});
+  const glm::vec3 at(0.22f, 1.6f, 0.0f);
+  const glm::vec3 size(0.1f, 0.1f, 0.1f);
+  // Every corner of the object is in the pillar's shadow (testRoom).
+  const glm::vec3 pillar_lo(-0.2f, 1.2f, 0.0f), pillar_hi(0.2f, 1.6f, 2.5f);
+  for (int c = 0; c < 8; ++c) {
+    const glm::vec3 corner =
+        at + glm::vec3((c & 1) ? 0.05f : -0.05f, (c & 2) ? 0.05f : -0.05f, (c & 4) ? 0.1f : 0.0f);
+    ASSERT_TRUE(segmentHitsBox(corner, kLightCentre, pillar_lo, pillar_hi)) << c;
+  }
+  const AugmentObject grey = place(box(size, glm::vec3(0.6f)), at);
+  const AugmentObject dark = place(box(size, glm::vec3(0.3f)), at);
+  AugmentSettings fast;
+  fast.mode = ShadingMode::kFast;
+  const Image a = panorama({grey}, fast), b = panorama({dark}, fast);
+  EXPECT_EQ(changedOffObject(a, b, photo), 0u);
+  // The same object in the light does cast a shadow (the test can fail).
+  const glm::vec3 lit_at(0.6f, 0.6f, 0.0f);
+  const AugmentObject grey_lit = place(box(size, glm::vec3(0.6f)), lit_at);
+  const AugmentObject dark_lit = place(box(size, glm::vec3(0.3f)), lit_at);
+  EXPECT_GT(changedOffObject(panorama({grey_lit}, fast), panorama({dark_lit}, fast), photo), 4u);
+}
+
+TEST_F(AugmentRendererTest, APerspectiveViewComposesLikeThePanorama) {
+  const glm::vec3 at(0.3f, -0.6f, 0.0f);
+  const float h = 0.5f;
+  const AugmentObject o = place(box({h, h, h}, glm::vec3(0.6f)), at);
+  PanoramaRenderer viewer;
+  ASSERT_TRUE(viewer.setEnvironment(uniformMap()).ok());
+  PanoramaView view;
+  view.tone_map = false;
+  // Look from the probe at the shadow point.
+  const glm::vec3 target = shadowPoint(at, h);
+  const glm::vec3 d = glm::normalize(target - kProbe);
+  view.camera.yaw_deg = glm::degrees(std::atan2(d.x, d.y));
+  view.camera.pitch_deg = glm::degrees(std::asin(d.z));
+  view.camera.fov_y_deg = 60.0f;
+  const int w = 160, h_px = 120;
+  RenderTarget plain(w, h_px), augmented(w, h_px);
+  plain.bind();
+  viewer.draw(view, w, h_px);
+  const ViewLayers none = renderer_->renderLayers(*scene_, {}, {}, view.camera, w, h_px);
+  EXPECT_TRUE(none.empty());
+  const ViewLayers layers = renderer_->renderLayers(*scene_, {o}, {}, view.camera, w, h_px);
+  ASSERT_FALSE(layers.empty());
+  augmented.bind();
+  viewer.draw(view, w, h_px, layers);
+  const Image photo = plain.readback(), image = augmented.readback();
+  // The centre pixel looks at the shadow point: the panorama's value there.
+  const glm::vec3 e = diskLightIrradiance(scene_->lights()[0], target, glm::vec3(0, 0, 1));
+  const float expected = kPhoto - kRho / float(M_PI) * e.x;
+  EXPECT_NEAR(image.at(w / 2, h_px / 2).x, expected, 0.01f * expected);
+  // The corners are far from object and shadow: the photograph exactly.
+  EXPECT_EQ(image.at(0, 0), photo.at(0, 0));
+  EXPECT_EQ(image.at(w - 1, 0), photo.at(w - 1, 0));
+  EXPECT_GT(changedPixels(image, photo), 100u);
+  EXPECT_GE(renderer_->timings().total_ms, 0.0);
+  EXPECT_EQ(renderer_->timings().lights, 1);
+}
+
+TEST_F(AugmentRendererTest, ALightInsideAnObjectIsBlockedEverywhere) {
+  // A box around the lamp, cutting through the ceiling: the lamp's light is gone from the floor.
+  const AugmentObject o =
+      place(box({0.3f, 0.3f, 0.4f}, glm::vec3(0.6f)), kLightCentre - glm::vec3(0, 0, 0.2f));
+  const Image image = panorama({o});
+  for (const glm::vec3 floor_point : {glm::vec3(0.5f, 0.5f, 0.0f), glm::vec3(1.0f, -1.0f, 0.0f)}) {
+    const glm::vec3 e = diskLightIrradiance(scene_->lights()[0], floor_point, glm::vec3(0, 0, 1));
+    const glm::ivec2 px = pixelOf(image, floor_point);
+    const float expected = kPhoto - kRho / float(M_PI) * e.x;
+    EXPECT_NEAR(image.at(px.x, px.y).x, expected, 0.01f * expected) << floor_point.x;
+  }
+}
+
+// The box's side lies in the wall x = 2 (touching it): the object's face wins over the wall's.
+TEST_F(AugmentRendererTest, AnObjectEnclosingTheProbeShowsItsInsideEverywhere) {
+  const AugmentObject o = place(box({1.0f, 1.0f, 2.0f}, glm::vec3(0.6f)), {1.5f, 0.0f, 0.0f});
+  const Image image = panorama({o});
+  ASSERT_TRUE(allFinite(image));
+  const Image photo = panorama({});
+  EXPECT_EQ(changedPixels(image, photo), image.pixels.size());
+}
+
+TEST_F(AugmentRendererTest, DegenerateObjectsDrawWithoutNonFiniteValues) {
+  ObjectMesh triangle;
+  triangle.positions = {{0, 0, 0}, {0.3f, 0, 0}, {0, 0, 0.3f}};
+  triangle.normals.assign(3, glm::vec3(0, -1, 0));
+  triangle.triangles = {{0, 1, 2}};
+  triangle.triangle_material = {0};
+  triangle.materials.push_back({});
+  ObjectMesh zero_area = triangle;
+  zero_area.positions.push_back({0.1f, 0, 0.1f});
+  zero_area.normals.push_back({0, -1, 0});
+  zero_area.triangles.push_back({0, 3, 3});
+  zero_area.triangle_material.push_back(0);
+  // An open box: one side missing.
+  ObjectMesh open = box({0.3f, 0.3f, 0.3f}, glm::vec3(0.5f));
+  open.triangles.resize(10);
+  open.triangle_material.resize(10);
+  const Image photo = panorama({});
+  for (const ObjectMesh* mesh : {&triangle, &zero_area, &open}) {
+    const AugmentObject o = place(*mesh, {0.5f, -0.5f, 0.0f});
+    const Image image = panorama({o});
+    EXPECT_TRUE(allFinite(image));
+    EXPECT_GT(changedPixels(image, photo), 0u);
+  }
+  ObjectMesh empty;
+  empty.materials.push_back({});
+  EXPECT_FALSE(ObjectGpuMesh::upload(empty).ok());
+}
+
+TEST_F(AugmentRendererTest, ZeroImportantLightsLeaveOnlyTheObject) {
+  ProbePose pose;
+  pose.centre_in_world = glm::dvec3(kProbe);
+  auto scene = RenderScene::build(*room_, testRadiometry(0), uniformMap(), pose);
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  scene_ = std::move(scene).value();
+  EXPECT_EQ(scene_->lightCount(), 0);
+  const Image photo = panorama({});
+  const AugmentObject grey = place(box({0.3f, 0.3f, 0.3f}, glm::vec3(0.6f)), {0.5f, -0.5f, 0.0f});
+  const AugmentObject dark = place(box({0.3f, 0.3f, 0.3f}, glm::vec3(0.3f)), {0.5f, -0.5f, 0.0f});
+  AugmentSettings fast;
+  fast.mode = ShadingMode::kFast;
+  const Image a = panorama({grey}, fast), b = panorama({dark}, fast);
+  EXPECT_EQ(changedOffObject(a, b, photo), 0u);
+  EXPECT_GT(changedPixels(a, photo), 50u);
+  // Accurate without lights: the volume without the important lights, which is zero here.
+  const Image accurate = panorama({grey});
+  const glm::ivec2 top = pixelOf(accurate, glm::vec3(0.5f, -0.5f, 0.3f));
+  EXPECT_EQ(accurate.at(top.x, top.y), glm::vec3(0.0f));
+}
+
+TEST(DiskLight, IsZeroEdgeOnAndAtItsCentreAndFiniteNearIt) {
+  RenderLight light;
+  light.centre = glm::vec3(0, 0, 3);
+  light.normal = glm::vec3(0, 0, -1);
+  light.area_m2 = 0.25f;
+  light.radiance = glm::vec3(10.0f);
+  // A receiver in the light's own plane sees it exactly edge-on.
+  EXPECT_EQ(diskLightIrradiance(light, {1, 0, 3}, {0, 0, -1}), glm::vec3(0.0f));
+  EXPECT_EQ(diskLightIrradiance(light, {1, 0, 3}, {-1, 0, 0}), glm::vec3(0.0f));
+  EXPECT_EQ(diskLightIrradiance(light, {0, 0, 3}, {0, 0, 1}), glm::vec3(0.0f));
+  // Right under it, 1 mm away: the disk's pi L R^2 / (d^2 + R^2), close to pi L.
+  const glm::vec3 e = diskLightIrradiance(light, {0, 0, 2.999f}, {0, 0, 1});
+  const float r2 = 0.25f / float(M_PI);
+  EXPECT_NEAR(e.x, float(M_PI) * 10.0f * r2 / (1e-6f + r2), 1e-3f);
+  // Behind it: nothing.
+  EXPECT_EQ(diskLightIrradiance(light, {0, 0, 3.5f}, {0, 0, -1}), glm::vec3(0.0f));
+}
+
+}  // namespace
+}  // namespace relume
