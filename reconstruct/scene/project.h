@@ -1,6 +1,6 @@
 #pragma once
 // The scene project (DESIGN.md section 2): the inputs of every arrow, saved as one JSON file
-// (docs/project-format.md, format version 2; version 1 files still open). Everything else (the
+// (docs/project-format.md, format version 3; versions 1 and 2 still open). Everything else (the
 // lat-long map, the calibration, the room model) is derived from it and can be recomputed.
 // One field table (project_fields.h) declares every member of the file: the reader, the writer
 // and the unknown-field warnings are walks of it.
@@ -23,11 +23,13 @@
 #include "reconstruct/model/room_model.h"
 #include "reconstruct/probe/probe_source.h"
 #include "reconstruct/probe/view_camera.h"
+#include "reconstruct/scene/augmentation.h"
 
 namespace relume {
 
-/// The newest project format this build reads (it reads 1 as well) and the one it writes.
-inline constexpr int kProjectFormatVersion = 2;
+/// The newest project format this build reads (it reads 1 and 2 as well) and the one it writes.
+/// 3 added the augmentation (render mode's objects and settings).
+inline constexpr int kProjectFormatVersion = 3;
 
 /// The last view, so reopening a project restores what the user was looking at.
 struct ProjectView {
@@ -96,6 +98,9 @@ struct Project {
   /// An imported room mesh, used for radiometry instead of the primitives; unset: none.
   std::optional<ProjectRoomMesh> room_mesh;
   RadiometrySettings radiometry;
+  /// Render mode's edits: the virtual objects and the render settings (format 3; empty when
+  /// read from an older file).
+  Augmentation augmentation;
 
   /// What the room solve reads: the lines, the primitives and the known distance.
   RoomInputs roomInputs() const { return {lines, primitives, scale}; }

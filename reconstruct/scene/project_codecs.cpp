@@ -210,20 +210,56 @@ Codec<glm::dvec3> roomPoint() {
       [](const glm::dvec3& x) { return vec3(x); });
 }
 
-Codec<glm::vec3> colour() {
+namespace {
+
+// Three components in [0, 1] (a colour or an albedo); `what` says which.
+Codec<glm::vec3> unitComponents(std::function<std::string(const Json&)> what) {
   return scalar<glm::vec3>(
-      [](const Json& v, const std::string& p, const Reading&) {
+      [what](const Json& v, const std::string& p, const Reading&) {
         expectNumbers(v, 3, p);
         glm::vec3 c;
         for (int k = 0; k < 3; ++k) {
           c[k] = numberFloat(v[k], p);
-          range(c[k] >= 0.0f && c[k] <= 1.0f, p, "expected sRGB components in [0, 1]");
+          if (!(c[k] >= 0.0f && c[k] <= 1.0f)) fail(p, what(v));
         }
         return c;
       },
       [](const glm::vec3& c) {
         return Json::array({shortest(c.r), shortest(c.g), shortest(c.b)});
       });
+}
+
+}  // namespace
+
+Codec<glm::vec3> colour() {
+  return unitComponents([](const Json&) { return "expected sRGB components in [0, 1]"; });
+}
+Codec<glm::vec3> albedo() {
+  return unitComponents(
+      [](const Json& v) { return "expected linear albedo components in [0, 1], got " + v.dump(); });
+}
+
+Codec<double> positiveReal() {
+  return scalar<double>(
+      [](const Json& v, const std::string& p, const Reading&) {
+        const double x = number(v, p);
+        if (!(x > 0.0)) fail(p, "must be > 0, got " + v.dump());
+        return x;
+      },
+      [](const double& x) { return Json(x); });
+}
+
+Codec<glm::dvec3> positiveSize() {
+  return scalar<glm::dvec3>(
+      [](const Json& v, const std::string& p, const Reading&) {
+        expectNumbers(v, 3, p);
+        const glm::dvec3 size(number(v[0], p), number(v[1], p), number(v[2], p));
+        if (!(size.x > 0.0 && size.y > 0.0 && size.z > 0.0)) {
+          fail(p, "must be > 0 in each axis, got " + v.dump());
+        }
+        return size;
+      },
+      [](const glm::dvec3& size) { return vec3(size); });
 }
 
 Codec<glm::vec2> pixel() {

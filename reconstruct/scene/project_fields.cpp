@@ -29,6 +29,14 @@ std::optional<Axis> parseWallAxis(const std::string& name) {
   return axis == Axis::kZ ? std::nullopt : axis;
 }
 
+// A Field's `when`: true for the objects whose `kind` is one of `kinds`.
+template <class T, class K>
+std::function<bool(const T&)> kindIn(K T::*kind, std::initializer_list<K> kinds) {
+  return [kind, kinds = std::vector<K>(kinds)](const T& t) {
+    return std::find(kinds.begin(), kinds.end(), t.*kind) != kinds.end();
+  };
+}
+
 // ---- The tables ---------------------------------------------------------------------------
 
 // An orientation object: yaw_deg, pitch_deg, roll_deg (Rz(-yaw) Rx(pitch) Ry(roll)), the probe's
@@ -369,9 +377,7 @@ Field<Primitive> ownedBy(Field<Primitive> f) {
 // boxes, snaps for boxes, corner for corner and top picks).
 const Table<Primitive>& primitiveTable() {
   const auto is = [](std::initializer_list<PrimitiveKind> kinds) {
-    return [kinds = std::vector<PrimitiveKind>(kinds)](const Primitive& p) {
-      return std::find(kinds.begin(), kinds.end(), p.kind) != kinds.end();
-    };
+    return kindIn(&Primitive::kind, kinds);
   };
   using K = PrimitiveKind;
   static const Table<Primitive> table{
@@ -439,6 +445,110 @@ const Table<RadiometrySettings>& radiometryTable() {
   return table;
 }
 
+// ---- The augmentation (format 3) --------------------------------------------------------
+
+constexpr int kAugmentationSince = 3;
+
+std::optional<ObjectSource::Kind> parseSourceKind(const std::string& name) {
+  if (name == "file") return ObjectSource::Kind::kFile;
+  if (name == "sphere") return ObjectSource::Kind::kSphere;
+  if (name == "box") return ObjectSource::Kind::kBox;
+  return std::nullopt;
+}
+const char* sourceKindName(ObjectSource::Kind kind) {
+  switch (kind) {
+    case ObjectSource::Kind::kFile:
+      return "file";
+    case ObjectSource::Kind::kSphere:
+      return "sphere";
+    case ObjectSource::Kind::kBox:
+      return "box";
+  }
+  return "?";
+}
+std::optional<UpAxis> parseUpAxis(const std::string& name) {
+  if (name == "z") return UpAxis::kZ;
+  if (name == "y") return UpAxis::kY;
+  return std::nullopt;
+}
+const char* upAxisName(UpAxis up) { return up == UpAxis::kY ? "y" : "z"; }
+std::optional<ShadingMode> parseShadingMode(const std::string& name) {
+  if (name == "fast") return ShadingMode::kFast;
+  if (name == "accurate") return ShadingMode::kAccurate;
+  return std::nullopt;
+}
+const char* shadingModeName(ShadingMode mode) {
+  return mode == ShadingMode::kFast ? "fast" : "accurate";
+}
+
+// Only the members a kind uses: a file's path and import options, a sphere's radius, a box's
+// size, the albedo of both built-in shapes.
+const Table<ObjectSource>& objectSourceTable() {
+  using S = ObjectSource;
+  const auto is = [](std::initializer_list<S::Kind> kinds) { return kindIn(&S::kind, kinds); };
+  static const Table<S> table{
+      {field("kind", &S::kind,
+             named<S::Kind>(parseSourceKind, sourceKindName, "kind", "file, sphere or box"),
+             Need::kRequired),
+       field("path", &S::path, filePath(), Need::kRequired).when(is({S::Kind::kFile})),
+       fieldOf<S>(
+           "metres_per_unit", [](auto& s) -> auto& { return s.import.metres_per_unit; },
+           positiveReal())
+           .when(is({S::Kind::kFile})),
+       fieldOf<S>(
+           "up", [](auto& s) -> auto& { return s.import.up; },
+           named<UpAxis>(parseUpAxis, upAxisName, "up axis", "z or y"))
+           .when(is({S::Kind::kFile})),
+       field("radius_m", &S::radius_m, positiveReal(), Need::kRequired)
+           .when(is({S::Kind::kSphere})),
+       field("size_m", &S::size_m, positiveSize(), Need::kRequired).when(is({S::Kind::kBox})),
+       field("albedo", &S::albedo, albedo()).when(is({S::Kind::kSphere, S::Kind::kBox}))},
+      {}};
+  return table;
+}
+
+const Table<PlacedObject>& placedObjectTable() {
+  using O = PlacedObject;
+  static const Table<O> table{
+      {field("name", &O::name, text(), Need::kRequired),
+       field("source", &O::source, object(objectSourceTable()), Need::kRequired),
+       field("position_m", &O::position_m, roomPoint(), Need::kRequired),
+       field("yaw_deg", &O::yaw_deg, real()), field("scale", &O::scale, positiveReal())},
+      [](const O& o, const std::string& path) {
+        range(!o.name.empty(), member(path, "name"), "empty name (an object needs one)");
+      }};
+  return table;
+}
+// Names are unique: the window's list, undo and the command line refer to objects by name.
+void checkObjectNames(const std::vector<PlacedObject>& objects, const std::string& path) {
+  std::map<std::string, size_t> first;
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const auto [at, inserted] = first.emplace(objects[i].name, i);
+    range(inserted, member(element(path, i), "name"),
+          "duplicate name '" + objects[i].name + "' (also objects[" + std::to_string(at->second) +
+              "])");
+  }
+}
+
+const Table<RenderSettings>& renderSettingsTable() {
+  using R = RenderSettings;
+  static const Table<R> table{
+      {field("lights", &R::lights,
+             whole([](int x) { return x >= -1; }, "must be >= -1 (-1: every important light)")),
+       field("mode", &R::mode,
+             named<ShadingMode>(parseShadingMode, shadingModeName, "mode", "fast or accurate"))},
+      {}};
+  return table;
+}
+
+const Table<Augmentation>& augmentationTable() {
+  static const Table<Augmentation> table{
+      {field("objects", &Augmentation::objects, arrayOf(placedObjectTable(), checkObjectNames)),
+       field("settings", &Augmentation::settings, object(renderSettingsTable()))},
+      {}};
+  return table;
+}
+
 // The version a file says it is: 1 .. kProjectFormatVersion. Written: always the newest.
 Codec<int> formatVersion() {
   return scalar<int>(
@@ -470,7 +580,10 @@ const Table<Project>& projectTable() {
        field("primitives", &Project::primitives, arrayOf(primitiveTable(), checkReferences)),
        field("room_mesh", &Project::room_mesh, optionalObject(roomMeshTable())),
        // Always written, so a saved file shows every setting a run used.
-       field("radiometry", &Project::radiometry, object(radiometryTable()))},
+       field("radiometry", &Project::radiometry, object(radiometryTable())),
+       // Always written (like the radiometry), so a file shows the render settings it used.
+       field("augmentation", &Project::augmentation, object(augmentationTable()))
+           .versions(kAugmentationSince, kProjectFormatVersion)},
       {}};
   return table;
 }

@@ -1,10 +1,11 @@
 #pragma once
 // The project file's field table (docs/project-format.md): for each kind of JSON object in a
 // project (the top level, the probe, its circle and orientation, a line, the scale, the view,
-// a material, a primitive, its support, snaps and picks, the room mesh, the radiometry settings)
-// one table of its members: the key, the struct member it holds, how the value is read and
-// checked, whether it is required, and the format versions that know it. The reader, the writer
-// and the unknown-field warnings are all walks of these tables, so a field is declared once.
+// a material, a primitive, its support, snaps and picks, the room mesh, the radiometry settings,
+// the augmentation with its objects, their sources and the render settings) one table of its
+// members: the key, the struct member it holds, how the value is read and checked, whether it is
+// required, and the format versions that know it. The reader, the writer and the unknown-field
+// warnings are all walks of these tables, so a field is declared once.
 //
 // Internal to reconstruct/scene (project.cpp); the public face is project.h (loadProject,
 // saveProject, projectFieldInfo).

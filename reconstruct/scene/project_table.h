@@ -203,6 +203,13 @@ Codec<glm::dvec3> direction(bool strict_on_save = false);
 Codec<glm::dvec3> roomPoint();
 // An sRGB display colour, components in [0, 1].
 Codec<glm::vec3> colour();
+// A linear diffuse albedo, components in [0, 1].
+Codec<glm::vec3> albedo();
+// A number > 0 (a scale, a radius); the error shows the value as the file has it ("must be > 0,
+// got -1").
+Codec<double> positiveReal();
+// Three numbers, each > 0 (a box's size in metres).
+Codec<glm::dvec3> positiveSize();
 // An image position [x, y] in pixels.
 Codec<glm::vec2> pixel();
 

@@ -81,7 +81,7 @@ void project(const uint8_t* data, size_t size) {
   }
   const auto again = loadProject(saved);
   if (!again) invariantBroken("a saved project does not load: " + again.error().message);
-  // The format version is the file's, not the user's work: a format-1 file saves as format 2.
+  // The format version is the file's, not the user's work: an older file saves as the newest.
   Project expected = *loaded;
   expected.format_version = again->format_version;
   if (!(*again == expected)) invariantBroken("a saved project loads back different");

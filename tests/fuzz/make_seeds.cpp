@@ -22,6 +22,7 @@
 #include "reconstruct/radiometry/radiometry_cache.h"
 #include "reconstruct/scene/project.h"
 #include "reconstruct/scene/synthetic_room.h"
+#include "support/project_examples.h"
 #include "support/radiometry_rooms.h"
 
 namespace fs = std::filesystem;
@@ -232,6 +233,10 @@ int main(int argc, char** argv) {
     for (const char* target : {"project", "project_solve"}) {
       check(saveProject(synthetic, folder(target) / "synthetic-room.relume.json"));
     }
+    // The same room with an augmentation (format 3): a file object, a sphere and a box.
+    Project augmented = synthetic;
+    augmented.augmentation = test::exampleAugmentation(folder("project"));
+    check(saveProject(augmented, folder("project") / "augmented-room.relume.json"));
     if (argc > 2) {
       for (const char* target : {"project", "project_solve"}) {
         fs::copy_file(argv[2], folder(target) / "hotel-room.relume.json",

@@ -138,4 +138,38 @@ inline ProjectRoomMesh exampleRoomMesh(const std::filesystem::path& dir) {
 /// Radiometry settings with every member different from its default.
 inline RadiometrySettings exampleRadiometry() { return {0.02, 0.001, 64, 7, 3, 0.75, 8, 32}; }
 
+/// An augmentation with every member different from its default: an imported file (centimetres,
+/// Y up), a sphere and a box, with values that have no short decimal form. The members a kind
+/// does not use keep their defaults (they are not written, so they would not read back).
+inline Augmentation exampleAugmentation(const std::filesystem::path& dir) {
+  Augmentation a;
+  PlacedObject chair;
+  chair.name = "armchair";
+  chair.source.kind = ObjectSource::Kind::kFile;
+  chair.source.path = dir / "furniture" / "armchair.obj";
+  chair.source.import.metres_per_unit = 0.01;
+  chair.source.import.up = UpAxis::kY;
+  chair.position_m = {0.1 + 0.2, -1.0 / 3.0, 0.0};
+  chair.yaw_deg = 123.456;
+  chair.scale = 1.1;
+  PlacedObject ball;
+  ball.name = "grey ball";
+  ball.source.kind = ObjectSource::Kind::kSphere;
+  ball.source.radius_m = 0.1234567;
+  ball.source.albedo = {0.18f, 0.5f, 0.9f};
+  ball.position_m = {1.2, 0.4, 0.75};
+  ball.yaw_deg = -10.0;
+  ball.scale = 0.5;
+  PlacedObject crate;
+  crate.name = "crate";
+  crate.source.kind = ObjectSource::Kind::kBox;
+  crate.source.size_m = {0.3, 0.4, 1.0 / 7.0};
+  crate.source.albedo = {0.25f, 0.3f, 1.0f};
+  crate.position_m = {-1.5, 0.25, 0.0};
+  a.objects = {chair, ball, crate};
+  a.settings.lights = 8;
+  a.settings.mode = ShadingMode::kFast;
+  return a;
+}
+
 }  // namespace relume::test

@@ -1,8 +1,10 @@
-// Format version 2 of the project file and its field table (reconstruct/scene/project_fields.h,
+// Format version 3 of the project file and its field table (reconstruct/scene/project_fields.h,
 // docs/project-format.md): every member the table declares is written, read back and documented;
 // version-1 files (the committed sample, a room mesh with the flat orientation) open and migrate
-// to version 2 unchanged; a probe source not yet resolved round-trips; unknown members warn per
-// version; a file from the future is refused naming the file and the version.
+// to version 3 unchanged; a probe source not yet resolved round-trips; unknown members warn per
+// version (an augmentation in a version-2 file); a file from the future is refused naming the
+// file and the version. The augmentation's own round trips and errors:
+// project_augmentation_test.cpp.
 #include <functional>
 #include <regex>
 #include <set>
@@ -36,6 +38,7 @@ Project everyMemberSet(const fs::path& dir) {
   Project p = test::fullProject(dir);
   p.room_mesh = test::exampleRoomMesh(dir);
   p.radiometry = test::exampleRadiometry();
+  p.augmentation = test::exampleAugmentation(dir);
   return p;
 }
 
@@ -151,8 +154,8 @@ TEST(ProjectFormat, RoomMeshOrientationIsFlatInVersion1AndAnObjectInVersion2) {
   }
 }
 
-// The committed sample is format 1: it opens, and saving it writes format 2 that reads back as
-// the same project.
+// The committed sample is format 1: it opens, and saving it writes the current format that reads
+// back as the same project.
 TEST(ProjectFormat, Version1SampleMigratesUnchanged) {
   const fs::path sample = test::samplePath("projects/hotel-room.relume.json");
   ASSERT_NE(readText(sample).find("\"format_version\": 1,"), std::string::npos);
@@ -164,11 +167,11 @@ TEST(ProjectFormat, Version1SampleMigratesUnchanged) {
   const fs::path file = test::outputDir() / "hotel-room.relume.json";
   ASSERT_TRUE(saveProject(*v1, file));
   const std::string text = readText(file);
-  EXPECT_EQ(text.rfind("{\n  \"format_version\": 2,", 0), 0u);
+  EXPECT_EQ(text.rfind("{\n  \"format_version\": 3,", 0), 0u);
   Expected<Project> v2 = loadProject(file, &warnings);
   ASSERT_TRUE(v2) << v2.error().message;
   EXPECT_TRUE(warnings.empty());
-  EXPECT_EQ(v2->format_version, 2);
+  EXPECT_EQ(v2->format_version, 3);
   EXPECT_TRUE(asVersion(*v2, 1) == *v1);
   EXPECT_EQ(v2->probe, v1->probe);
   EXPECT_EQ(v2->primitives, v1->primitives);
@@ -177,6 +180,7 @@ TEST(ProjectFormat, Version1SampleMigratesUnchanged) {
   EXPECT_EQ(v2->materials, v1->materials);
   EXPECT_EQ(v2->view, v1->view);
   EXPECT_EQ(v2->radiometry, v1->radiometry);
+  EXPECT_EQ(v2->augmentation, Augmentation{});
 }
 
 TEST(ProjectFormat, Version1RoomMeshWithFlatOrientationMigrates) {
@@ -203,7 +207,7 @@ TEST(ProjectFormat, Version1RoomMeshWithFlatOrientationMigrates) {
   const fs::path file = dir / "room-mesh.relume.json";
   ASSERT_TRUE(saveProject(*v1, file));
   const Json saved = Json::parse(readText(file));
-  EXPECT_EQ(saved["format_version"], 2);
+  EXPECT_EQ(saved["format_version"], 3);
   EXPECT_EQ(saved["room_mesh"]["probe_orientation"],
             Json::parse(R"({"yaw_deg": 30.0, "pitch_deg": -4.5, "roll_deg": 1.5})"));
   EXPECT_FALSE(saved["room_mesh"].contains("probe_yaw_deg"));
@@ -328,16 +332,55 @@ TEST(ProjectFormat, UnknownMembersWarnNamingFileAndFieldPerVersion) {
   EXPECT_EQ(loaded->room_mesh->probe_yaw_deg, 40.0);
 }
 
-TEST(ProjectFormat, Version3IsRefusedNamingTheFileAndTheVersion) {
+TEST(ProjectFormat, AugmentationIsFormat3sOnly) {
+  const auto has = [](int version, const std::string& path) {
+    for (const ProjectFieldInfo& f : projectFieldInfo(version)) {
+      if (f.path == path) return true;
+    }
+    return false;
+  };
+  for (int version : {1, 2}) {
+    for (const ProjectFieldInfo& f : projectFieldInfo(version)) {
+      EXPECT_NE(f.path.rfind("augmentation", 0), 0u) << f.path << " in format " << version;
+    }
+  }
+  for (const char* path :
+       {"augmentation", "augmentation.objects", "augmentation.objects[i].name",
+        "augmentation.objects[i].source.kind", "augmentation.objects[i].source.path",
+        "augmentation.objects[i].source.metres_per_unit", "augmentation.objects[i].source.up",
+        "augmentation.objects[i].source.radius_m", "augmentation.objects[i].source.size_m",
+        "augmentation.objects[i].source.albedo", "augmentation.objects[i].position_m",
+        "augmentation.objects[i].yaw_deg", "augmentation.objects[i].scale",
+        "augmentation.settings.lights", "augmentation.settings.mode"}) {
+    EXPECT_TRUE(has(3, path)) << path;
+  }
+}
+
+// An augmentation in a version-2 file is a member that version does not have: a warning, not
+// read (the file was not written by a Relume that had objects).
+TEST(ProjectFormat, AugmentationInAVersion2FileIsUnknownAndIgnored) {
+  const fs::path file = test::outputDir() / "v2-objects.relume.json";
+  writeText(file, R"({"format_version": 2, "probe": {"path": "p.exr", "mapping": "guess"},
+    "augmentation": {"objects": [{"name": "ball", "source": {"kind": "sphere", "radius_m": 0.2},
+                                  "position_m": [0, 0, 0]}]}})");
+  std::vector<std::string> warnings;
+  Expected<Project> loaded = loadProject(file, &warnings);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  EXPECT_EQ(warnings,
+            (std::vector<std::string>{file.string() + ": augmentation: unknown field, ignored"}));
+  EXPECT_EQ(loaded->augmentation, Augmentation{});
+}
+
+TEST(ProjectFormat, Version4IsRefusedNamingTheFileAndTheVersion) {
   const fs::path file = test::outputDir() / "from-the-future.relume.json";
-  writeText(file, R"({"format_version": 3, "probe": {"path": "p.exr", "mapping": "guess"},
+  writeText(file, R"({"format_version": 4, "probe": {"path": "p.exr", "mapping": "guess"},
                       "hologram": {}})");
   std::vector<std::string> warnings;
   Expected<Project> loaded = loadProject(file, &warnings);
   ASSERT_FALSE(loaded);
   EXPECT_EQ(loaded.error().message,
             file.string() +
-                ": format_version: format_version 3 is newer than this Relume understands (2)");
+                ": format_version: format_version 4 is newer than this Relume understands (3)");
   EXPECT_TRUE(warnings.empty());  // refused before anything else is looked at
 }
 

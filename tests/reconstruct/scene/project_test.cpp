@@ -96,7 +96,7 @@ TEST(Project, RoundTripOfEveryFieldIsExact) {
   ASSERT_TRUE(saveProject(*loaded, again));
   EXPECT_EQ(readText(again), first);
   // Pretty JSON with a 2-space indent, in the documented order.
-  EXPECT_EQ(first.rfind("{\n  \"format_version\": 2,\n  \"probe\": {\n    \"path\": ", 0), 0u)
+  EXPECT_EQ(first.rfind("{\n  \"format_version\": 3,\n  \"probe\": {\n    \"path\": ", 0), 0u)
       << first;
 }
 
@@ -204,6 +204,12 @@ TEST(Project, MissingOptionalFieldsTakeDefaults) {
   loaded = loadProject(file);
   ASSERT_TRUE(loaded) << loaded.error().message;
   expected.format_version = 2;
+  EXPECT_TRUE(*loaded == expected);
+  // Format 3: the same, and no objects.
+  writeText(file, R"({"format_version": 3, "probe": {"path": "p.exr", "mapping": "equirect"}})");
+  loaded = loadProject(file);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  expected.format_version = 3;
   EXPECT_TRUE(*loaded == expected);
 }
 
@@ -443,7 +449,7 @@ TEST(Project, EveryMalformedFieldIsNamed) {
       {"\"mirrorball\"", "\"fisheye\"", "probe.mapping: unknown mapping 'fisheye'"},
       {"\"two_points\"", "\"two_pints\"", "scale.kind: unknown kind 'two_pints'"},
       {"\"format_version\": 1", "\"format_version\": 7",
-       "format_version: format_version 7 is newer than this Relume understands (2)"},
+       "format_version: format_version 7 is newer than this Relume understands (3)"},
       {"\"format_version\": 1", "\"format_version\": 0", "format_version: expected 1 or more"},
       {"\"id\": 7", "\"id\": 4", "lines[1].id: duplicate id 4"},
       {"\"metres\": 2.5", "\"metres\": -2", "scale.metres: expected a positive distance"},
