@@ -55,6 +55,7 @@ struct ObjectImportOptions {
   UpAxis up = UpAxis::kZ;  // Y up: file (x, y, z) becomes (x, -z, y), front faces kept
 
   bool check() const;
+  bool operator==(const ObjectImportOptions&) const = default;
 };
 
 struct ObjectImportReport {
