@@ -2,6 +2,8 @@
 // on what reads, the first step the product takes with it.
 #include "fuzz_targets.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -13,8 +15,11 @@
 
 #include <unistd.h>
 
+#include <glm/geometric.hpp>
+
 #include "reconstruct/io/hdr_io.h"
 #include "reconstruct/model/mesh_import.h"
+#include "reconstruct/model/object_mesh.h"
 #include "reconstruct/model/room_mesh.h"
 #include "reconstruct/model/room_solve.h"
 #include "reconstruct/radiometry/radiometry_cache.h"
@@ -68,6 +73,56 @@ void mesh(const uint8_t* data, size_t size, const char* extension) {
 void obj(const uint8_t* data, size_t size) { mesh(data, size, ".obj"); }
 void ply(const uint8_t* data, size_t size) { mesh(data, size, ".ply"); }
 
+// The object importer: a PLY when the input starts with "ply", else an OBJ (one corpus for both,
+// as a user's furniture folder holds both). Inputs of odd length are read in centimetres with Y
+// up (the bundled furniture's units), so both axis mappings run. What imports must be a mesh the
+// renderer can draw as it is.
+void object(const uint8_t* data, size_t size) {
+  const bool ply = size >= 3 && std::memcmp(data, "ply", 3) == 0;
+  ObjectImportOptions options;
+  if (size % 2 == 1) {
+    options.metres_per_unit = 0.01;
+    options.up = UpAxis::kY;
+  }
+  ObjectImportReport report;
+  const auto read =
+      importObjectMesh(writeInput(data, size, ply ? ".ply" : ".obj"), options, &report);
+  if (!read) return;
+  const ObjectMesh& mesh = *read;
+  const size_t n = mesh.positions.size();
+  if (n == 0 || mesh.triangles.empty() || mesh.materials.empty())
+    invariantBroken("an empty object");
+  if (mesh.normals.size() != n || (!mesh.uvs.empty() && mesh.uvs.size() != n) ||
+      mesh.triangle_material.size() != mesh.triangles.size()) {
+    invariantBroken("an object's arrays differ in length");
+  }
+  if (report.triangles != mesh.triangleCount()) invariantBroken("the report's triangle count");
+  for (size_t i = 0; i < n; ++i) {
+    const glm::vec3& p = mesh.positions[i];
+    const float length = glm::length(mesh.normals[i]);
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) ||
+        !(std::abs(length - 1.0f) < 1e-4f)) {
+      invariantBroken("a vertex that is not finite, or a normal that is not unit");
+    }
+    if (!mesh.uvs.empty() && !(std::isfinite(mesh.uvs[i].x) && std::isfinite(mesh.uvs[i].y))) {
+      invariantBroken("a uv that is not finite");
+    }
+  }
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const glm::uvec3& tri = mesh.triangles[t];
+    const int m = mesh.triangle_material[t];
+    if (tri.x >= n || tri.y >= n || tri.z >= n || m < 0 ||
+        m >= static_cast<int>(mesh.materials.size())) {
+      invariantBroken("a triangle's vertex or material out of range");
+    }
+  }
+  const glm::vec3 size_m = mesh.bounds_max - mesh.bounds_min;
+  if (mesh.bounds_min.z != 0.0f || std::max({size_m.x, size_m.y, size_m.z}) > 100.0f ||
+      std::abs(mesh.bounds_min.x + mesh.bounds_max.x) > 1e-3f * (1.0f + size_m.x)) {
+    invariantBroken("an object not standing on its origin, or larger than 100 m");
+  }
+}
+
 // The project reader. A project that loads must save and load back equal: the user's work is
 // never lost on save.
 void project(const uint8_t* data, size_t size) {
@@ -116,6 +171,7 @@ constexpr Target kTargets[] = {
     {"ldr", "PNG and JPEG images through Relume's wrapper (readImage)", image},
     {"obj", "Wavefront OBJ room meshes (importRoomMesh)", obj},
     {"ply", "PLY room meshes, ascii and binary (importRoomMesh)", ply},
+    {"object", "OBJ and PLY objects (importObjectMesh), and the mesh they give", object},
     {"project", "project files: load, then save and load back equal", project},
     {"project_solve", "project files: load, solve, report, room mesh", projectSolve},
     {"cache", "the estimate cache (loadRadiometryCache)", cache},

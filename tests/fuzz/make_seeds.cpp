@@ -183,6 +183,41 @@ void plySeeds(const fs::path& dir) {
             "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
 }
 
+// Objects (importObjectMesh): an OBJ with texture coordinates, normals, quads and a degenerate
+// face (and an MTL that is not there), and PLYs with face colours (ascii) and with vertex
+// colours, normals and uvs (binary). Odd and even lengths both occur, so both units and up axes
+// run.
+void objectSeeds(const fs::path& dir) {
+  writeText(dir / "quads-uv-normals.obj",
+            "mtllib none.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\n"
+            "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 -1\nusemtl wood\n"
+            "f 1/1/1 4/4/1 3/3/1 2/2/1\nf 1/1 2/2 6/3 5/4\nf 2 3 6\nf 1 1 2\n");
+  writeText(dir / "face-colours.ply",
+            "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+            "property float z\nelement face 4\nproperty list uchar int vertex_indices\n"
+            "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n"
+            "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1 255 0 0\n3 0 1 3 0 255 0\n3 1 2 3 0 0 255\n"
+            "3 0 3 2 9 9 9\n");
+  std::string binary =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nproperty float nx\nproperty float ny\n"
+      "property float nz\nproperty float s\nproperty float t\nproperty uchar red\n"
+      "property uchar green\nproperty uchar blue\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  const auto put = [&binary](const auto value) {
+    const char* bytes = reinterpret_cast<const char*>(&value);
+    binary.append(bytes, sizeof value);
+  };
+  for (const int i : {0, 1, 2}) {
+    const float x = i == 1 ? 1.0f : 0.0f, y = i == 2 ? 1.0f : 0.0f;
+    for (const float f : {x, y, 0.0f, 0.0f, 0.0f, 1.0f, x, y}) put(f);
+    for (const unsigned char c : {200, 100, 50}) put(c);
+  }
+  put(static_cast<unsigned char>(3));
+  for (const int v : {0, 1, 2}) put(v);
+  writeText(dir / "vertex-colours-normals.ply", binary);
+}
+
 // An estimate of the small lamp box room, as the window and `relume estimate` cache it.
 void cacheSeeds(const fs::path& dir) {
   const RoomMesh room = test::lampBoxRoom();
@@ -225,6 +260,7 @@ int main(int argc, char** argv) {
     ldrSeeds(folder("ldr"));
     objSeeds(folder("obj"));
     plySeeds(folder("ply"));
+    objectSeeds(folder("object"));
     cacheSeeds(folder("cache"));
     // A synthetic room with its picks (fast to solve, every primitive kind) beside the sample.
     Project synthetic = synthetic::syntheticProject({});
