@@ -17,7 +17,9 @@
 #include "app/cli_args.h"
 #include "app/cli_estimate.h"
 #include "app/cli_options.h"
+#include "app/cli_output.h"
 #include "app/cli_probe.h"
+#include "app/cli_render.h"
 #include "app/cli_solve.h"
 #include "reconstruct/base/exposure.h"
 #include "reconstruct/base/file_io.h"
@@ -46,23 +48,6 @@ void printUsage(std::ostream& out, const Command& command);
 // ---------------------------------------------------------------------------------------------
 // Shared helpers
 
-// Empty when writeImage can write `path`, else the usage error.
-std::string checkOutputPath(const std::string& what, const fs::path& path) {
-  const std::string ext = lowerExtension(path);
-  if (ext == ".exr" || ext == ".png" || ext == ".hdr" || ext == ".pfm") return {};
-  return what + " '" + path.string() + "': unsupported extension '" + ext +
-         "' (use .exr, .png, .hdr or .pfm)";
-}
-
-// "123 ms" since `start`; formatted apart so that std::cout's flags never change.
-std::string elapsedSince(std::chrono::steady_clock::time_point start) {
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(0) << ms << " ms";
-  return out.str();
-}
-
 // Prints what loading the probe found: the read, how the mapping was chosen, repairs, and the
 // 8-bit warning (on stderr, so that it is seen even when stdout is piped away).
 void reportProbe(const std::string& command, const ProbeImage& probe) {
@@ -85,27 +70,6 @@ Image confidenceAsImage(const ScalarImage& confidence) {
   for (size_t i = 0; i < confidence.values.size(); ++i)
     image.pixels[i] = glm::vec3(confidence.values[i]);
   return image;
-}
-
-// The tone of an 8-bit output: `exposure` when given, else the automatic exposure of `image`
-// (autoExposure; a lat-long map weighted by solid angle), said on stdout.
-ToneMap toneFor(ToneMap tone, const std::optional<float>& exposure, const Image& image,
-                bool latlong, const char* of_what) {
-  if (exposure) {
-    tone.exposure_stops = *exposure;
-    return tone;
-  }
-  const AutoExposure automatic = autoExposure(image, latlong);
-  tone.exposure_stops = automatic.exposure_stops;
-  // Formatted on its own stream, so std::cout's precision stays as it was for later lines.
-  std::ostringstream out;
-  out << "exposure: auto " << std::showpos << std::fixed << std::setprecision(2)
-      << automatic.exposure_stops << std::noshowpos << " stops (the key of " << of_what << ", "
-      << std::defaultfloat << std::setprecision(3) << automatic.key << ", to middle grey; "
-      << std::fixed << std::setprecision(1) << 100.0 * automatic.clipped_fraction
-      << " % clipped; --exposure overrides)\n";
-  std::cout << out.str();
-  return tone;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -645,6 +609,8 @@ constexpr Command kCommands[] = {
         "solve", "re-solve a scene project: room dimensions, mesh (OBJ/PLY), report (JSON)"),
     command<EstimateArgs, runEstimate>(
         "estimate", "estimate a project's radiometry: reflectances, lights, irradiance volume"),
+    command<RenderProjectArgs, runRender>(
+        "render", "render a project's augmentation (virtual objects, their shadows) headless"),
     command<HelpArgs, runHelp>("help",
                                "this text, or a command's usage ('relume COMMAND --help' too)"),
 };

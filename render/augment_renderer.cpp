@@ -194,7 +194,8 @@ void main() {
   vec3 v = normalize(eye - world);
   if (dot(n, v) < 0.0) n = -n;  // open meshes and the inside of an object: both sides shade
   vec3 albedo = diffuse;
-  if (textured != 0) albedo *= texture(albedo_map, vec2(extra.x, 1.0 - extra.y)).rgb;
+  // A texture replaces the MTL's Kd (object_mesh.h), as the furniture's own program shows it.
+  if (textured != 0) albedo = texture(albedo_map, vec2(extra.x, 1.0 - extra.y)).rgb;
   vec3 e;
   if (accurate != 0) {
     e = volumeIrradiance(world, n, 1);

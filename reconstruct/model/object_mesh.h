@@ -8,13 +8,14 @@
 // the centre of the bottom face of the mesh's bounding box, so an object placed at a point of the
 // floor stands on it; yaw turns it about its own Z axis through that origin.
 //
-// A material has a diffuse albedo (linear RGB, the MTL's Kd; a texture's linear texels multiply
-// it, as OBJ viewers do) and a glossy part: a specular colour and a roughness (0 is a mirror,
-// 1 is matte; from the MTL's Ks and Ns: roughness = sqrt(2 / (Ns + 2))). Textures are read
-// through reconstruct/io (PNG/JPEG are sRGB-decoded to linear). A PLY's colours (8-bit or float
-// red, green, blue, read as sRGB-encoded like a texture's) become one material per colour: a
-// face's own, else the mean of its corners' (so vertex colours are flat per face), quantised to
-// at most 256 materials.
+// A material has a diffuse albedo (linear RGB, the MTL's Kd; where it has a texture, the texture's
+// linear texels replace it, as the furniture's own program, Sweet Home 3D, shows it: the bundled
+// oak table's Kd is a dark brown meant for untextured views) and a glossy part: a specular colour
+// and a roughness (0 is a mirror, 1 is matte; from the MTL's Ks and Ns: roughness = sqrt(2 / (Ns +
+// 2))). Textures are read through reconstruct/io (PNG/JPEG are sRGB-decoded to linear). A PLY's
+// colours (8-bit or float red, green, blue, read as sRGB-encoded like a texture's) become one
+// material per colour: a face's own, else the mean of its corners' (so vertex colours are flat per
+// face), quantised to at most 256 materials.
 //
 // Normals: the file's where a corner has one (OBJ `vn`, PLY nx/ny/nz), else area-weighted
 // smooth normals over the faces around a vertex that meet across edges whose faces' normals

@@ -87,36 +87,7 @@ Radiometry testRadiometry(int lights = 1) {
 
 Image uniformMap(int w = 256, int h = 128) { return Image(w, h, glm::vec3(kPhoto)); }
 
-// A flat-shaded box, bottom centred on the origin (until the object import's makeBoxObject).
-ObjectMesh box(glm::vec3 size, glm::vec3 albedo) {
-  ObjectMesh m;
-  const glm::vec3 lo(-0.5f * size.x, -0.5f * size.y, 0.0f),
-      hi(0.5f * size.x, 0.5f * size.y, size.z);
-  const glm::vec3 n[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  for (int f = 0; f < 6; ++f) {
-    const int axis = f / 2;
-    const glm::vec3 u = axis == 0   ? glm::vec3(0, 1, 0)
-                        : axis == 1 ? glm::vec3(0, 0, 1)
-                                    : glm::vec3(1, 0, 0);
-    glm::vec3 v = glm::cross(n[f], u);
-    const glm::vec3 c = 0.5f * (lo + hi) + 0.5f * n[f] * (hi - lo);
-    const glm::vec3 hu = 0.5f * u * (hi - lo), hv = 0.5f * v * (hi - lo);
-    const uint32_t base = static_cast<uint32_t>(m.positions.size());
-    for (glm::vec2 s : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)}) {
-      m.positions.push_back(c + s.x * hu + s.y * hv);
-      m.normals.push_back(n[f]);
-    }
-    m.triangles.push_back({base, base + 1, base + 2});
-    m.triangles.push_back({base, base + 2, base + 3});
-    m.triangle_material.insert(m.triangle_material.end(), 2, 0);
-  }
-  ObjectMaterial material;
-  material.diffuse = albedo;
-  m.materials.push_back(material);
-  m.bounds_min = lo;
-  m.bounds_max = hi;
-  return m;
-}
+ObjectMesh box(glm::vec3 size, glm::vec3 albedo) { return makeBoxObject(glm::dvec3(size), albedo); }
 
 class AugmentRendererTest : public ::testing::Test {
  protected:
