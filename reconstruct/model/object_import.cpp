@@ -25,8 +25,10 @@ using object_import::RawPolygon;
 
 // PLY colours quantised to at most this many materials (one draw each).
 constexpr size_t kMaxColourMaterials = 256;
-// The largest texture read (a larger one is refused, with a warning).
+// The largest texture read (a larger one is refused, with a warning): 16384 texels a side and
+// 64 M texels (768 MB as linear float RGB).
 constexpr int kMaxTextureDimension = 16384;
+constexpr size_t kMaxTexturePixels = size_t(1) << 26;
 
 double clamp01(double x, double otherwise) {
   return std::isfinite(x) ? std::clamp(x, 0.0, 1.0) : otherwise;
@@ -68,6 +70,7 @@ std::vector<ObjectMaterial> objMaterials(const fs::path& path, const mesh_file::
       if (added) {
         ReadOptions options;
         options.max_dimension = kMaxTextureDimension;
+        options.max_pixels = kMaxTexturePixels;
         // A device or a folder is no texture (reading /dev/zero would never end).
         std::error_code ec;
         Expected<LoadedImage> read =
