@@ -821,4 +821,5 @@ def main():
     print("wrote", os.path.join(out, "truth.json"))
 
 
-main()
+if __name__ == "__main__":  # blender -P runs it as __main__; make_augmentation_fixtures.py imports it
+    main()
