@@ -32,6 +32,13 @@ layout(location = 21) uniform int shadow_count;  // the first lights, with the o
 layout(location = 22) uniform ivec3 volume_size;
 layout(location = 23) uniform vec3 volume_origin;
 layout(location = 24) uniform vec3 volume_spacing;
+// The objects as occluders of the room's indirect light (render_scene.h ObjectGpuMesh::occluders):
+// xyz centre, w radius; rgb albedo, w the object's index (its layer in object_views); the
+// object's middle, where object_views sees the room from.
+struct Occluder { vec4 centre_radius; vec4 albedo_object; vec4 eye; };
+layout(std430, binding = 2) readonly buffer Occluders { Occluder occluders[]; };
+layout(binding = 7) uniform samplerCubeArray object_views;  // the room's distance from each object
+layout(location = 25) uniform int occluder_count;
 
 const float kPi = 3.14159265358979;
 const float kLightLift = 0.01;  // render_scene.cpp
@@ -123,6 +130,22 @@ float objectOcclusion(int i, vec3 p, float bias) {
     blocked += z < z_r - bias ? 1.0 : 0.0;
   }
   return blocked / 16.0;
+}
+
+// The radiance arriving at p from direction w, from the volume's irradiance coefficients
+// deconvolved (E_lm / A_l, bands 0 and 1 only: band 2 rings once divided by pi / 4).
+vec3 volumeRadiance(vec3 p, vec3 w, int set) {
+  vec3 size = vec3(volume_size);
+  vec3 g = clamp((p - volume_origin) / volume_spacing, vec3(0.0), size - 1.0);
+  vec3 t = (g + 0.5) / vec3(size.x, size.y, size.z * 18.0);
+  float slab = 1.0 / 18.0;
+  float y[4] = float[](0.282095 / kPi, 0.488603 * w.y * 1.5 / kPi, 0.488603 * w.z * 1.5 / kPi,
+                       0.488603 * w.x * 1.5 / kPi);
+  vec3 l = vec3(0.0);
+  for (int k = 0; k < 4; ++k) {
+    l += y[k] * textureLod(volume, vec3(t.xy, t.z + float(set * 9 + k) * slab), 0.0).rgb;
+  }
+  return max(l, vec3(0.0));
 }
 
 // The volume's irradiance for normal n at p: set 0 all light, set 1 all but the important
@@ -230,7 +253,7 @@ void main() {
   vec3 rho = extra;
   vec3 n = normalize(world_normal);
   vec3 lost = vec3(0.0);
-  if (rho != vec3(0.0)) {
+  if (rho != vec3(0.0) && (shadow_count > 0 || occluder_count > 0)) {
     vec3 p = world + 0.005 * n;
     for (int i = 0; i < shadow_count; ++i) {
       vec3 ei = lightIrradiance(i, world, n);
@@ -238,6 +261,30 @@ void main() {
       float blocked = objectOcclusion(i, p, 0.01);
       if (blocked == 0.0) continue;
       lost += ei * blocked * realVisibility(i, p);
+    }
+    // The indirect light the objects hide, as spheres (uniform radiance over each: E = L pi
+    // sin^2(alpha) cos), less the indirect light they send back; only from objects that see the
+    // receiver.
+    for (int j = 0; j < occluder_count; ++j) {
+      vec3 dc = occluders[j].centre_radius.xyz - world;
+      float r = occluders[j].centre_radius.w;
+      float d2 = dot(dc, dc);
+      if (!(d2 > 0.0)) continue;
+      float d = sqrt(d2);
+      float cos_r = dot(n, dc) / d;
+      float sin2 = min(r * r / d2, 1.0);
+      if (cos_r <= 0.0 || sin2 < 1e-3) continue;
+      int o = int(occluders[j].albedo_object.w);
+      vec3 from_object = p - occluders[j].eye.xyz;
+      float seen = texture(object_views, vec4(from_object, float(o))).r;
+      if (length(from_object) > seen + 0.03 + 0.02 * length(from_object)) continue;
+      vec3 w = dc / d;
+      vec3 behind = volumeRadiance(p, w, 1);
+      // What the object sends back of the same (indirect) light; its bounce of the important
+      // lights is left out, as the paper leaves it out.
+      vec3 own = occluders[j].albedo_object.rgb / kPi *
+                 volumeIrradiance(occluders[j].centre_radius.xyz - r * w, -w, 1);
+      lost += (behind - own) * kPi * sin2 * cos_r;
     }
   }
   colour = vec4(rho / kPi * lost, 0.0);
@@ -342,7 +389,18 @@ glm::vec3 anyPerpendicular(const glm::vec3& w) {
 constexpr GLint kClipFromWorld = 0, kWorldFromModel = 1, kDiffuse = 2, kSpecular = 3,
                 kRoughness = 4, kTextured = 5, kAccurate = 6, kEye = 7, kProbeFromWorld = 8,
                 kSelfBias = 9, kLightCount = 20, kShadowCount = 21, kVolumeSize = 22,
-                kVolumeOrigin = 23, kVolumeSpacing = 24;
+                kVolumeOrigin = 23, kVolumeSpacing = 24, kOccluderCount = 25;
+
+/// std430 layout of kCommonGlsl's Occluder.
+struct GpuOccluder {
+  glm::vec4 centre_radius{0.0f};
+  glm::vec4 albedo_object{0.0f};
+  glm::vec4 eye{0.0f};
+};
+
+/// Objects that block the indirect light (each with its room distance cube): the first ones.
+constexpr int kMaxOccludingObjects = 16;
+constexpr int kObjectViewResolution = 64;
 
 }  // namespace
 
@@ -414,6 +472,7 @@ AugmentRenderer::AugmentRenderer() {
       gl::linkProgram("AugmentPanorama", gl::kFullScreenTriangleVertex, kPanoramaFragment);
   glCreateVertexArrays(1, &empty_vao_);
   glCreateBuffers(1, &shadow_buffer_);
+  glCreateBuffers(1, &occluder_buffer_);
   glCreateQueries(GL_TIMESTAMP, 5, queries_);
 }
 
@@ -424,6 +483,8 @@ AugmentRenderer::~AugmentRenderer() {
   }
   glDeleteVertexArrays(1, &empty_vao_);
   glDeleteBuffers(1, &shadow_buffer_);
+  glDeleteBuffers(1, &occluder_buffer_);
+  glDeleteTextures(1, &object_views_);
   glDeleteTextures(1, &shadow_maps_);
   glDeleteRenderbuffers(1, &shadow_depth_);
   glDeleteFramebuffers(1, &shadow_fbo_);
@@ -458,6 +519,9 @@ void AugmentRenderer::bindCommon(const RenderScene& scene, GLuint program, int l
   glProgramUniform3fv(program, kVolumeSpacing, 1, &spacing[0]);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, scene.lightBuffer());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, shadow_buffer_);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, occluder_buffer_);
+  glProgramUniform1i(program, kOccluderCount, occluder_count_);
+  glBindTextureUnit(7, object_views_);
   glBindTextureUnit(0, scene.latlongTexture());
   glBindTextureUnit(1, scene.realShadowTexture());
   glBindTextureUnit(2, shadow_maps_);
@@ -541,6 +605,39 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
   glBindVertexArray(0);
   glNamedBufferData(shadow_buffer_, static_cast<GLsizeiptr>(maps.size() * sizeof(GpuShadowMap)),
                     maps.data(), GL_DYNAMIC_DRAW);
+
+  // The objects as occluders of the indirect light, and the room each one sees.
+  std::vector<GpuOccluder> occluders;
+  std::vector<glm::vec3> eyes;
+  for (const AugmentObject& o : objects) {
+    if (o.mesh == nullptr || static_cast<int>(eyes.size()) >= kMaxOccludingObjects) continue;
+    const float scale = glm::length(glm::vec3(o.world_from_object[0]));
+    const glm::vec3 middle = 0.5f * (o.mesh->boundsMin() + o.mesh->boundsMax());
+    const glm::vec3 eye = glm::vec3(o.world_from_object * glm::vec4(middle, 1.0f));
+    for (const glm::vec4& sphere : o.mesh->occluders()) {
+      const glm::vec3 centre = glm::vec3(o.world_from_object * glm::vec4(glm::vec3(sphere), 1.0f));
+      occluders.push_back({glm::vec4(centre, sphere.w * scale),
+                           glm::vec4(o.mesh->meanAlbedo(), static_cast<float>(eyes.size())),
+                           glm::vec4(eye, 1.0f)});
+    }
+    eyes.push_back(eye);
+  }
+  occluder_count_ = static_cast<int>(occluders.size());
+  if (occluders.empty()) occluders.push_back({});
+  glNamedBufferData(occluder_buffer_,
+                    static_cast<GLsizeiptr>(occluders.size() * sizeof(GpuOccluder)),
+                    occluders.data(), GL_DYNAMIC_DRAW);
+  const int views = std::max(static_cast<int>(eyes.size()), 1);
+  if (object_views_layers_ < views) {
+    glDeleteTextures(1, &object_views_);
+    glCreateTextures(GL_TEXTURE_CUBE_MAP_ARRAY, 1, &object_views_);
+    glTextureStorage3D(object_views_, 1, GL_R32F, kObjectViewResolution, kObjectViewResolution,
+                       views * 6);
+    glTextureParameteri(object_views_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(object_views_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    object_views_layers_ = views;
+  }
+  (void)scene.renderRoomDistances(eyes, object_views_, kObjectViewResolution);
 }
 
 void AugmentRenderer::renderFace(const RenderScene& scene,
@@ -626,7 +723,7 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
   }
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glBindVertexArray(0);
-  if (shadow_count > 0) {
+  if (shadow_count > 0 || occluder_count_ > 0) {
     bindCommon(scene, shadow_program_, light_count, shadow_count);
     glUseProgram(shadow_program_);
     glProgramUniformMatrix4fv(shadow_program_, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <string>
 
@@ -135,6 +136,7 @@ RenderScene::~RenderScene() {
   glDeleteTextures(1, &latlong_);
   glDeleteTextures(1, &volume_);
   glDeleteTextures(1, &real_shadows_);
+  glDeleteProgram(distance_program_);
   glDeleteBuffers(1, &light_buffer_);
   glDeleteBuffers(1, &room_vbo_);
   glDeleteVertexArrays(1, &room_vao_);
@@ -244,13 +246,19 @@ Status RenderScene::renderRealShadows(int resolution) {
   glTextureStorage3D(real_shadows_, 1, GL_R32F, resolution, resolution, layers * 6);
   glTextureParameteri(real_shadows_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTextureParameteri(real_shadows_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  const float far_distance = 4.0f * glm::length(bounds_max_ - bounds_min_) + 1.0f;
-  // No light: every lookup is "lit" (an infinite distance).
-  const float cleared = 1e30f;
-  glClearTexImage(real_shadows_, 0, GL_RED, GL_FLOAT, &cleared);
-  if (lightCount() == 0) return Status::success();
+  distance_program_ = gl::linkProgram("RoomDistances", kDistanceVertex, kDistanceFragment);
+  std::vector<glm::vec3> eyes;
+  for (const RenderLight& light : lights_) eyes.push_back(light.centre + kLightLift * light.normal);
+  return renderRoomDistances(eyes, real_shadows_, resolution);
+}
 
-  const GLuint program = gl::linkProgram("RealShadows", kDistanceVertex, kDistanceFragment);
+Status RenderScene::renderRoomDistances(const std::vector<glm::vec3>& eyes, uint32_t cube_array,
+                                        int resolution) const {
+  // Nothing drawn: every lookup is "visible" (an infinite distance).
+  const float cleared = 1e30f;
+  glClearTexImage(cube_array, 0, GL_RED, GL_FLOAT, &cleared);
+  if (eyes.empty()) return Status::success();
+  const float far_distance = 4.0f * glm::length(bounds_max_ - bounds_min_) + 1.0f;
   GLuint depth = 0, fbo = 0;
   glCreateRenderbuffers(1, &depth);
   glNamedRenderbufferStorage(depth, GL_DEPTH24_STENCIL8, resolution, resolution);
@@ -265,22 +273,22 @@ Status RenderScene::renderRealShadows(int resolution) {
                                 {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
   const glm::vec3 up[6] = {{0, -1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {0, -1, 0}, {0, -1, 0}};
   const glm::mat4 projection = glm::perspective(glm::radians(90.0f), 1.0f, 0.002f, far_distance);
-  glUseProgram(program);
+  glUseProgram(distance_program_);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDisable(GL_BLEND);
-  glDisable(GL_CULL_FACE);  // a light sees the backs of boxes that block it too
+  glDisable(GL_CULL_FACE);  // an eye sees the backs of boxes that block it too
   glViewport(0, 0, resolution, resolution);
   Status status = Status::success();
-  for (int light = 0; light < lightCount() && status; ++light) {
-    const glm::vec3 eye = lights_[static_cast<size_t>(light)].centre +
-                          kLightLift * lights_[static_cast<size_t>(light)].normal;
-    glProgramUniform3fv(program, 1, 1, &eye[0]);
+  for (size_t e = 0; e < eyes.size() && status; ++e) {
+    const glm::vec3 eye = eyes[e];
+    glProgramUniform3fv(distance_program_, 1, 1, &eye[0]);
     for (int face = 0; face < 6; ++face) {
-      glNamedFramebufferTextureLayer(fbo, GL_COLOR_ATTACHMENT0, real_shadows_, 0, light * 6 + face);
+      glNamedFramebufferTextureLayer(fbo, GL_COLOR_ATTACHMENT0, cube_array, 0,
+                                     static_cast<GLint>(e) * 6 + face);
       const GLenum fb_status = glCheckNamedFramebufferStatus(fbo, GL_DRAW_FRAMEBUFFER);
       if (fb_status != GL_FRAMEBUFFER_COMPLETE) {
-        status = Error{"render scene: the real shadow maps' framebuffer is incomplete: " +
+        status = Error{"render scene: the distance maps' framebuffer is incomplete: " +
                        gl::framebufferStatusName(fb_status)};
         break;
       }
@@ -290,7 +298,7 @@ Status RenderScene::renderRealShadows(int resolution) {
       glClearNamedFramebufferfv(fbo, GL_DEPTH, 0, &one);
       const glm::mat4 view = glm::lookAt(eye, eye + forward[face], up[face]);
       const glm::mat4 clip_from_world = projection * view;
-      glProgramUniformMatrix4fv(program, 0, 1, GL_FALSE, &clip_from_world[0][0]);
+      glProgramUniformMatrix4fv(distance_program_, 0, 1, GL_FALSE, &clip_from_world[0][0]);
       drawRoom();
     }
   }
@@ -299,7 +307,6 @@ Status RenderScene::renderRealShadows(int resolution) {
              previous_viewport[3]);
   glDeleteFramebuffers(1, &fbo);
   glDeleteRenderbuffers(1, &depth);
-  glDeleteProgram(program);
   glDisable(GL_DEPTH_TEST);
   return status;
 }
@@ -391,9 +398,95 @@ Expected<std::unique_ptr<ObjectGpuMesh>> ObjectGpuMesh::upload(const ObjectMesh&
     gpu->bounds_min_ = glm::min(gpu->bounds_min_, p);
     gpu->bounds_max_ = glm::max(gpu->bounds_max_, p);
   }
+  gpu->occluders_ = occluderSpheres(mesh, kMaxOccluders);
+  double area = 0.0;
+  glm::dvec3 albedo(0.0);
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const glm::uvec3 tri = mesh.triangles[t];
+    const double a = 0.5 * glm::length(glm::cross(mesh.positions[tri.y] - mesh.positions[tri.x],
+                                                  mesh.positions[tri.z] - mesh.positions[tri.x]));
+    if (!std::isfinite(a)) continue;
+    const int m = std::clamp(mesh.triangle_material[t], 0, material_count - 1);
+    albedo +=
+        a * glm::dvec3(glm::clamp(mesh.materials[static_cast<size_t>(m)].diffuse, 0.0f, 1.0f));
+    area += a;
+  }
+  gpu->mean_albedo_ = area > 0.0 ? glm::vec3(albedo / area) : glm::vec3(0.0f);
   const std::string errors = takeGlErrors("GL");
   if (!errors.empty()) return Error{"object: cannot upload the mesh: " + errors};
   return gpu;
+}
+
+std::vector<glm::vec4> occluderSpheres(const ObjectMesh& mesh, int clusters) {
+  struct Tri {
+    glm::dvec3 centre;
+    double area;
+  };
+  std::vector<Tri> tris;
+  for (const glm::uvec3& t : mesh.triangles) {
+    if (t.x >= mesh.positions.size() || t.y >= mesh.positions.size() ||
+        t.z >= mesh.positions.size()) {
+      continue;
+    }
+    const glm::dvec3 a(mesh.positions[t.x]), b(mesh.positions[t.y]), c(mesh.positions[t.z]);
+    const double area = 0.5 * glm::length(glm::cross(b - a, c - a));
+    if (area > 0.0 && std::isfinite(area)) tris.push_back({(a + b + c) / 3.0, area});
+  }
+  std::vector<glm::vec4> out;
+  if (tris.empty()) return out;
+  // A compact object (a sphere, a cube-like chair) is one sphere: when the sphere of its area is
+  // nearly its bounding sphere, more clusters only move the occlusion onto its surface.
+  double total_area = 0.0;
+  glm::dvec3 lo(tris.front().centre), hi(tris.front().centre);
+  for (const glm::vec3& p : mesh.positions) {
+    lo = glm::min(lo, glm::dvec3(p));
+    hi = glm::max(hi, glm::dvec3(p));
+  }
+  for (const Tri& t : tris) total_area += t.area;
+  const double area_radius = std::sqrt(total_area / (4.0 * M_PI));
+  const double bounding_radius = 0.5 * glm::length(hi - lo);
+  if (bounding_radius <= 1.1 * area_radius) {
+    return {glm::vec4(glm::vec3(0.5 * (lo + hi)), static_cast<float>(area_radius))};
+  }
+  const int k = std::clamp(clusters, 1, static_cast<int>(tris.size()));
+  // Seeds spread through the triangles in file order (deterministic), then Lloyd iterations.
+  std::vector<glm::dvec3> centres;
+  for (int i = 0; i < k; ++i) {
+    centres.push_back(tris[static_cast<size_t>(i) * tris.size() / static_cast<size_t>(k)].centre);
+  }
+  std::vector<int> owner(tris.size(), 0);
+  std::vector<glm::dvec3> sums(static_cast<size_t>(k));
+  std::vector<double> areas(static_cast<size_t>(k));
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    std::fill(sums.begin(), sums.end(), glm::dvec3(0.0));
+    std::fill(areas.begin(), areas.end(), 0.0);
+    for (size_t i = 0; i < tris.size(); ++i) {
+      double best = std::numeric_limits<double>::infinity();
+      for (int c = 0; c < k; ++c) {
+        const glm::dvec3 d = tris[i].centre - centres[static_cast<size_t>(c)];
+        const double d2 = glm::dot(d, d);
+        if (d2 < best) {
+          best = d2;
+          owner[i] = c;
+        }
+      }
+      sums[static_cast<size_t>(owner[i])] += tris[i].area * tris[i].centre;
+      areas[static_cast<size_t>(owner[i])] += tris[i].area;
+    }
+    for (int c = 0; c < k; ++c) {
+      if (areas[static_cast<size_t>(c)] > 0.0) {
+        centres[static_cast<size_t>(c)] =
+            sums[static_cast<size_t>(c)] / areas[static_cast<size_t>(c)];
+      }
+    }
+  }
+  for (int c = 0; c < k; ++c) {
+    const double a = areas[static_cast<size_t>(c)];
+    if (a <= 0.0) continue;
+    out.emplace_back(glm::vec3(centres[static_cast<size_t>(c)]),
+                     static_cast<float>(std::sqrt(a / (4.0 * M_PI))));
+  }
+  return out;
 }
 
 ObjectGpuMesh::~ObjectGpuMesh() {

@@ -80,6 +80,10 @@ class RenderScene {
   uint32_t realShadowTexture() const { return real_shadows_; }
   /// Draws the room's triangles (attributes 0 position, 1 normal, 2 reflectance).
   void drawRoom() const;
+  /// The room's distance from each eye, in layers 6 e .. 6 e + 5 of `cube_array` (R32F cube-map
+  /// array, resolution per face): the real shadow maps, and what each virtual object sees.
+  Status renderRoomDistances(const std::vector<glm::vec3>& eyes, uint32_t cube_array,
+                             int resolution) const;
   glm::ivec3 volumeSize() const { return volume_size_; }
   glm::vec3 volumeOrigin() const { return volume_origin_; }
   glm::vec3 volumeSpacing() const { return volume_spacing_; }
@@ -96,7 +100,7 @@ class RenderScene {
   int map_width_ = 0, map_height_ = 0;
   glm::vec3 bounds_min_{0.0f}, bounds_max_{0.0f};
   uint32_t latlong_ = 0, volume_ = 0, light_buffer_ = 0, real_shadows_ = 0;
-  uint32_t room_vao_ = 0, room_vbo_ = 0;
+  uint32_t room_vao_ = 0, room_vbo_ = 0, distance_program_ = 0;
   int room_vertex_count_ = 0;
   glm::ivec3 volume_size_{0};
   glm::vec3 volume_origin_{0.0f}, volume_spacing_{1.0f};
@@ -124,6 +128,13 @@ class ObjectGpuMesh {
   /// Bounds in the object frame, and the bounding sphere's centre and radius.
   glm::vec3 boundsMin() const { return bounds_min_; }
   glm::vec3 boundsMax() const { return bounds_max_; }
+  /// Spheres standing in for the object when it blocks the room's indirect light (object frame:
+  /// xyz centre, w radius): its triangles in up to kMaxOccluders area-weighted clusters, each a
+  /// sphere of the cluster's mean projected area (a quarter of its surface, Cauchy's formula
+  /// for convex bodies), and the surface's area-weighted mean albedo.
+  static constexpr int kMaxOccluders = 16;
+  const std::vector<glm::vec4>& occluders() const { return occluders_; }
+  glm::vec3 meanAlbedo() const { return mean_albedo_; }
 
  private:
   ObjectGpuMesh() = default;
@@ -132,6 +143,13 @@ class ObjectGpuMesh {
   std::vector<Range> ranges_;
   std::vector<uint32_t> textures_;
   glm::vec3 bounds_min_{0.0f}, bounds_max_{0.0f};
+  std::vector<glm::vec4> occluders_;
+  glm::vec3 mean_albedo_{0.0f};
 };
+
+/// The occluder spheres of a mesh (ObjectGpuMesh::occluders): k-means of the triangles'
+/// centroids weighted by area, `clusters` at most; a cluster of area A becomes a sphere of
+/// radius sqrt(A / (4 pi)) at its centroid.
+std::vector<glm::vec4> occluderSpheres(const ObjectMesh& mesh, int clusters);
 
 }  // namespace relume
