@@ -218,7 +218,8 @@ Objects stand on their origin, the bottom centre of their bounding box.
        {"Augmentation",
         {
             number("--lights", "N",
-                   "important lights with shadows, -1 all (the project's; default {default} in a new project)",
+                   "important lights with shadows, -1 all (the project's; default {default} in a "
+                   "new project)",
                    &A::lights, RenderSettings{}.lights, inRange(-1, 1024), "8"),
             choice<A, ShadingMode>(
                 "--mode", "fast|accurate", "object shading (default {default}: the project's)",
@@ -335,37 +336,44 @@ int runRender(const RenderProjectArgs& a) {
   settings.before = a.before;
   AugmentRenderer renderer;
 
+  // Two frames: the first compiles the shaders (75-310 ms each on llvmpipe, DESIGN.md section
+  // 6), the second is what a frame of the window costs; its timings are the ones printed.
   Image image;
   const ViewCamera camera = a.view.value_or(project->view.camera);
-  if (a.panorama) {
-    const glm::ivec2 size =
-        a.size.value_or(glm::ivec2((*scene)->mapWidth(), (*scene)->mapHeight()));
-    RenderTarget target(size.x, size.y);
-    target.bind();
-    renderer.drawPanorama(**scene, drawn, settings, size.x, size.y);
-    image = target.readback();
-  } else {
-    const glm::ivec2 size = a.size.value_or(glm::ivec2(960, 540));
-    PanoramaRenderer viewer;
+  PanoramaRenderer viewer;
+  if (!a.panorama) {
     if (Status s = viewer.setEnvironment(map->radiance); !s) return fail(s.message());
-    const ViewLayers layers =
-        renderer.renderLayers(**scene, drawn, settings, camera, size.x, size.y);
-    RenderTarget target(size.x, size.y);
-    target.bind();
-    PanoramaView view;
-    view.camera = camera;
-    view.tone_map = false;
-    viewer.draw(view, size.x, size.y, layers);
-    image = target.readback();
+  }
+  for (int frame = 0; frame < 2; ++frame) {
+    if (a.panorama) {
+      const glm::ivec2 size =
+          a.size.value_or(glm::ivec2((*scene)->mapWidth(), (*scene)->mapHeight()));
+      RenderTarget target(size.x, size.y);
+      target.bind();
+      renderer.drawPanorama(**scene, drawn, settings, size.x, size.y);
+      image = target.readback();
+    } else {
+      const glm::ivec2 size = a.size.value_or(glm::ivec2(960, 540));
+      const ViewLayers layers =
+          renderer.renderLayers(**scene, drawn, settings, camera, size.x, size.y);
+      RenderTarget target(size.x, size.y);
+      target.bind();
+      PanoramaView view;
+      view.camera = camera;
+      view.tone_map = false;
+      viewer.draw(view, size.x, size.y, layers);
+      image = target.readback();
+    }
   }
   if (const std::string errors = takeGlErrors("GL"); !errors.empty()) return fail(errors);
 
   const AugmentTimings& t = renderer.timings();
-  std::cout << "frame: " << t.lights << " shadowed lights, "
+  std::cout << "frame (the second, shaders compiled): " << t.lights << " shadowed lights, "
             << (settings.mode == ShadingMode::kFast ? "fast" : "accurate") << "; GPU shadow maps "
             << fixed(t.shadow_maps_ms, 2) << " ms, objects " << fixed(t.objects_ms, 2)
             << " ms, shadows " << fixed(t.shadows_ms, 2) << " ms, composite "
-            << fixed(t.composite_ms, 2) << " ms, total " << fixed(t.total_ms, 2) << " ms\n";
+            << fixed(t.composite_ms, 2) << " ms (GPU, timer queries), total "
+            << fixed(t.total_ms, 2) << " ms\n";
   const bool eight_bit = lowerExtension(a.output) == ".png";
   const ToneMap tone = eight_bit ? toneFor(project->view.tone, a.exposure, image, a.panorama,
                                            a.panorama ? "the panorama" : "the view")

@@ -265,6 +265,11 @@ void main() {
     // The indirect light the objects hide, as spheres (uniform radiance over each: E = L pi
     // sin^2(alpha) cos), less the indirect light they send back; only from objects that see the
     // receiver.
+    // Per object (its occluders are consecutive): whether it sees the receiver, and the net
+    // radiance it hides, taken once in the direction of its middle.
+    int object = -1;
+    bool seen = false;
+    vec3 hidden = vec3(0.0);
     for (int j = 0; j < occluder_count; ++j) {
       vec3 dc = occluders[j].centre_radius.xyz - world;
       float r = occluders[j].centre_radius.w;
@@ -273,18 +278,25 @@ void main() {
       float d = sqrt(d2);
       float cos_r = dot(n, dc) / d;
       float sin2 = min(r * r / d2, 1.0);
+      // Beyond about 30 radii a sphere hides under 0.1 % of the sky: left out.
       if (cos_r <= 0.0 || sin2 < 1e-3) continue;
       int o = int(occluders[j].albedo_object.w);
-      vec3 from_object = p - occluders[j].eye.xyz;
-      float seen = texture(object_views, vec4(from_object, float(o))).r;
-      if (length(from_object) > seen + 0.03 + 0.02 * length(from_object)) continue;
-      vec3 w = dc / d;
-      vec3 behind = volumeRadiance(p, w, 1);
-      // What the object sends back of the same (indirect) light; its bounce of the important
-      // lights is left out, as the paper leaves it out.
-      vec3 own = occluders[j].albedo_object.rgb / kPi *
-                 volumeIrradiance(occluders[j].centre_radius.xyz - r * w, -w, 1);
-      lost += (behind - own) * kPi * sin2 * cos_r;
+      if (o != object) {
+        object = o;
+        vec3 eye = occluders[j].eye.xyz;
+        vec3 from_object = p - eye;
+        float dist = length(from_object);
+        seen = dist > 0.0 &&
+               dist <= texture(object_views, vec4(from_object, float(o))).r + 0.03 + 0.02 * dist;
+        if (seen) {
+          vec3 w = -from_object / dist;
+          // What the object sends back of the same (indirect) light; its bounce of the
+          // important lights is left out, as the paper leaves it out.
+          vec3 own = occluders[j].albedo_object.rgb / kPi * volumeIrradiance(eye, -w, 1);
+          hidden = volumeRadiance(p, w, 1) - own;
+        }
+      }
+      if (seen) lost += hidden * kPi * sin2 * cos_r;
     }
   }
   colour = vec4(rho / kPi * lost, 0.0);

@@ -52,7 +52,9 @@ struct AugmentSettings {
   int samples = 4;              // multisampling of the overlay (1: off)
 };
 
-/// GPU time per stage of the last frame (timer queries), milliseconds.
+/// GPU time per stage of the last frame (timer queries), milliseconds. `composite_ms` is the
+/// panorama's composite; a perspective view's is PanoramaRenderer::draw, the viewer's own pass,
+/// which is not timed here. A panorama's objects and shadows are its last face's (of six).
 struct AugmentTimings {
   double shadow_maps_ms = 0.0, objects_ms = 0.0, shadows_ms = 0.0, composite_ms = 0.0;
   double total_ms = 0.0;

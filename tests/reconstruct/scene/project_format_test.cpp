@@ -154,10 +154,11 @@ TEST(ProjectFormat, RoomMeshOrientationIsFlatInVersion1AndAnObjectInVersion2) {
   }
 }
 
-// The committed sample is format 1: it opens, and saving it writes the current format that reads
+// The sample as it was committed in format 1 (tests/fixtures/projects; the sample itself is now
+// format 3, with an augmentation): it opens, and saving it writes the current format that reads
 // back as the same project.
 TEST(ProjectFormat, Version1SampleMigratesUnchanged) {
-  const fs::path sample = test::samplePath("projects/hotel-room.relume.json");
+  const fs::path sample = test::fixturePath("projects/hotel-room-v1.relume.json");
   ASSERT_NE(readText(sample).find("\"format_version\": 1,"), std::string::npos);
   std::vector<std::string> warnings;
   Expected<Project> v1 = loadProject(sample, &warnings);
