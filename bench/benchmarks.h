@@ -21,5 +21,8 @@ std::string benchCalibration(const BenchContext& context);
 /// patch and hole-filling iterations, Relume against the paper's method; the irradiance volume's
 /// time against its error; the paper's Table 1 beside ours.
 std::string benchRadiometry(const BenchContext& context);
+/// Render mode: frame time against shadow and object error for 1..64 lights, fast and accurate,
+/// at 400x400 and 1280x720, beside Cycles' time to the same error (samples swept in the run).
+std::string benchAugment(const BenchContext& context);
 
 }  // namespace relume::bench

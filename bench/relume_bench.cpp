@@ -1,4 +1,5 @@
-// relume_bench [--quick] [--only convert|viewer|calibration|radiometry] [--out docs/benchmarks.md]
+// relume_bench [--quick] [--only convert|viewer|calibration|radiometry|augment]
+//              [--out docs/benchmarks.md]
 // Runs the benchmarks and writes their tables into docs/benchmarks.md and plots into
 // docs/images/. Every figure stands beside a peer's run from the same invocation.
 #include <cstdlib>
@@ -22,15 +23,15 @@ int main(int argc, char** argv) {
     } else if (arg == "--out" && i + 1 < argc) {
       out = argv[++i];
     } else {
-      std::cerr << "usage: relume_bench [--quick] [--only convert|viewer|calibration|radiometry] "
+      std::cerr << "usage: relume_bench [--quick] [--only convert|viewer|calibration|radiometry|augment] "
                    "[--out FILE.md]\n";
       return 2;
     }
   }
   if (!only.empty() && only != "convert" && only != "viewer" && only != "calibration" &&
-      only != "radiometry") {
+      only != "radiometry" && only != "augment") {
     std::cerr << "relume_bench: unknown benchmark '" << only
-              << "' (choices: convert, viewer, calibration, radiometry)\n";
+              << "' (choices: convert, viewer, calibration, radiometry, augment)\n";
     return 2;
   }
   context.work_dir = std::filesystem::temp_directory_path() / "relume-bench";
@@ -55,6 +56,11 @@ int main(int argc, char** argv) {
       const std::string md = relume::bench::benchRadiometry(context);
       std::cout << md << "\n";
       relume::bench::updateMarkdownSection(out, "radiometry", md);
+    }
+    if (only.empty() || only == "augment") {
+      const std::string md = relume::bench::benchAugment(context);
+      std::cout << md << "\n";
+      relume::bench::updateMarkdownSection(out, "augment", md);
     }
   } catch (const std::exception& e) {
     std::cerr << "relume_bench: " << e.what() << "\n";

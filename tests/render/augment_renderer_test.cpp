@@ -4,6 +4,7 @@
 // important light).
 #include "render/augment_renderer.h"
 
+#include <chrono>
 #include <cmath>
 #include <memory>
 
@@ -371,6 +372,36 @@ TEST_F(AugmentRendererTest, ZeroImportantLightsLeaveOnlyTheObject) {
   const Image accurate = panorama({grey});
   const glm::ivec2 top = pixelOf(accurate, glm::vec3(0.5f, -0.5f, 0.3f));
   EXPECT_EQ(accurate.at(top.x, top.y), glm::vec3(0.0f));
+}
+
+// A million triangles still draw (one perspective frame), at a reported frame time.
+TEST_F(AugmentRendererTest, AMillionTriangleObjectStillDraws) {
+  const ObjectMesh sphere = makeSphereObject(0.3, glm::vec3(0.6f), 1000);
+  ASSERT_GE(sphere.triangleCount(), 990000);
+  const AugmentObject o = place(sphere, {0.3f, -0.6f, 0.0f});
+  ViewCamera camera;
+  const glm::vec3 d = glm::normalize(glm::vec3(0.3f, -0.6f, 0.3f) - kProbe);
+  camera.yaw_deg = glm::degrees(std::atan2(d.x, d.y));
+  camera.pitch_deg = glm::degrees(std::asin(d.z));
+  const auto start = std::chrono::steady_clock::now();
+  const ViewLayers layers = renderer_->renderLayers(*scene_, {o}, {}, camera, 160, 120);
+  ASSERT_FALSE(layers.empty());
+  RenderTarget target(160, 120);
+  target.bind();
+  PanoramaRenderer viewer;
+  ASSERT_TRUE(viewer.setEnvironment(uniformMap()).ok());
+  PanoramaView view;
+  view.camera = camera;
+  view.tone_map = false;
+  viewer.draw(view, 160, 120, layers);
+  const Image image = target.readback();
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  test::reportMeasured("million_triangle_frame_ms", ms);
+  test::reportMeasured("million_triangle_gpu_total_ms", renderer_->timings().total_ms);
+  EXPECT_TRUE(allFinite(image));
+  // The sphere fills the middle of the view.
+  EXPECT_NE(image.at(80, 60), glm::vec3(kPhoto));
 }
 
 TEST(DiskLight, IsZeroEdgeOnAndAtItsCentreAndFiniteNearIt) {
