@@ -78,7 +78,7 @@ TEST(CliRender, APanoramaWithASphereChangesThePhotographAndBeforeDoesNot) {
                               "--panorama", "--sphere", "0.2@0.6,0.6,0,0.5", "--quiet"});
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("object 'sphere 1' (sphere, radius 0.2 m)"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("frame: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("frame (the second, shaders compiled): "), std::string::npos) << r.out;
   const RunResult before = runCli({"render", project.string(), (dir / "before.exr").string(),
                                    "--panorama", "--sphere", "0.2@0.6,0.6,0", "--before",
                                    "--quiet"});
