@@ -50,14 +50,18 @@ void DrawGettingStarted() {
       {"5. Estimate",
        "The Estimate button: the materials' reflectances and the important lights, drawn over "
        "the photograph (O steps the overlay). Or import a room mesh (File > Import room mesh)."},
-      {"6. Save the project",
+      {"6. Render",
+       "The Render button: pick a sphere, a box or furniture, click the floor to drop it, drag "
+       "it to move it, its ring to turn it; lit by the room and shadowing it (B: before/after)."},
+      {"7. Save the project",
        "File > Save project (Ctrl+S). Unsaved work is autosaved beside it and offered when you "
        "reopen it."},
   };
   DrawRows("##steps", steps, static_cast<int>(sizeof steps / sizeof steps[0]));
   ImGui::Spacing();
   ImGui::TextDisabled(
-      "The user guide: docs/user-guide.md (and modelling-mode.md, estimate-mode.md).");
+      "The user guide: docs/user-guide.md (and modelling-mode.md, estimate-mode.md, "
+      "render-mode.md).");
 }
 
 void DrawKeys() {
@@ -70,6 +74,9 @@ void DrawKeys() {
       {"vanishing lines, loupe", "V, G"},
       {"cancel, delete", "Escape cancels a placement, Delete removes the selection"},
       {"estimate overlay", "O steps reflectance, radiance, visibility, hidden patches, off"},
+      {"render objects",
+       "Q/E turn the selected object 15 degrees, [ and ] scale it, B before/after "
+       "(while the Render panel is shown), Escape cancels a drop"},
       {"undo, redo", "Ctrl+Z, Ctrl+Shift+Z (or Ctrl+Y)"},
       {"open a probe", "Ctrl+O"},
       {"save", "Ctrl+S saves the project (before there is one: the view), Ctrl+Shift+S save as"},

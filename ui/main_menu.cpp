@@ -13,6 +13,9 @@ namespace {
 constexpr const char* kEstimateHelp =
     "Estimate the room's materials (their reflectances) and its important lights from the "
     "probe and the modelled room (or an imported room mesh), in the background.";
+constexpr const char* kRenderHelp =
+    "Place virtual objects (furniture, a sphere, a box) in the photograph, lit by the room "
+    "and casting shadows onto it (after the estimate).";
 
 }  // namespace
 
@@ -42,6 +45,7 @@ MenuActions DrawMainMenu(PanelVisibility& panels, bool can_undo, bool can_redo, 
     ImGui::MenuItem("View panel", nullptr, &panels.view_panel);
     ImGui::MenuItem("Modelling panel", nullptr, &panels.modelling_panel);
     ImGui::MenuItem("Estimate panel", nullptr, &panels.estimate_panel);
+    ImGui::MenuItem("Render panel", nullptr, &panels.render_panel);
     ImGui::Separator();
     actions.reset_view = ImGui::MenuItem("Reset view", "R");
     ImGui::EndMenu();
@@ -55,6 +59,8 @@ MenuActions DrawMainMenu(PanelVisibility& panels, bool can_undo, bool can_redo, 
     ImGui::Separator();
     actions.estimate = ImGui::MenuItem("Estimate (reflectances, lights)");
     ItemTooltip(kEstimateHelp);
+    actions.render = ImGui::MenuItem("Render (virtual objects)");
+    ItemTooltip(kRenderHelp);
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Help")) {
@@ -81,6 +87,13 @@ MenuActions DrawMainMenu(PanelVisibility& panels, bool can_undo, bool can_redo, 
   actions.estimate_button_x =
       static_cast<int>(0.5f * (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x));
   actions.estimate_button_y =
+      static_cast<int>(0.5f * (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y));
+  // And the step after the estimate.
+  if (ImGui::SmallButton("Render")) actions.render = true;
+  ItemTooltip(kRenderHelp);
+  actions.render_button_x =
+      static_cast<int>(0.5f * (ImGui::GetItemRectMin().x + ImGui::GetItemRectMax().x));
+  actions.render_button_y =
       static_cast<int>(0.5f * (ImGui::GetItemRectMin().y + ImGui::GetItemRectMax().y));
   ImGui::EndMainMenuBar();
   return actions;

@@ -14,6 +14,7 @@ struct PanelVisibility {
   bool project_dialog = false;    // "Open project" / "Save project as"
   bool estimate_panel = false;    // the Estimate step (radiometry)
   bool room_mesh_dialog = false;  // "Import room mesh"
+  bool render_panel = false;      // the Render step (virtual objects)
 };
 
 struct MenuActions {
@@ -29,10 +30,12 @@ struct MenuActions {
   bool save_project_as = false;
   bool import_room_mesh = false;
   bool estimate = false;  // show the Estimate panel and start an estimate
+  bool render = false;    // show the Render panel
   int tool = -1;          // a Tools menu choice (Tool as int), -1: none
   int help_page = -1;     // a Help menu choice (HelpPage as int), -1: none
   /// The centre of the toolbar's Estimate button, window pixels (for tests that click it).
   int estimate_button_x = 0, estimate_button_y = 0;
+  int render_button_x = 0, render_button_y = 0;  // and of its Render button
 };
 
 MenuActions DrawMainMenu(PanelVisibility& panels, bool can_undo, bool can_redo,

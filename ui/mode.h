@@ -1,5 +1,5 @@
 #pragma once
-// A window mode (view, modelling, estimate; render next): a controller that owns its state, its
+// A window mode (view, estimate, modelling, render): a controller that owns its state, its
 // background jobs and its messages, and draws its panels and overlays for one frame. The loop
 // (ui/viewer.cpp) only orders the controllers, routes the frame's input to them, keeps the one
 // undo document and the project session, and shows every mode's messages in one place.
@@ -23,6 +23,7 @@
 #include <glm/vec2.hpp>
 
 #include "reconstruct/probe/probe_source.h"
+#include "render/panorama_renderer.h"
 #include "ui/dock_layout.h"
 #include "ui/main_menu.h"
 #include "ui/modelling_document.h"
@@ -36,6 +37,7 @@ struct ImDrawList;
 namespace relume {
 
 class PanoramaRenderer;
+struct EstimateResult;  // ui/estimate/estimate_state.h
 
 /// The session log on stdout ("relume: loaded interior.exr", "relume: estimate: done ..."), one
 /// flushed line per event, which scripts and the window tests follow; errors also go to stderr.
@@ -87,6 +89,11 @@ struct ModeShared {
   bool left_drag_is_tool = false;  // a modelling tool is active: the left button is the tool's
   int tool = 0;                    // the active tool (Tool as int) for the menu's check marks
   bool wireframe = true;           // draw the model and the imported mesh's edges
+  /// The Render panel is shown: its plain keys (B before/after) are not the modelling tools'.
+  bool render_keys = false;
+  /// The last estimate (set by estimate mode; null: none, or another project's): render mode
+  /// builds its render scene from it.
+  std::shared_ptr<const EstimateResult> estimate;
 };
 
 /// One frame as the modes see it.
@@ -123,6 +130,9 @@ struct Frame {
   std::optional<ProbeSource> open_probe;  // open this probe (asked first inside a project)
   bool undo = false, redo = false, quit = false, screenshot = false;
   bool save = false, save_as = false, save_view = false;  // the keyboard's save shortcuts
+  /// Drawn over the photograph (render mode's objects and shadows, of the framebuffer's size;
+  /// empty: the photograph alone). Valid until the next frame's update.
+  ViewLayers layers;
 };
 
 class ModeController {

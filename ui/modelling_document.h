@@ -11,6 +11,7 @@
 #include "reconstruct/base/result.h"
 #include "reconstruct/model/room_model.h"
 #include "reconstruct/model/room_solve.h"
+#include "reconstruct/scene/augmentation.h"
 #include "reconstruct/scene/project.h"
 #include "ui/viewer_settings.h"
 
@@ -29,10 +30,13 @@ struct ModelState {
   bool operator==(const ModelState&) const = default;
 };
 
-/// Everything the undo stack covers: the view and the model.
+/// Everything the undo stack covers: the view, the model and render mode's edits. The
+/// augmentation is apart from the model: moving an object changes no room, so it leaves the
+/// estimate current (estimateIsStale compares the model).
 struct DocumentState {
   ViewerSettings settings;
   ModelState model;
+  Augmentation augmentation;  // the placed objects and the render settings (Project::augmentation)
   bool operator==(const DocumentState&) const = default;
 };
 

@@ -11,6 +11,12 @@ namespace relume {
 
 namespace {
 
+// ", 2 objects" for the log lines of open and save; nothing without render mode's objects.
+std::string objectCount(const DocumentState& doc) {
+  const size_t n = doc.augmentation.objects.size();
+  return n == 0 ? std::string() : ", " + std::to_string(n) + (n == 1 ? " object" : " objects");
+}
+
 // Ctrl+S / Ctrl+Shift+S pressed this frame (outside text fields' own shortcuts).
 struct SaveKeys {
   bool save = false, save_as = false;
@@ -78,7 +84,8 @@ bool ProjectActions::open(const std::string& path) {
     display_.requestLoad(doc_.settings.probe, ProbeDisplay::Intent::kInitial);
   }
   std::string line = "opened project " + path + " (" + std::to_string(doc_.model.lines.size()) +
-                     " lines, " + std::to_string(doc_.model.primitives.size()) + " primitives)";
+                     " lines, " + std::to_string(doc_.model.primitives.size()) + " primitives" +
+                     objectCount(doc_) + ")";
   log_.line(line);
   for (const std::string& note : opened->notes) {
     log_.line("project: " + note);
@@ -97,7 +104,8 @@ bool ProjectActions::save(const std::string& path) {
   message_.set(dialog_.message, !saved);
   if (saved) {
     log_.line("saved project " + path + " (" + std::to_string(doc_.model.lines.size()) +
-              " lines, " + std::to_string(doc_.model.primitives.size()) + " primitives)");
+              " lines, " + std::to_string(doc_.model.primitives.size()) + " primitives" +
+              objectCount(doc_) + ")");
   } else {
     log_.error(saved.message());
   }
@@ -174,6 +182,7 @@ void ProjectActions::actions(Frame& frame) {
     if (autosaveDue(session_, doc_, /*force=*/true)) autosave(" before a new project");
     session_ = newProjectSession(doc_.settings.probe, display_.shown());
     doc_.model = ModelState{};
+    doc_.augmentation = Augmentation{};
     undo_ = UndoStack<DocumentState>(doc_);
     replaced_();
     frame.edited = doc_;

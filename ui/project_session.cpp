@@ -14,7 +14,7 @@ std::string projectName(const ProjectSession& session) {
 
 bool hasUnsavedChanges(const ProjectSession& session, const DocumentState& doc) {
   // An untitled session's probe is whatever is shown; a saved project's is part of its file.
-  return !(doc.model == session.saved_model) ||
+  return !(doc.model == session.saved_model) || !(doc.augmentation == session.saved_augmentation) ||
          (!session.path.empty() && !(session.base.probe == session.saved_probe));
 }
 
@@ -45,6 +45,7 @@ ProbeSource projectProbeOf(const ProbeSource& source, const LoadedProbe* loaded)
 
 Project projectOf(const ProjectSession& session, const DocumentState& doc) {
   Project project = projectWithModel(session.base, doc.model);
+  project.augmentation = doc.augmentation;
   project.view.camera = doc.settings.camera;
   project.view.tone = doc.settings.tone;
   return project;
@@ -72,15 +73,19 @@ Expected<OpenedProject> openProjectFile(const fs::path& path, const ViewerSettin
   opened.session.path = path;
   opened.session.base = project;
   opened.doc.model = modelOfProject(project);
+  opened.doc.augmentation = project.augmentation;
   // A restored autosave holds work the project file has not: it stays unsaved until saved.
   if (opened.from_autosave) {
     Expected<Project> on_disk = loadProject(path);
     opened.session.saved_model = on_disk ? modelOfProject(*on_disk) : ModelState{};
+    opened.session.saved_augmentation = on_disk ? on_disk->augmentation : Augmentation{};
     opened.session.saved_probe = on_disk ? on_disk->probe : project.probe;
     opened.session.autosaved = opened.doc.model;
+    opened.session.autosaved_augmentation = opened.doc.augmentation;
     opened.session.autosaved_probe = project.probe;
   } else {
     opened.session.saved_model = opened.doc.model;
+    opened.session.saved_augmentation = opened.doc.augmentation;
     opened.session.saved_probe = project.probe;
   }
   opened.doc.settings = current;
@@ -99,6 +104,7 @@ Status saveProjectTo(ProjectSession& session, const DocumentState& doc, const fs
   std::error_code ec;
   fs::remove(autosavePath(path), ec);  // older than the project now; nothing to restore
   next.saved_model = doc.model;
+  next.saved_augmentation = doc.augmentation;
   next.saved_probe = next.base.probe;
   next.autosaved.reset();
   next.seconds_since_autosave = 0.0;
@@ -113,6 +119,7 @@ fs::path autosaveFileFor(const ProjectSession& session, const fs::path& folder) 
 bool autosaveDue(const ProjectSession& session, const DocumentState& doc, bool force) {
   if (!hasUnsavedChanges(session, doc)) return false;
   if (session.autosaved && *session.autosaved == doc.model &&
+      session.autosaved_augmentation == doc.augmentation &&
       session.autosaved_probe == session.base.probe) {
     return false;
   }
@@ -127,6 +134,7 @@ Status writeAutosave(ProjectSession& session, const DocumentState& doc, const fs
   session.seconds_since_autosave = 0.0;
   if (saved) {
     session.autosaved = doc.model;
+    session.autosaved_augmentation = doc.augmentation;
     session.autosaved_probe = session.base.probe;
   }
   return saved;

@@ -25,16 +25,18 @@ struct ProjectSession {
   /// What the document does not hold: the format version, the probe's mapping details.
   Project base;
   ModelState saved_model;                               // as last opened or saved
+  Augmentation saved_augmentation;                      // render mode's edits, likewise
   ProbeSource saved_probe = defaultProjectProbe();      // base.probe as last opened or saved
   std::optional<ModelState> autosaved;                  // as last autosaved (since the last save)
+  Augmentation autosaved_augmentation;                  // with it
   ProbeSource autosaved_probe = defaultProjectProbe();  // base.probe as last autosaved
   double seconds_since_autosave = 0.0;                  // advanced by the viewer each frame
 };
 
 /// The name shown in the title: the project file's name, else "untitled".
 std::string projectName(const ProjectSession& session);
-/// True when the document's model, or a saved project's probe (another image opened inside it),
-/// differs from the one last saved; view changes are not unsaved work.
+/// True when the document's model or augmentation, or a saved project's probe (another image opened
+/// inside it), differs from the one last saved; view changes are not unsaved work.
 bool hasUnsavedChanges(const ProjectSession& session, const DocumentState& doc);
 /// "Relume - room.relume.json*" (project), "Relume - interior.exr" (untitled, nothing modelled),
 /// "Relume - untitled (interior.exr)*".
@@ -46,7 +48,8 @@ std::string windowTitle(const ProjectSession& session, const DocumentState& doc,
 /// made absolute.
 ProbeSource projectProbeOf(const ProbeSource& source, const LoadedProbe* loaded);
 
-/// The project as it would be written now: base + the document's model, probe and view.
+/// The project as it would be written now: base + the document's model, augmentation, probe and
+/// view.
 Project projectOf(const ProjectSession& session, const DocumentState& doc);
 
 /// A new untitled project for the probe shown (`loaded` may be null: the source alone).

@@ -24,6 +24,7 @@
 #include "ui/mode.h"
 #include "ui/modelling/modelling_mode.h"
 #include "ui/project_actions.h"
+#include "ui/render/render_mode.h"
 #include "ui/screenshot.h"
 #include "ui/status_bar.h"
 #include "ui/undo_stack.h"
@@ -132,6 +133,7 @@ Expected<int> runViewer(const ViewerOptions& options) {
   modes.push_back(std::move(view_mode));
   modes.push_back(std::make_unique<EstimateMode>(services, here));
   modes.push_back(std::make_unique<ModellingMode>(services));
+  modes.push_back(std::make_unique<RenderMode>(services));
 
   bool opened_project = false;
   if (!options.project_path.empty()) opened_project = project.open(options.project_path);
@@ -264,7 +266,7 @@ Expected<int> runViewer(const ViewerOptions& options) {
       PanoramaView panorama;
       panorama.camera = doc.settings.camera;
       panorama.tone = doc.settings.tone;
-      renderer->draw(panorama, fb.x, fb.y);
+      renderer->draw(panorama, fb.x, fb.y, frame.layers);
     }
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     checkGl("frame");

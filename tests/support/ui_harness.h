@@ -321,6 +321,27 @@ class WindowTest : public ::testing::Test {
     x_->xdotool({"mousemove", "--window", window, std::to_string(at.x), std::to_string(at.y),
                  "sleep", "0.2", "click", "1", "sleep", "0.2"});
   }
+  /// A left-button drag from `from` to `to` in six steps, with pauses so that frames see each.
+  void drag(const std::string& window, glm::ivec2 from, glm::ivec2 to) {
+    std::vector<std::string> a = {"mousemove",
+                                  "--window",
+                                  window,
+                                  std::to_string(from.x),
+                                  std::to_string(from.y),
+                                  "sleep",
+                                  "0.15",
+                                  "mousedown",
+                                  "1",
+                                  "sleep",
+                                  "0.1"};
+    for (int i = 1; i <= 6; ++i) {
+      const glm::ivec2 p = from + (to - from) * i / 6;
+      a.insert(a.end(), {"mousemove", "--window", window, std::to_string(p.x), std::to_string(p.y),
+                         "sleep", "0.05"});
+    }
+    a.insert(a.end(), {"sleep", "0.15", "mouseup", "1", "sleep", "0.15"});
+    x_->xdotool(a);
+  }
   /// The keys (xdotool names: "o", "ctrl+z", "Left") one after another.
   void keys(const std::vector<std::string>& names) {
     std::vector<std::string> a;

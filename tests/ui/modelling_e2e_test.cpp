@@ -126,26 +126,6 @@ class ModellingE2E : public test::WindowTest {
     EXPECT_TRUE(p.x > 20 && p.x < 830 && p.y > 30 && p.y < 690) << p.x << ", " << p.y;
     return glm::ivec2(std::lround(p.x), std::lround(p.y));
   }
-  void drag(const std::string& window, glm::ivec2 from, glm::ivec2 to) {
-    std::vector<std::string> a = {"mousemove",
-                                  "--window",
-                                  window,
-                                  std::to_string(from.x),
-                                  std::to_string(from.y),
-                                  "sleep",
-                                  "0.15",
-                                  "mousedown",
-                                  "1",
-                                  "sleep",
-                                  "0.1"};
-    for (int i = 1; i <= 6; ++i) {
-      const glm::ivec2 p = from + (to - from) * i / 6;
-      a.insert(a.end(), {"mousemove", "--window", window, std::to_string(p.x), std::to_string(p.y),
-                         "sleep", "0.05"});
-    }
-    a.insert(a.end(), {"sleep", "0.15", "mouseup", "1", "sleep", "0.15"});
-    x_->xdotool(a);
-  }
 
   fs::path probe_;
 };

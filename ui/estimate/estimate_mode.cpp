@@ -64,6 +64,7 @@ void EstimateMode::input(Frame& frame) {
   if (std::optional<Expected<RoomMeshRead>> read = import_job_.take()) {
     importFinished(frame, std::move(*read));
   }
+  frame.shared.estimate = estimator_.last();  // render mode's scene is built from it
   if (plainKeyToggled(frame.events, frame.capture, GLFW_KEY_O)) {
     EstimateOverlayOptions& o = panel_.overlay;
     o.mode = static_cast<EstimateOverlayMode>((static_cast<int>(o.mode) + 1) %

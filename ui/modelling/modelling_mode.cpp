@@ -33,8 +33,15 @@ void ModellingMode::publish(ModeShared& shared) const {
 }
 
 void ModellingMode::input(Frame& frame) {
+  // While the Render panel is shown, B is its before/after, not the Box tool.
+  std::vector<InputEvent> events = frame.events;
+  if (frame.shared.render_keys) {
+    std::erase_if(events, [](const InputEvent& e) {
+      return e.kind == InputEvent::Kind::kKey && e.key == GLFW_KEY_B;
+    });
+  }
   // The camera is the view after this frame's view input (the view mode's, before this).
-  tool_frame_ = handleToolInput(frame.events, frame.capture, frame.window.x, frame.window.y,
+  tool_frame_ = handleToolInput(events, frame.capture, frame.window.x, frame.window.y,
                                 frame.edited.settings.camera, solver_.solution(), options_, state_,
                                 selection_, frame.edited.model);
   if (plainKeyToggled(frame.events, frame.capture, GLFW_KEY_G)) toggleLoupe(loupe_settings_);

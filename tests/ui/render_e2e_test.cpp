@@ -1,0 +1,177 @@
+// Render mode end to end, in the real window under Xvfb with real X input (xdotool): the small
+// room of support/window_room.h (an imported OBJ and its ray-cast probe) opened as a project and
+// estimated; the toolbar's Render button opens the Render panel and builds the render scene; the
+// library's Sphere armed and dropped on the floor with a click; the sphere dragged along the
+// floor, turned with Q and by its ring's knob; undo and redo; B shows the photograph alone and
+// back; Ctrl+S saves; the project reopened restores the object. Screenshots go to the test
+// output (and docs/images/render-mode.png with RELUME_UPDATE_DOCS=1).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <regex>
+#include <thread>
+
+#include "reconstruct/io/hdr_io.h"
+#include "reconstruct/scene/project.h"
+#include "support/test_support.h"
+#include "support/ui_harness.h"
+#include "support/window_room.h"
+
+namespace relume {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using test::Child;
+using test::readFile;
+using test::waitUntil;
+
+constexpr int kW = 1280, kH = 720;
+
+class RenderE2E : public test::WindowTest {
+ protected:
+  // F12 with the pointer at `at`; waits for the file and copies it to `name` (and to
+  // docs/images with RELUME_UPDATE_DOCS=1 when `docs`).
+  void screenshot(const std::string& window, const std::string& name, bool docs = false) {
+    const fs::path shot = dir_ / ("relume-screenshot-" + std::string(shot_ < 10 ? "00" : "0") +
+                                  std::to_string(shot_) + ".png");
+    ++shot_;
+    keys({"F12"});
+    ASSERT_TRUE(waitUntil([&] { return fs::exists(shot); }, 30s)) << readFile(err_);
+    std::this_thread::sleep_for(300ms);  // the file is written, then announced
+    fs::copy_file(shot, dir_ / name, fs::copy_options::overwrite_existing);
+    if (docs && test::updateDocs()) {
+      const fs::path images = fs::path(RELUME_SAMPLES).parent_path() / "docs" / "images";
+      fs::create_directories(images);
+      fs::copy_file(shot, images / name, fs::copy_options::overwrite_existing);
+    }
+    (void)window;
+  }
+  // The toolbar's Estimate button, then the Render button; true when the scene is ready.
+  bool estimateAndRender(const std::string& window, int times) {
+    if (!waitLog("menu: Estimate button at")) return false;
+    click(window, *anchor("menu: Estimate button"));
+    if (!waitCount("estimate: done: ", times, 300s)) return false;
+    if (!waitLog("menu: Render button at")) return false;
+    click(window, *anchor("menu: Render button"));
+    return waitCount("render: scene ready (", times, 120s);
+  }
+  // A drag that starts on an object or a handle: the pointer rests there first, so that the
+  // frame before the press knows the left button is render mode's, not the view's.
+  void dragObject(const std::string& window, glm::ivec2 from, glm::ivec2 to) {
+    x_->xdotool({"mousemove", "--window", window, std::to_string(from.x), std::to_string(from.y),
+                 "sleep", "0.4"});
+    drag(window, from, to);
+  }
+
+  int shot_ = 0;
+};
+
+TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
+  test::writeRoom(dir_ / "room.obj");
+  ASSERT_TRUE(writeExr(dir_ / "probe.exr", test::renderProbe(1024, 512)).ok());
+  Project project = test::importedRoomProject(dir_ / "probe.exr", dir_ / "room.obj", test::kCentre);
+  project.radiometry.patch_area_m2 = 0.2;
+  project.radiometry.min_patch_area_m2 = 0.05;
+  project.radiometry.rays_per_patch = 64;
+  project.radiometry.max_iterations = 10;
+  project.radiometry.volume_resolution = 4;
+  project.radiometry.volume_rays = 64;
+  // Looking towards the window (+Y) and down at the floor in front of the probe.
+  project.view.camera.pitch_deg = -35.0f;
+  const fs::path saved = dir_ / "room.relume.json";
+  ASSERT_TRUE(saveProject(project, saved).ok());
+  std::unique_ptr<Child> relume;
+  const std::vector<std::string> args = {"--project", saved.string(), "--frames", "100000"};
+  std::string window = start(relume, args, "render", {kW, kH}, {640, 400});
+  ASSERT_FALSE(window.empty()) << readFile(err_);
+  ASSERT_TRUE(waitLog("relume: loaded " + (dir_ / "probe.exr").string()));
+  ASSERT_TRUE(estimateAndRender(window, 1));
+  ASSERT_NO_FATAL_FAILURE(closePanel(window, "Estimate"));
+
+  // The library's Sphere, then a click on the floor below the view's centre.
+  ASSERT_TRUE(waitLog("Sphere button at"));
+  click(window, *anchor("Sphere button"));
+  ASSERT_TRUE(waitLog("render: armed sphere"));
+  x_->xdotool({"mousemove", "--window", window, "560", "470", "sleep", "0.4"});
+  click(window, {560, 470});
+  ASSERT_TRUE(waitLog("render: dropped 'sphere 1' at "));
+  std::smatch at;
+  std::string out = log();
+  ASSERT_TRUE(std::regex_search(out, at,
+                                std::regex("dropped 'sphere 1' at (-?[0-9.]+),(-?[0-9.]+),"
+                                           "(-?[0-9.]+)")));
+  const glm::dvec3 dropped(std::stod(at[1]), std::stod(at[2]), std::stod(at[3]));
+  EXPECT_NEAR(dropped.z, 0.0, 1e-6) << "on the floor";
+  EXPECT_GT(dropped.y, test::kCentre.y) << "in front of the probe";
+  screenshot(window, "render-dropped.png");
+
+  // Drag it 120 pixels to the right along the floor.
+  ASSERT_TRUE(waitLog("render: selected object at"));
+  const glm::ivec2 centre = *anchor("render: selected object");
+  dragObject(window, centre + glm::ivec2(0, -10), centre + glm::ivec2(120, -10));
+  ASSERT_TRUE(waitLog("render: moved 'sphere 1' to "));
+  out = log();
+  ASSERT_TRUE(std::regex_search(out, at,
+                                std::regex("moved 'sphere 1' to (-?[0-9.]+),(-?[0-9.]+),"
+                                           "(-?[0-9.]+)")));
+  const glm::dvec3 moved(std::stod(at[1]), std::stod(at[2]), std::stod(at[3]));
+  EXPECT_GT(moved.x, dropped.x + 0.1) << "to the right (+X, looking along +Y)";
+  EXPECT_NEAR(moved.z, 0.0, 1e-6) << "still on the floor";
+
+  // Turn: Q (15 degrees), then the ring's knob a quarter round.
+  x_->xdotool({"mousemove", "--window", window, "700", "200", "sleep", "0.3"});
+  keys({"q"});
+  ASSERT_TRUE(waitLog("render: turned 'sphere 1' to 15.0 deg"));
+  ASSERT_TRUE(waitLog("render: turn handle at"));
+  const glm::ivec2 knob = *anchor("render: turn handle");
+  const glm::ivec2 object = *anchor("render: selected object");
+  dragObject(window, knob, object + glm::ivec2(0, 40));
+  ASSERT_TRUE(waitCount("render: turned 'sphere 1' to ", 2));
+
+  // Undo the knob's turn, redo it.
+  x_->xdotool({"mousemove", "--window", window, "700", "200", "sleep", "0.3"});
+  keys({"ctrl+z"});
+  ASSERT_TRUE(waitLog("relume: undo ("));
+  keys({"ctrl+shift+z"});
+  ASSERT_TRUE(waitLog("relume: redo ("));
+  keys({"ctrl+z"});  // back to 15 degrees
+  ASSERT_TRUE(waitCount("relume: undo (", 2));
+
+  // Before and after.
+  keys({"b"});
+  ASSERT_TRUE(waitLog("render: before (the photograph alone)"));
+  screenshot(window, "render-before.png");
+  keys({"b"});
+  ASSERT_TRUE(waitCount("render: after (with the objects)", 2));
+  screenshot(window, "render-mode.png", /*docs=*/true);
+
+  keys({"ctrl+s"});
+  ASSERT_TRUE(waitLog("saved project " + saved.string() + " (0 lines, 0 primitives, 1 object)"));
+  ASSERT_NO_FATAL_FAILURE(quit(relume));
+  EXPECT_EQ(readFile(err_).find("GL error"), std::string::npos) << readFile(err_);
+
+  Expected<Project> reopened = loadProject(saved);
+  ASSERT_TRUE(reopened.ok()) << reopened.error().message;
+  ASSERT_EQ(reopened->augmentation.objects.size(), 1u);
+  const PlacedObject& o = reopened->augmentation.objects[0];
+  EXPECT_EQ(o.name, "sphere 1");
+  EXPECT_EQ(o.source.kind, ObjectSource::Kind::kSphere);
+  EXPECT_NEAR(o.position_m.x, moved.x, 2e-3);
+  EXPECT_NEAR(o.position_m.y, moved.y, 2e-3);
+  EXPECT_NEAR(o.yaw_deg, 15.0, 1e-9);
+
+  // Reopened in the window: the object is back (drawn once the estimate, from the cache, is).
+  window = start(relume, args, "reopened", {kW, kH}, {640, 400});
+  ASSERT_FALSE(window.empty()) << readFile(err_);
+  ASSERT_TRUE(waitLog("opened project " + saved.string() + " (0 lines, 0 primitives, 1 object)"));
+  ASSERT_TRUE(estimateAndRender(window, 1));
+  EXPECT_NE(log().find("(from the cache)"), std::string::npos) << log();
+  ASSERT_TRUE(waitLog("first object row at"));
+  screenshot(window, "render-reopened.png");
+  ASSERT_NO_FATAL_FAILURE(quit(relume));
+  EXPECT_EQ(readFile(err_).find("GL error"), std::string::npos) << readFile(err_);
+}
+
+}  // namespace
+}  // namespace relume
