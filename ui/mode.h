@@ -87,10 +87,13 @@ struct ModeServices {
 /// What the modes tell each other (the loop keeps it across frames): set by one, read by others.
 struct ModeShared {
   bool left_drag_is_tool = false;  // a modelling tool is active: the left button is the tool's
-  int tool = 0;                    // the active tool (Tool as int) for the menu's check marks
-  bool wireframe = true;           // draw the model and the imported mesh's edges
-  /// The Render panel is shown: its plain keys (B before/after) are not the modelling tools'.
-  bool render_keys = false;
+  /// Render mode's: an object is armed, dragged or under the pointer (the left button is its).
+  bool left_drag_is_render = false;
+  int tool = 0;           // the active tool (Tool as int) for the menu's check marks
+  bool wireframe = true;  // draw the model and the imported mesh's edges
+  /// The Render panel is shown: its plain keys (B before/after) are not the modelling tools',
+  /// and the estimate's patches and the mesh's edges are not drawn over the objects.
+  bool render_shown = false;
   /// The last estimate (set by estimate mode; null: none, or another project's): render mode
   /// builds its render scene from it.
   std::shared_ptr<const EstimateResult> estimate;

@@ -106,24 +106,25 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   EXPECT_GT(dropped.y, test::kCentre.y) << "in front of the probe";
   screenshot(window, "render-dropped.png");
 
-  // Drag it 120 pixels to the right along the floor.
+  // Drag it 120 pixels to the left along the floor (its ring stays clear of the panels).
   ASSERT_TRUE(waitLog("render: selected object at"));
   const glm::ivec2 centre = *anchor("render: selected object");
-  dragObject(window, centre + glm::ivec2(0, -10), centre + glm::ivec2(120, -10));
+  dragObject(window, centre + glm::ivec2(0, -10), centre + glm::ivec2(-120, -10));
   ASSERT_TRUE(waitLog("render: moved 'sphere 1' to "));
   out = log();
   ASSERT_TRUE(std::regex_search(out, at,
                                 std::regex("moved 'sphere 1' to (-?[0-9.]+),(-?[0-9.]+),"
                                            "(-?[0-9.]+)")));
   const glm::dvec3 moved(std::stod(at[1]), std::stod(at[2]), std::stod(at[3]));
-  EXPECT_GT(moved.x, dropped.x + 0.1) << "to the right (+X, looking along +Y)";
+  EXPECT_LT(moved.x, dropped.x - 0.1) << "to the left (-X, looking along +Y)";
   EXPECT_NEAR(moved.z, 0.0, 1e-6) << "still on the floor";
 
   // Turn: Q (15 degrees), then the ring's knob a quarter round.
   x_->xdotool({"mousemove", "--window", window, "700", "200", "sleep", "0.3"});
+  const int knobs = count("render: turn handle at");
   keys({"q"});
   ASSERT_TRUE(waitLog("render: turned 'sphere 1' to 15.0 deg"));
-  ASSERT_TRUE(waitLog("render: turn handle at"));
+  ASSERT_TRUE(waitCount("render: turn handle at", knobs + 1));  // the knob turned with it
   const glm::ivec2 knob = *anchor("render: turn handle");
   const glm::ivec2 object = *anchor("render: selected object");
   dragObject(window, knob, object + glm::ivec2(0, 40));
@@ -143,7 +144,7 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   ASSERT_TRUE(waitLog("render: before (the photograph alone)"));
   screenshot(window, "render-before.png");
   keys({"b"});
-  ASSERT_TRUE(waitCount("render: after (with the objects)", 2));
+  ASSERT_TRUE(waitLog("render: after (with the objects)"));
   screenshot(window, "render-mode.png", /*docs=*/true);
 
   keys({"ctrl+s"});
@@ -165,6 +166,7 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   window = start(relume, args, "reopened", {kW, kH}, {640, 400});
   ASSERT_FALSE(window.empty()) << readFile(err_);
   ASSERT_TRUE(waitLog("opened project " + saved.string() + " (0 lines, 0 primitives, 1 object)"));
+  ASSERT_TRUE(waitLog("relume: loaded " + (dir_ / "probe.exr").string()));
   ASSERT_TRUE(estimateAndRender(window, 1));
   EXPECT_NE(log().find("(from the cache)"), std::string::npos) << log();
   ASSERT_TRUE(waitLog("first object row at"));

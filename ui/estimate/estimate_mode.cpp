@@ -202,6 +202,7 @@ void EstimateMode::update(Frame& frame) {
 }
 
 void EstimateMode::overlay(Frame& frame, ImDrawList* background) {
+  if (frame.shared.render_shown) return;  // the objects and their shadows are what to see
   const DocumentState& doc = frame.doc;
   // The estimate's patches under the wireframe, then the imported mesh's edges.
   if (const EstimateResult* estimate = estimator_.last().get()) {

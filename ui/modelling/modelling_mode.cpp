@@ -35,7 +35,7 @@ void ModellingMode::publish(ModeShared& shared) const {
 void ModellingMode::input(Frame& frame) {
   // While the Render panel is shown, B is its before/after, not the Box tool.
   std::vector<InputEvent> events = frame.events;
-  if (frame.shared.render_keys) {
+  if (frame.shared.render_shown) {
     std::erase_if(events, [](const InputEvent& e) {
       return e.kind == InputEvent::Kind::kKey && e.key == GLFW_KEY_B;
     });

@@ -277,8 +277,8 @@ void RenderMode::input(Frame& frame) {
     frame.gesture_active = true;
     frame.merge_key = "render drag " + drag_name_;
   }
-  frame.shared.left_drag_is_tool |= !tool_owns_left && (armed_ || drag_ != Drag::kNone || hover_);
-  frame.shared.render_keys = services_.visible.render_panel;
+  frame.shared.left_drag_is_render = !tool_owns_left && (armed_ || drag_ != Drag::kNone || hover_);
+  frame.shared.render_shown = services_.visible.render_panel;
 }
 
 void RenderMode::panels(Frame& frame) {

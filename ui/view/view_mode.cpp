@@ -35,9 +35,9 @@ ProbeSource ViewMode::showStartProbe(const std::string& path) {
 }
 
 void ViewMode::input(Frame& frame) {
-  const ViewCommands commands =
-      handleViewInput(viewEvents(frame.events, frame.shared.left_drag_is_tool), frame.capture,
-                      frame.window.x, frame.window.y, drag_, frame.edited.settings.camera);
+  const ViewCommands commands = handleViewInput(
+      viewEvents(frame.events, frame.shared.left_drag_is_tool || frame.shared.left_drag_is_render),
+      frame.capture, frame.window.x, frame.window.y, drag_, frame.edited.settings.camera);
   if (commands.scrolled) last_scroll_ = Clock::now();
   if (commands.key_edit) last_key_edit_ = Clock::now();
   if (drag_.active || commands.drag_ended) frame.merge_key = "view-drag";
