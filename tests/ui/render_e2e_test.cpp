@@ -2,8 +2,9 @@
 // room of support/window_room.h (an imported OBJ and its ray-cast probe) opened as a project and
 // estimated; the toolbar's Render button opens the Render panel and builds the render scene; the
 // library's Sphere armed and dropped on the floor with a click; the sphere dragged along the
-// floor, turned with Q and by its ring's knob; undo and redo; B shows the photograph alone and
-// back; Ctrl+S saves; the project reopened restores the object. Screenshots go to the test
+// floor, turned with Q and by its ring's knob, scaled with ]; undo and redo; the bundled armchair
+// read in the background and dropped; B shows the photograph alone and back; Ctrl+S saves; the
+// project reopened restores both objects. Screenshots go to the test
 // output (and docs/images/render-mode.png with RELUME_UPDATE_DOCS=1).
 #include <gtest/gtest.h>
 
@@ -139,6 +140,21 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   keys({"ctrl+z"});  // back to 15 degrees
   ASSERT_TRUE(waitCount("relume: undo (", 2));
 
+  // ] scales the selected sphere by 10 %.
+  keys({"bracketright"});
+  ASSERT_TRUE(waitLog("render: scaled 'sphere 1' to 1.100"));
+
+  // A piece of the bundled furniture: read in the background (centimetres, Y up), then dropped
+  // on the floor further away, to the right.
+  ASSERT_TRUE(waitLog("armchair2 button at"));
+  click(window, *anchor("armchair2 button"));
+  ASSERT_TRUE(waitLog("render: armed armchair2"));
+  ASSERT_TRUE(waitLog("render: loaded armchair2.obj (", 120s));
+  x_->xdotool({"mousemove", "--window", window, "760", "400", "sleep", "0.4"});
+  click(window, {760, 400});
+  ASSERT_TRUE(waitLog("render: dropped 'armchair2 1' at "));
+  x_->xdotool({"mousemove", "--window", window, "700", "200", "sleep", "0.3"});
+
   // Before and after.
   keys({"b"});
   ASSERT_TRUE(waitLog("render: before (the photograph alone)"));
@@ -148,24 +164,31 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   screenshot(window, "render-mode.png", /*docs=*/true);
 
   keys({"ctrl+s"});
-  ASSERT_TRUE(waitLog("saved project " + saved.string() + " (0 lines, 0 primitives, 1 object)"));
+  ASSERT_TRUE(waitLog("saved project " + saved.string() + " (0 lines, 0 primitives, 2 objects)"));
   ASSERT_NO_FATAL_FAILURE(quit(relume));
   EXPECT_EQ(readFile(err_).find("GL error"), std::string::npos) << readFile(err_);
 
   Expected<Project> reopened = loadProject(saved);
   ASSERT_TRUE(reopened.ok()) << reopened.error().message;
-  ASSERT_EQ(reopened->augmentation.objects.size(), 1u);
+  ASSERT_EQ(reopened->augmentation.objects.size(), 2u);
   const PlacedObject& o = reopened->augmentation.objects[0];
   EXPECT_EQ(o.name, "sphere 1");
   EXPECT_EQ(o.source.kind, ObjectSource::Kind::kSphere);
   EXPECT_NEAR(o.position_m.x, moved.x, 2e-3);
   EXPECT_NEAR(o.position_m.y, moved.y, 2e-3);
   EXPECT_NEAR(o.yaw_deg, 15.0, 1e-9);
+  EXPECT_NEAR(o.scale, 1.1, 1e-9);
+  const PlacedObject& chair = reopened->augmentation.objects[1];
+  EXPECT_EQ(chair.name, "armchair2 1");
+  EXPECT_EQ(chair.source.kind, ObjectSource::Kind::kFile);
+  EXPECT_EQ(chair.source.path.filename(), "armchair2.obj");
+  EXPECT_EQ(chair.source.import.metres_per_unit, 0.01);
+  EXPECT_NEAR(chair.position_m.z, 0.0, 1e-6);
 
   // Reopened in the window: the object is back (drawn once the estimate, from the cache, is).
   window = start(relume, args, "reopened", {kW, kH}, {640, 400});
   ASSERT_FALSE(window.empty()) << readFile(err_);
-  ASSERT_TRUE(waitLog("opened project " + saved.string() + " (0 lines, 0 primitives, 1 object)"));
+  ASSERT_TRUE(waitLog("opened project " + saved.string() + " (0 lines, 0 primitives, 2 objects)"));
   ASSERT_TRUE(waitLog("relume: loaded " + (dir_ / "probe.exr").string()));
   ASSERT_TRUE(estimateAndRender(window, 1));
   EXPECT_NE(log().find("(from the cache)"), std::string::npos) << log();
