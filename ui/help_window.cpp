@@ -75,7 +75,8 @@ void DrawKeys() {
       {"cancel, delete", "Escape cancels a placement, Delete removes the selection"},
       {"estimate overlay", "O steps reflectance, radiance, visibility, hidden patches, off"},
       {"render objects",
-       "Q/E turn the selected object 15 degrees, [ and ] scale it, B before/after "
+       "Q/E turn the selected object 15 degrees, [ and ] scale it, Delete removes it, "
+       "B before/after "
        "(while the Render panel is shown), Escape cancels a drop"},
       {"undo, redo", "Ctrl+Z, Ctrl+Shift+Z (or Ctrl+Y)"},
       {"open a probe", "Ctrl+O"},

@@ -91,8 +91,8 @@ struct ModeShared {
   bool left_drag_is_render = false;
   int tool = 0;           // the active tool (Tool as int) for the menu's check marks
   bool wireframe = true;  // draw the model and the imported mesh's edges
-  /// The Render panel is shown: its plain keys (B before/after) are not the modelling tools',
-  /// and the estimate's patches and the mesh's edges are not drawn over the objects.
+  /// The Render panel is shown: its plain keys (B before/after, Delete) are not the modelling
+  /// tools', and the estimate's patches and the mesh's edges are not drawn over the objects.
   bool render_shown = false;
   /// The last estimate (set by estimate mode; null: none, or another project's): render mode
   /// builds its render scene from it.

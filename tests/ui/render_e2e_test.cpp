@@ -87,6 +87,10 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   std::string window = start(relume, args, "render", {kW, kH}, {640, 400});
   ASSERT_FALSE(window.empty()) << readFile(err_);
   ASSERT_TRUE(waitLog("relume: loaded " + (dir_ / "probe.exr").string()));
+  // Render before the estimate: the panel says what to do first.
+  ASSERT_TRUE(waitLog("menu: Render button at"));
+  click(window, *anchor("menu: Render button"));
+  ASSERT_TRUE(waitLog("render: estimate the room first"));
   ASSERT_TRUE(estimateAndRender(window, 1));
   ASSERT_NO_FATAL_FAILURE(closePanel(window, "Estimate"));
 
@@ -194,6 +198,16 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   EXPECT_NE(log().find("(from the cache)"), std::string::npos) << log();
   ASSERT_TRUE(waitLog("first object row at"));
   screenshot(window, "render-reopened.png");
+  // Delete the sphere (selected in the list) with the Delete key; undo brings it back.
+  std::this_thread::sleep_for(1s);  // the docked panel has its place
+  const int selected = count("Delete object button at");
+  click(window, *anchor("first object row"));
+  ASSERT_TRUE(waitCount("Delete object button at", selected + 1));
+  x_->xdotool({"mousemove", "--window", window, "640", "150", "sleep", "0.3"});
+  keys({"Delete"});
+  ASSERT_TRUE(waitLog("render: deleted 'sphere 1'"));
+  keys({"ctrl+z"});
+  ASSERT_TRUE(waitLog("relume: undo ("));
   ASSERT_NO_FATAL_FAILURE(quit(relume));
   EXPECT_EQ(readFile(err_).find("GL error"), std::string::npos) << readFile(err_);
 }

@@ -33,11 +33,13 @@ void ModellingMode::publish(ModeShared& shared) const {
 }
 
 void ModellingMode::input(Frame& frame) {
-  // While the Render panel is shown, B is its before/after, not the Box tool.
+  // While the Render panel is shown, B is its before/after (not the Box tool) and Delete removes
+  // its selected object (not the model's selection).
   std::vector<InputEvent> events = frame.events;
   if (frame.shared.render_shown) {
     std::erase_if(events, [](const InputEvent& e) {
-      return e.kind == InputEvent::Kind::kKey && e.key == GLFW_KEY_B;
+      return e.kind == InputEvent::Kind::kKey &&
+             (e.key == GLFW_KEY_B || e.key == GLFW_KEY_DELETE || e.key == GLFW_KEY_BACKSPACE);
     });
   }
   // The camera is the view after this frame's view input (the view mode's, before this).

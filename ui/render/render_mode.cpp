@@ -226,6 +226,13 @@ void RenderMode::keys(Frame& frame) {
       o.yaw_deg = wrapDegrees(o.yaw_deg + (e.key == GLFW_KEY_Q ? kTurnStepDeg : -kTurnStepDeg));
       say("turned '" + o.name + "' to " + degrees(o.yaw_deg));
       frame.merge_key = "render turn " + o.name;
+    } else if ((e.key == GLFW_KEY_DELETE || e.key == GLFW_KEY_BACKSPACE) &&
+               e.action == GLFW_PRESS) {
+      const std::string name = o.name;
+      frame.edited.augmentation.objects.erase(frame.edited.augmentation.objects.begin() + index);
+      panel_.selected.clear();
+      say("deleted '" + name + "'");
+      return;  // `o` is gone
     } else if (e.key == GLFW_KEY_LEFT_BRACKET || e.key == GLFW_KEY_RIGHT_BRACKET) {
       o.scale =
           std::clamp(e.key == GLFW_KEY_RIGHT_BRACKET ? o.scale * kScaleStep : o.scale / kScaleStep,
@@ -289,6 +296,7 @@ void RenderMode::panels(Frame& frame) {
   if (frame.menu.render) {
     visible.render_panel = true;
     visible.modelling_panel = false;  // the step after modelling takes its place
+    if (!frame.shared.estimate) say("estimate the room first: objects are lit by its light");
   }
   if (!visible.render_panel) return;
   PlaceDocked(frame.dock, DockSide::kRight, "Render", /*fill=*/true, 30.0f * ImGui::GetFontSize());

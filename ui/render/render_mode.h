@@ -14,7 +14,8 @@
 // library, a left click drops it where the pick ray from the probe centre meets a support
 // (placeObject); a left drag on an object moves it along its support (moveOnSupport); the ring's
 // knob around the selected object's footprint turns it, the square on its corner scales it;
-// Q/E turn by 15 degrees, [ and ] scale by 10 %, B toggles before/after, Escape disarms.
+// Q/E turn by 15 degrees, [ and ] scale by 10 %, Delete removes it, B toggles before/after,
+// Escape disarms.
 #include <memory>
 #include <optional>
 #include <string>
