@@ -349,6 +349,36 @@ class WindowTest : public ::testing::Test {
     x_->xdotool(a);
   }
 
+  /// True with RELUME_UPDATE_DOCS=1: the tests also write their pictures into docs/images.
+  static bool updateDocs() {
+    const char* update = std::getenv("RELUME_UPDATE_DOCS");
+    return update && std::string(update) == "1";
+  }
+  /// F12 with the pointer at `pointer` (over the view); waits for relume's numbered file and
+  /// copies it to `name` in the output folder (and to docs/images with `docs` and
+  /// RELUME_UPDATE_DOCS=1).
+  void screenshot(const std::string& window, const std::string& name, bool docs = true,
+                  glm::ivec2 pointer = {1000, 650}) {
+    const std::filesystem::path shot =
+        dir_ / ("relume-screenshot-" + std::string(shot_ < 10 ? "00" : "0") +
+                std::to_string(shot_) + ".png");
+    ++shot_;
+    x_->xdotool({"mousemove", "--window", window, std::to_string(pointer.x),
+                 std::to_string(pointer.y), "sleep", "0.5", "key", "F12"});
+    ASSERT_TRUE(waitUntil([&] { return std::filesystem::exists(shot); }, std::chrono::seconds(30)))
+        << readFile(err_);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // written, then announced
+    std::filesystem::copy_file(shot, dir_ / name,
+                               std::filesystem::copy_options::overwrite_existing);
+    if (docs && updateDocs()) {
+      const std::filesystem::path images =
+          std::filesystem::path(RELUME_SAMPLES).parent_path() / "docs" / "images";
+      std::filesystem::create_directories(images);
+      std::filesystem::copy_file(shot, images / name,
+                                 std::filesystem::copy_options::overwrite_existing);
+    }
+  }
+
   /// Ctrl+Q (to the focused window), then the exit code must be 0 within `timeout`. With
   /// unsaved work relume asks first: a second Ctrl+Q quits without saving (the work stays in the
   /// autosave). Call it in ASSERT_NO_FATAL_FAILURE, so that the test stops when relume does not
@@ -367,6 +397,7 @@ class WindowTest : public ::testing::Test {
   }
 
   std::filesystem::path dir_, out_, err_;
+  int shot_ = 0;                        // the next screenshot's number
   std::string screen_ = "1280x800x24";  // the X server's screen (set before SetUp)
   std::unique_ptr<XSession> x_;
   std::chrono::milliseconds wait_timeout_ = std::chrono::seconds(60);  // waitLog's default

@@ -135,11 +135,6 @@ inline Image renderProbe(int width, int height) {
   return image;
 }
 
-inline bool updateDocs() {
-  const char* update = std::getenv("RELUME_UPDATE_DOCS");
-  return update && std::string(update) == "1";
-}
-
 // A project whose room is the OBJ `obj` (probe centre `centre`) and whose probe the equirect
 // `probe`.
 inline Project importedRoomProject(const std::filesystem::path& probe,

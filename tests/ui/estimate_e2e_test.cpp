@@ -58,24 +58,6 @@ class EstimateE2E : public test::WindowTest {
     EXPECT_EQ(log().find("estimate failed"), std::string::npos) << log();
     return true;
   }
-  // F12 with the pointer over the view; waits for the file and copies it to `name` (and to
-  // docs/images with RELUME_UPDATE_DOCS=1).
-  void screenshot(const std::string& window, const std::string& name) {
-    const fs::path shot = dir_ / ("relume-screenshot-" + std::string(shot_ < 10 ? "00" : "0") +
-                                  std::to_string(shot_) + ".png");
-    ++shot_;
-    x_->xdotool({"mousemove", "--window", window, "1000", "650", "sleep", "0.5", "key", "F12"});
-    ASSERT_TRUE(waitUntil([&] { return fs::exists(shot); }, 30s)) << readFile(err_);
-    std::this_thread::sleep_for(200ms);  // the file is written, then announced
-    fs::copy_file(shot, dir_ / name, fs::copy_options::overwrite_existing);
-    if (updateDocs()) {
-      const fs::path docs = fs::path(RELUME_SAMPLES).parent_path() / "docs" / "images";
-      fs::create_directories(docs);
-      fs::copy_file(shot, docs / name, fs::copy_options::overwrite_existing);
-    }
-  }
-
-  int shot_ = 0;
 };
 
 TEST_F(EstimateE2E, EstimateAnImportedRoomSwitchOverlaysUndoASettingReestimateAndSave) {

@@ -28,26 +28,10 @@ using test::readFile;
 using test::waitUntil;
 
 constexpr int kW = 1280, kH = 720;
+const glm::ivec2 kViewPointer(700, 200);  // over the photograph, clear of the objects and panels
 
 class RenderE2E : public test::WindowTest {
  protected:
-  // F12 with the pointer at `at`; waits for the file and copies it to `name` (and to
-  // docs/images with RELUME_UPDATE_DOCS=1 when `docs`).
-  void screenshot(const std::string& window, const std::string& name, bool docs = false) {
-    const fs::path shot = dir_ / ("relume-screenshot-" + std::string(shot_ < 10 ? "00" : "0") +
-                                  std::to_string(shot_) + ".png");
-    ++shot_;
-    keys({"F12"});
-    ASSERT_TRUE(waitUntil([&] { return fs::exists(shot); }, 30s)) << readFile(err_);
-    std::this_thread::sleep_for(300ms);  // the file is written, then announced
-    fs::copy_file(shot, dir_ / name, fs::copy_options::overwrite_existing);
-    if (docs && test::updateDocs()) {
-      const fs::path images = fs::path(RELUME_SAMPLES).parent_path() / "docs" / "images";
-      fs::create_directories(images);
-      fs::copy_file(shot, images / name, fs::copy_options::overwrite_existing);
-    }
-    (void)window;
-  }
   // The toolbar's Estimate button, then the Render button; true when the scene is ready.
   bool estimateAndRender(const std::string& window, int times) {
     if (!waitLog("menu: Estimate button at")) return false;
@@ -64,8 +48,6 @@ class RenderE2E : public test::WindowTest {
                  "sleep", "0.4"});
     drag(window, from, to);
   }
-
-  int shot_ = 0;
 };
 
 TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
@@ -109,7 +91,7 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   const glm::dvec3 dropped(std::stod(at[1]), std::stod(at[2]), std::stod(at[3]));
   EXPECT_NEAR(dropped.z, 0.0, 1e-6) << "on the floor";
   EXPECT_GT(dropped.y, test::kCentre.y) << "in front of the probe";
-  screenshot(window, "render-dropped.png");
+  screenshot(window, "render-dropped.png", false, kViewPointer);
 
   // Drag it 120 pixels to the left along the floor (its ring stays clear of the panels).
   ASSERT_TRUE(waitLog("render: selected object at"));
@@ -162,10 +144,10 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   // Before and after.
   keys({"b"});
   ASSERT_TRUE(waitLog("render: before (the photograph alone)"));
-  screenshot(window, "render-before.png");
+  screenshot(window, "render-before.png", false, kViewPointer);
   keys({"b"});
   ASSERT_TRUE(waitLog("render: after (with the objects)"));
-  screenshot(window, "render-mode.png", /*docs=*/true);
+  screenshot(window, "render-mode.png", /*docs=*/true, kViewPointer);
 
   keys({"ctrl+s"});
   ASSERT_TRUE(waitLog("saved project " + saved.string() + " (0 lines, 0 primitives, 2 objects)"));
@@ -197,7 +179,7 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   ASSERT_TRUE(estimateAndRender(window, 1));
   EXPECT_NE(log().find("(from the cache)"), std::string::npos) << log();
   ASSERT_TRUE(waitLog("first object row at"));
-  screenshot(window, "render-reopened.png");
+  screenshot(window, "render-reopened.png", false, kViewPointer);
   // Delete the sphere (selected in the list) with the Delete key; undo brings it back.
   std::this_thread::sleep_for(1s);  // the docked panel has its place
   const int selected = count("Delete object button at");
