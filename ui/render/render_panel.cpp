@@ -33,28 +33,26 @@ bool armedIs(const RenderPanelInput& in, ObjectSource::Kind kind, const std::str
          (kind != ObjectSource::Kind::kFile || in.armed->path.string() == path);
 }
 
+// A built-in shape's button: arms it with the panel's size and albedo.
+void builtInButton(const char* label, ObjectSource::Kind kind, const RenderPanelState& state,
+                   const RenderPanelInput& in, RenderPanelResult& result) {
+  if (ImGui::Selectable(label, armedIs(in, kind), 0, ImVec2(ImGui::GetFontSize() * 5, 0))) {
+    ObjectSource s;
+    s.kind = kind;  // only its own size: the rest stays default, as the project writes it
+    if (kind == ObjectSource::Kind::kSphere) s.radius_m = state.sphere_radius_m;
+    if (kind == ObjectSource::Kind::kBox) s.size_m = state.box_size_m;
+    s.albedo = state.albedo;
+    result.arm = s;
+  }
+  noteAnchor(std::string(label) + " button", result);
+}
+
 void library(RenderPanelState& state, const RenderPanelInput& in, RenderPanelResult& result) {
   ImGui::TextUnformatted("Add an object, then click where it goes:");
   // The built-in shapes, of the size and albedo below.
-  const bool sphere_armed = armedIs(in, ObjectSource::Kind::kSphere);
-  if (ImGui::Selectable("Sphere", sphere_armed, 0, ImVec2(ImGui::GetFontSize() * 5, 0))) {
-    ObjectSource s;
-    s.kind = ObjectSource::Kind::kSphere;
-    s.radius_m = state.sphere_radius_m;
-    s.albedo = state.albedo;
-    result.arm = s;
-  }
-  noteAnchor("Sphere button", result);
+  builtInButton("Sphere", ObjectSource::Kind::kSphere, state, in, result);
   ImGui::SameLine();
-  const bool box_armed = armedIs(in, ObjectSource::Kind::kBox);
-  if (ImGui::Selectable("Box", box_armed, 0, ImVec2(ImGui::GetFontSize() * 5, 0))) {
-    ObjectSource s;
-    s.kind = ObjectSource::Kind::kBox;
-    s.size_m = state.box_size_m;
-    s.albedo = state.albedo;
-    result.arm = s;
-  }
-  noteAnchor("Box button", result);
+  builtInButton("Box", ObjectSource::Kind::kBox, state, in, result);
   ImGui::PushItemWidth(-ImGui::GetFontSize() * 7);
   ImGui::InputDouble("radius (m)", &state.sphere_radius_m, 0.05, 0.1, "%.3f");
   state.sphere_radius_m = std::clamp(state.sphere_radius_m, 0.01, 10.0);
