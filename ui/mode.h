@@ -14,6 +14,7 @@
 // Adding a mode is one folder (ui/<mode>/) with its controller, and one line in the loop.
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -38,6 +39,7 @@ namespace relume {
 
 class PanoramaRenderer;
 struct EstimateResult;  // ui/estimate/estimate_state.h
+struct Frame;
 
 /// The session log on stdout ("relume: loaded interior.exr", "relume: estimate: done ..."), one
 /// flushed line per event, which scripts and the window tests follow; errors also go to stderr.
@@ -89,6 +91,10 @@ struct ModeShared {
   bool left_drag_is_tool = false;  // a modelling tool is active: the left button is the tool's
   /// Render mode's: an object is armed, dragged or under the pointer (the left button is its).
   bool left_drag_is_render = false;
+  /// Render mode's: whether a left press at this window pixel is its own (an object or a handle
+  /// there, or a drop armed), asked by the view's input in the same frame, so that a slow frame
+  /// does not give the view a press meant for an object. Null: none.
+  std::function<bool(const Frame&, glm::vec2)> left_press_claimed;
   int tool = 0;           // the active tool (Tool as int) for the menu's check marks
   bool wireframe = true;  // draw the model and the imported mesh's edges
   /// The Render panel is shown: its plain keys (B before/after, Delete) are not the modelling

@@ -115,6 +115,17 @@ std::optional<RenderMode::Handles> RenderMode::handlesOf(const Frame& frame,
   return h;
 }
 
+bool RenderMode::claimsPress(const Frame& frame, glm::vec2 at) const {
+  if (!interactive() || frame.capture.mouse_over_ui || frame.shared.left_drag_is_tool) return false;
+  if (armed_ || objectAt(frame, at) >= 0) return true;
+  const int selected = findObject(frame.edited.augmentation, panel_.selected);
+  if (selected < 0) return false;
+  const std::optional<Handles> h =
+      handlesOf(frame, frame.edited.augmentation.objects[static_cast<size_t>(selected)]);
+  return h && ((h->knob_visible && glm::distance(at, h->knob) <= kHandleRadiusPx) ||
+               (h->corner_visible && glm::distance(at, h->corner) <= kHandleRadiusPx));
+}
+
 void RenderMode::pointerPressed(Frame& frame, glm::vec2 at) {
   Augmentation& edited = frame.edited.augmentation;
   if (armed_) {
@@ -284,6 +295,9 @@ void RenderMode::input(Frame& frame) {
     frame.gesture_active = true;
     frame.merge_key = "render drag " + drag_name_;
   }
+  frame.shared.left_press_claimed = [this](const Frame& f, glm::vec2 at) {
+    return claimsPress(f, at);
+  };
   frame.shared.left_drag_is_render = !tool_owns_left && (armed_ || drag_ != Drag::kNone || hover_);
   frame.shared.render_shown = services_.visible.render_panel;
 }

@@ -54,6 +54,8 @@ class RenderMode final : public ModeController {
   };
 
   bool interactive() const;  // the scene is ready and the panel shown
+  /// Whether a left press at `at` is render mode's (ModeShared::left_press_claimed).
+  bool claimsPress(const Frame& frame, glm::vec2 at) const;
   void pointerPressed(Frame& frame, glm::vec2 at);
   void pointerMoved(Frame& frame, glm::vec2 at);
   void pointerReleased(Frame& frame);

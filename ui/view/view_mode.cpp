@@ -1,5 +1,7 @@
 #include "ui/view/view_mode.h"
 
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
 #include <imgui.h>
 
 #include <cstdio>
@@ -35,8 +37,16 @@ ProbeSource ViewMode::showStartProbe(const std::string& path) {
 }
 
 void ViewMode::input(Frame& frame) {
+  // A left press render mode claims (on an object) does not turn the view.
+  std::vector<InputEvent> events = frame.events;
+  if (frame.shared.left_press_claimed) {
+    std::erase_if(events, [&](const InputEvent& e) {
+      return e.kind == InputEvent::Kind::kMouseButton && e.button == GLFW_MOUSE_BUTTON_LEFT &&
+             e.action == GLFW_PRESS && frame.shared.left_press_claimed(frame, e.cursor);
+    });
+  }
   const ViewCommands commands = handleViewInput(
-      viewEvents(frame.events, frame.shared.left_drag_is_tool || frame.shared.left_drag_is_render),
+      viewEvents(events, frame.shared.left_drag_is_tool || frame.shared.left_drag_is_render),
       frame.capture, frame.window.x, frame.window.y, drag_, frame.edited.settings.camera);
   if (commands.scrolled) last_scroll_ = Clock::now();
   if (commands.key_edit) last_key_edit_ = Clock::now();
