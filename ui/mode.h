@@ -1,5 +1,5 @@
 #pragma once
-// A window mode (view, modelling, estimate; render next): a controller that owns its state, its
+// A window mode (view, estimate, modelling, render): a controller that owns its state, its
 // background jobs and its messages, and draws its panels and overlays for one frame. The loop
 // (ui/viewer.cpp) only orders the controllers, routes the frame's input to them, keeps the one
 // undo document and the project session, and shows every mode's messages in one place.
@@ -14,6 +14,7 @@
 // Adding a mode is one folder (ui/<mode>/) with its controller, and one line in the loop.
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -23,6 +24,7 @@
 #include <glm/vec2.hpp>
 
 #include "reconstruct/probe/probe_source.h"
+#include "render/panorama_renderer.h"
 #include "ui/dock_layout.h"
 #include "ui/main_menu.h"
 #include "ui/modelling_document.h"
@@ -36,6 +38,8 @@ struct ImDrawList;
 namespace relume {
 
 class PanoramaRenderer;
+struct EstimateResult;  // ui/estimate/estimate_state.h
+struct Frame;
 
 /// The session log on stdout ("relume: loaded interior.exr", "relume: estimate: done ..."), one
 /// flushed line per event, which scripts and the window tests follow; errors also go to stderr.
@@ -85,8 +89,20 @@ struct ModeServices {
 /// What the modes tell each other (the loop keeps it across frames): set by one, read by others.
 struct ModeShared {
   bool left_drag_is_tool = false;  // a modelling tool is active: the left button is the tool's
-  int tool = 0;                    // the active tool (Tool as int) for the menu's check marks
-  bool wireframe = true;           // draw the model and the imported mesh's edges
+  /// Render mode's: an object is armed, dragged or under the pointer (the left button is its).
+  bool left_drag_is_render = false;
+  /// Render mode's: whether a left press at this window pixel is its own (an object or a handle
+  /// there, or a drop armed), asked by the view's input in the same frame, so that a slow frame
+  /// does not give the view a press meant for an object. Null: none.
+  std::function<bool(const Frame&, glm::vec2)> left_press_claimed;
+  int tool = 0;           // the active tool (Tool as int) for the menu's check marks
+  bool wireframe = true;  // draw the model and the imported mesh's edges
+  /// The Render panel is shown: its plain keys (B before/after, Delete) are not the modelling
+  /// tools', and the estimate's patches and the mesh's edges are not drawn over the objects.
+  bool render_shown = false;
+  /// The last estimate (set by estimate mode; null: none, or another project's): render mode
+  /// builds its render scene from it.
+  std::shared_ptr<const EstimateResult> estimate;
 };
 
 /// One frame as the modes see it.
@@ -123,6 +139,9 @@ struct Frame {
   std::optional<ProbeSource> open_probe;  // open this probe (asked first inside a project)
   bool undo = false, redo = false, quit = false, screenshot = false;
   bool save = false, save_as = false, save_view = false;  // the keyboard's save shortcuts
+  /// Drawn over the photograph (render mode's objects and shadows, of the framebuffer's size;
+  /// empty: the photograph alone). Valid until the next frame's update.
+  ViewLayers layers;
 };
 
 class ModeController {

@@ -321,11 +321,62 @@ class WindowTest : public ::testing::Test {
     x_->xdotool({"mousemove", "--window", window, std::to_string(at.x), std::to_string(at.y),
                  "sleep", "0.2", "click", "1", "sleep", "0.2"});
   }
+  /// A left-button drag from `from` to `to` in six steps, with pauses so that frames see each.
+  void drag(const std::string& window, glm::ivec2 from, glm::ivec2 to) {
+    std::vector<std::string> a = {"mousemove",
+                                  "--window",
+                                  window,
+                                  std::to_string(from.x),
+                                  std::to_string(from.y),
+                                  "sleep",
+                                  "0.15",
+                                  "mousedown",
+                                  "1",
+                                  "sleep",
+                                  "0.1"};
+    for (int i = 1; i <= 6; ++i) {
+      const glm::ivec2 p = from + (to - from) * i / 6;
+      a.insert(a.end(), {"mousemove", "--window", window, std::to_string(p.x), std::to_string(p.y),
+                         "sleep", "0.05"});
+    }
+    a.insert(a.end(), {"sleep", "0.15", "mouseup", "1", "sleep", "0.15"});
+    x_->xdotool(a);
+  }
   /// The keys (xdotool names: "o", "ctrl+z", "Left") one after another.
   void keys(const std::vector<std::string>& names) {
     std::vector<std::string> a;
     for (const std::string& k : names) a.insert(a.end(), {"key", k, "sleep", "0.15"});
     x_->xdotool(a);
+  }
+
+  /// True with RELUME_UPDATE_DOCS=1: the tests also write their pictures into docs/images.
+  static bool updateDocs() {
+    const char* update = std::getenv("RELUME_UPDATE_DOCS");
+    return update && std::string(update) == "1";
+  }
+  /// F12 with the pointer at `pointer` (over the view); waits for relume's numbered file and
+  /// copies it to `name` in the output folder (and to docs/images with `docs` and
+  /// RELUME_UPDATE_DOCS=1).
+  void screenshot(const std::string& window, const std::string& name, bool docs = true,
+                  glm::ivec2 pointer = {1000, 650}) {
+    const std::filesystem::path shot =
+        dir_ / ("relume-screenshot-" + std::string(shot_ < 10 ? "00" : "0") +
+                std::to_string(shot_) + ".png");
+    ++shot_;
+    x_->xdotool({"mousemove", "--window", window, std::to_string(pointer.x),
+                 std::to_string(pointer.y), "sleep", "0.5", "key", "F12"});
+    ASSERT_TRUE(waitUntil([&] { return std::filesystem::exists(shot); }, std::chrono::seconds(30)))
+        << readFile(err_);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // written, then announced
+    std::filesystem::copy_file(shot, dir_ / name,
+                               std::filesystem::copy_options::overwrite_existing);
+    if (docs && updateDocs()) {
+      const std::filesystem::path images =
+          std::filesystem::path(RELUME_SAMPLES).parent_path() / "docs" / "images";
+      std::filesystem::create_directories(images);
+      std::filesystem::copy_file(shot, images / name,
+                                 std::filesystem::copy_options::overwrite_existing);
+    }
   }
 
   /// Ctrl+Q (to the focused window), then the exit code must be 0 within `timeout`. With
@@ -346,6 +397,7 @@ class WindowTest : public ::testing::Test {
   }
 
   std::filesystem::path dir_, out_, err_;
+  int shot_ = 0;                        // the next screenshot's number
   std::string screen_ = "1280x800x24";  // the X server's screen (set before SetUp)
   std::unique_ptr<XSession> x_;
   std::chrono::milliseconds wait_timeout_ = std::chrono::seconds(60);  // waitLog's default

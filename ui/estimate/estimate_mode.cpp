@@ -64,6 +64,7 @@ void EstimateMode::input(Frame& frame) {
   if (std::optional<Expected<RoomMeshRead>> read = import_job_.take()) {
     importFinished(frame, std::move(*read));
   }
+  frame.shared.estimate = estimator_.last();  // render mode's scene is built from it
   if (plainKeyToggled(frame.events, frame.capture, GLFW_KEY_O)) {
     EstimateOverlayOptions& o = panel_.overlay;
     o.mode = static_cast<EstimateOverlayMode>((static_cast<int>(o.mode) + 1) %
@@ -201,6 +202,7 @@ void EstimateMode::update(Frame& frame) {
 }
 
 void EstimateMode::overlay(Frame& frame, ImDrawList* background) {
+  if (frame.shared.render_shown) return;  // the objects and their shadows are what to see
   const DocumentState& doc = frame.doc;
   // The estimate's patches under the wireframe, then the imported mesh's edges.
   if (const EstimateResult* estimate = estimator_.last().get()) {
