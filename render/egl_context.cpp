@@ -93,16 +93,16 @@ bool initializeDisplay(EGLDisplay display) {
   return true;
 }
 
-/// eglTerminate when the last user of `display` lets go.
+/// The last user of `display` lets go: it stays initialised for the rest of the process.
+/// eglTerminate would unload Mesa's driver, and the few allocations Mesa keeps per initialisation
+/// (56 bytes, twice, on llvmpipe) would then be reported as leaks from an unloaded module by
+/// the sanitizer build; initialising the same display again is cheap and reuses the driver.
 void releaseDisplay(EGLDisplay display) {
   DisplayCounts& counts = displayCounts();
   std::lock_guard lock(counts.mutex);
   auto it = counts.count.find(display);
   if (it == counts.count.end()) return;
-  if (--it->second == 0) {
-    counts.count.erase(it);
-    eglTerminate(display);
-  }
+  if (--it->second == 0) counts.count.erase(it);
 }
 
 class EglContext : public GlContext {
