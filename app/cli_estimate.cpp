@@ -73,6 +73,32 @@ void printSummary(const Radiometry& r, const std::vector<MaterialGroup>& materia
 
 }  // namespace
 
+Expected<Radiometry> estimateForCommand(const char* command, const ProjectRoom& room,
+                                        const EnvironmentMap& map, const RadiometryOptions& options,
+                                        const std::filesystem::path& project, bool use_cache,
+                                        bool quiet, bool* from_cache) {
+  std::string last_stage;
+  const ProgressFn progress = [&](double fraction, std::string_view stage) {
+    if (!quiet && stage != last_stage) {
+      last_stage = std::string(stage);
+      std::cerr << "  " << fixed(100.0 * fraction, 0) << "% " << last_stage << "\n";
+    }
+    return true;
+  };
+  std::string cache_note;
+  *from_cache = false;
+  Expected<Radiometry> result =
+      use_cache
+          ? estimateRadiometryCached(room.mesh, map, room.pose, room.bounds_min, room.bounds_max,
+                                     options, project, progress, from_cache, &cache_note)
+          : estimateRadiometry(room.mesh, map, room.pose, room.bounds_min, room.bounds_max, options,
+                               progress);
+  if (!cache_note.empty()) {
+    std::cerr << "relume " << command << ": note: cache: " << cache_note << "\n";
+  }
+  return result;
+}
+
 const CommandSpec<EstimateArgs>& EstimateArgs::spec() {
   using A = EstimateArgs;
   const RadiometrySettings defaults;  // a new project's: what the help shows
@@ -144,24 +170,10 @@ int runEstimate(const EstimateArgs& a) {
   Expected<EnvironmentMap> map = loadProjectMap(*project);
   if (!map) return fail(map.error().message);
 
-  std::string last_stage;
-  const ProgressFn progress = [&](double fraction, std::string_view stage) {
-    if (!a.quiet && stage != last_stage) {
-      last_stage = std::string(stage);
-      std::cerr << "  " << fixed(100.0 * fraction, 0) << "% " << last_stage << "\n";
-    }
-    return true;
-  };
   bool from_cache = false;
-  std::string cache_note;
-  Expected<Radiometry> result =
-      a.no_cache ? estimateRadiometry(room->mesh, *map, room->pose, room->bounds_min,
-                                      room->bounds_max, options, progress)
-                 : estimateRadiometryCached(room->mesh, *map, room->pose, room->bounds_min,
-                                            room->bounds_max, options, a.project, progress,
-                                            &from_cache, &cache_note);
+  Expected<Radiometry> result = estimateForCommand("estimate", *room, *map, options, a.project,
+                                                   !a.no_cache, a.quiet, &from_cache);
   if (!result) return fail(a.project.string() + ": " + result.error().message);
-  if (!cache_note.empty()) std::cerr << "relume estimate: note: cache: " << cache_note << "\n";
   std::cout << a.project.string() << ": " << room->mesh.mesh.n_faces() << " faces, "
             << room->mesh.materials.size() << " material groups"
             << (project->room_mesh ? " (imported mesh)" : " (modelled)")

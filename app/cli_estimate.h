@@ -8,6 +8,8 @@
 
 #include "app/cli_args.h"
 #include "app/cli_options.h"
+#include "reconstruct/radiometry/radiometry.h"
+#include "reconstruct/scene/project_room.h"
 
 namespace relume::cli {
 
@@ -32,5 +34,13 @@ struct EstimateArgs {
 
 /// Runs the estimate; 0, or 1 when the project, its probe or its room fails (named).
 int runEstimate(const EstimateArgs& args);
+
+/// The radiometry of a project's room for a subcommand: from the cache beside `project` when
+/// `use_cache` and it holds this estimate (else computed and cached), with progress on stderr
+/// unless `quiet`; a cache that could not be used is noted on stderr as "relume COMMAND: note".
+Expected<Radiometry> estimateForCommand(const char* command, const ProjectRoom& room,
+                                        const EnvironmentMap& map, const RadiometryOptions& options,
+                                        const std::filesystem::path& project, bool use_cache,
+                                        bool quiet, bool* from_cache);
 
 }  // namespace relume::cli

@@ -5,6 +5,7 @@
 #include <memory>
 #include <sstream>
 
+#include "app/cli_estimate.h"
 #include "app/cli_output.h"
 #include "reconstruct/base/file_io.h"
 #include "reconstruct/io/hdr_io.h"
@@ -265,24 +266,10 @@ int runRender(const RenderProjectArgs& a) {
   // The radiometry, from the cache when it has this project's.
   RadiometryOptions options = radiometryOptions(project->radiometry);
   options.compute_volume = true;
-  std::string last_stage;
-  const ProgressFn progress = [&](double fraction, std::string_view stage) {
-    if (!a.quiet && stage != last_stage) {
-      last_stage = std::string(stage);
-      std::cerr << "  " << fixed(100.0 * fraction, 0) << "% " << last_stage << "\n";
-    }
-    return true;
-  };
   bool from_cache = false;
-  std::string cache_note;
-  Expected<Radiometry> radiometry =
-      a.no_cache ? estimateRadiometry(room->mesh, *map, room->pose, room->bounds_min,
-                                      room->bounds_max, options, progress)
-                 : estimateRadiometryCached(room->mesh, *map, room->pose, room->bounds_min,
-                                            room->bounds_max, options, a.project, progress,
-                                            &from_cache, &cache_note);
+  Expected<Radiometry> radiometry = estimateForCommand("render", *room, *map, options, a.project,
+                                                       !a.no_cache, a.quiet, &from_cache);
   if (!radiometry) return fail(a.project.string() + ": " + radiometry.error().message);
-  if (!cache_note.empty()) std::cerr << "relume render: note: cache: " << cache_note << "\n";
   std::cout << "estimate: " << radiometry->lights.lights.size() << " important lights"
             << (from_cache ? " (read from the cache)" : "") << "\n";
 
