@@ -29,5 +29,7 @@ echo "== sanitizer build and tests (ASan + UBSan), at ${SECONDS} s =="
 run_suite build-asan -DCMAKE_BUILD_TYPE=Debug -DRELUME_SANITIZE=ON -DRELUME_BUILD_BENCH=OFF \
   -DRELUME_BUILD_TOOLS=OFF -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
 echo "== fuzzing: every reader for a bounded time (scripts/fuzz.sh), at ${SECONDS} s =="
-bash scripts/fuzz.sh --seconds "${RELUME_FUZZ_SECONDS:-20}" --build build-asan
+# 8 s a target keeps CI under its 30 minutes on 2 cores; the regressions replay in both suites,
+# and longer runs are RELUME_FUZZ_SECONDS=300 bash scripts/test.sh (or scripts/fuzz.sh alone).
+bash scripts/fuzz.sh --seconds "${RELUME_FUZZ_SECONDS:-8}" --build build-asan
 echo "all tests passed in both builds (${SECONDS} s in all)"

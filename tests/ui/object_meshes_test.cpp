@@ -53,10 +53,25 @@ TEST_F(ObjectMeshesTest, ABuiltInShapeIsReadyAtOnce) {
   EXPECT_FALSE(meshes_->busy());
 }
 
+// A million triangles in the optimised build; a fifth of that under the sanitizers, where reading
+// a million takes over two minutes of CI's time and what is tested (the read runs in the
+// background, a poll never waits for it) does not depend on the size.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kBigSegments = 450;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr int kBigSegments = 450;
+#else
+constexpr int kBigSegments = 1000;
+#endif
+#else
+constexpr int kBigSegments = 1000;
+#endif
+
 TEST_F(ObjectMeshesTest, AMillionTriangleFileIsReadInTheBackground) {
   const fs::path file = test::outputDir() / "million.obj";
-  const ObjectMesh big = makeSphereObject(0.5, glm::vec3(0.7f), 1000);
-  ASSERT_GE(big.triangleCount(), 990000);
+  const ObjectMesh big = makeSphereObject(0.5, glm::vec3(0.7f), kBigSegments);
+  ASSERT_GE(big.triangleCount(), kBigSegments * kBigSegments * 99 / 100);
   test::writePlainObj(big, file);
   ObjectSource source;
   source.kind = ObjectSource::Kind::kFile;
