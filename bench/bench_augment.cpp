@@ -92,13 +92,16 @@ bool renderCycles(const fs::path& source, const fs::path& work, int samples, Ima
                   double* seconds) {
   const fs::path out = work / ("cycles-" + std::to_string(samples));
   fs::create_directories(out);
-  // The script renders only the sphere when the empty room's render is there to reuse.
+  // The script renders only the sphere when the other renders are there to reuse: a copy of the
+  // committed fixtures.
   const fs::path fixtures = source / "tests" / "fixtures" / "blender" / "augment";
   std::error_code ec;
-  for (const char* name : {"truth.json", "empty.exr"}) {
-    fs::copy_file(fixtures / name, out / name, fs::copy_options::overwrite_existing, ec);
+  for (const fs::directory_entry& file : fs::directory_iterator(fixtures, ec)) {
+    fs::copy_file(file.path(), out / file.path().filename(), fs::copy_options::overwrite_existing,
+                  ec);
     if (ec) return false;
   }
+  if (ec) return false;
   const std::string command =
       "cd '" + source.string() +
       "' && blender -b --factory-startup -P tools/blender/make_augmentation_fixtures.py -- "
