@@ -132,12 +132,18 @@ float objectOcclusion(int i, vec3 p, float bias) {
   return blocked / 16.0;
 }
 
+// Where p falls in the volume texture's first slab (clamped to the grid's box, so trilinear
+// filtering never mixes two slabs; render_scene.cpp: 18 slabs along z).
+vec3 volumeCoordinate(vec3 p) {
+  vec3 size = vec3(volume_size);
+  vec3 g = clamp((p - volume_origin) / volume_spacing, vec3(0.0), size - 1.0);
+  return (g + 0.5) / vec3(size.x, size.y, size.z * 18.0);
+}
+
 // The radiance arriving at p from direction w, from the volume's irradiance coefficients
 // deconvolved (E_lm / A_l, bands 0 and 1 only: band 2 rings once divided by pi / 4).
 vec3 volumeRadiance(vec3 p, vec3 w, int set) {
-  vec3 size = vec3(volume_size);
-  vec3 g = clamp((p - volume_origin) / volume_spacing, vec3(0.0), size - 1.0);
-  vec3 t = (g + 0.5) / vec3(size.x, size.y, size.z * 18.0);
+  vec3 t = volumeCoordinate(p);
   float slab = 1.0 / 18.0;
   float y[4] = float[](0.282095 / kPi, 0.488603 * w.y * 1.5 / kPi, 0.488603 * w.z * 1.5 / kPi,
                        0.488603 * w.x * 1.5 / kPi);
@@ -151,9 +157,7 @@ vec3 volumeRadiance(vec3 p, vec3 w, int set) {
 // The volume's irradiance for normal n at p: set 0 all light, set 1 all but the important
 // lights (render_scene.cpp: 18 slabs along z).
 vec3 volumeIrradiance(vec3 p, vec3 n, int set) {
-  vec3 size = vec3(volume_size);
-  vec3 g = clamp((p - volume_origin) / volume_spacing, vec3(0.0), size - 1.0);
-  vec3 t = (g + 0.5) / vec3(size.x, size.y, size.z * 18.0);
+  vec3 t = volumeCoordinate(p);
   float slab = 1.0 / 18.0;
   float y[9] = float[](0.282095, 0.488603 * n.y, 0.488603 * n.z, 0.488603 * n.x,
                        1.092548 * n.x * n.y, 1.092548 * n.y * n.z,
@@ -362,6 +366,11 @@ void main() {
 )glsl";
 
 std::string join(const char* a, const char* b, const char* c) { return std::string(a) + b + c; }
+
+/// The lights that get shadow maps: the first `settings.lights` of the scene's (-1: all).
+int shadowedLights(const AugmentSettings& settings, const RenderScene& scene) {
+  return settings.lights < 0 ? scene.lightCount() : std::min(settings.lights, scene.lightCount());
+}
 
 /// The bounding sphere of every object's box, world metres.
 bool objectsSphere(const std::vector<AugmentObject>& objects, glm::vec3* centre, float* radius) {
@@ -769,8 +778,7 @@ AugmentLayers AugmentRenderer::renderLayers(const RenderScene& scene,
       view_targets_->samples != samples) {
     view_targets_ = std::make_unique<Targets>(width, height, samples);
   }
-  const int shadow_count =
-      settings.lights < 0 ? scene.lightCount() : std::min(settings.lights, scene.lightCount());
+  const int shadow_count = shadowedLights(settings, scene);
   beginTimers();
   renderShadowMaps(scene, objects, shadow_count, std::clamp(settings.shadow_resolution, 16, 4096));
   stamp(1);
@@ -826,8 +834,7 @@ void AugmentRenderer::drawPanorama(const RenderScene& scene,
       }
       face_size_ = size;
     }
-    const int shadow_count =
-        settings.lights < 0 ? scene.lightCount() : std::min(settings.lights, scene.lightCount());
+    const int shadow_count = shadowedLights(settings, scene);
     beginTimers();
     renderShadowMaps(scene, objects, shadow_count,
                      std::clamp(settings.shadow_resolution, 16, 4096));
@@ -869,8 +876,7 @@ void AugmentRenderer::drawPanorama(const RenderScene& scene,
   glBindVertexArray(0);
   if (layers_on) {
     stamp(4);
-    endTimers(settings.lights < 0 ? scene.lightCount()
-                                  : std::min(settings.lights, scene.lightCount()));
+    endTimers(shadowedLights(settings, scene));
   }
 }
 

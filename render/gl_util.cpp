@@ -142,6 +142,15 @@ void main() {
 }
 )glsl";
 
+std::vector<float> finitePixels(const Image& image) {
+  std::vector<float> values(image.data(), image.data() + image.pixels.size() * 3);
+  for (float& x : values) {
+    if (std::isnan(x) || x == -INFINITY) x = 0.0f;
+    if (x == INFINITY) x = 65504.0f;
+  }
+  return values;
+}
+
 Expected<uint32_t> createLatlongTexture(const Image& latlong, const std::string& what) {
   const std::string size = std::to_string(latlong.width) + "x" + std::to_string(latlong.height);
   if (latlong.empty() ||
@@ -154,15 +163,12 @@ Expected<uint32_t> createLatlongTexture(const Image& latlong, const std::string&
     return Error{what + ": the lat-long map is " + size + ", larger than GL_MAX_TEXTURE_SIZE " +
                  std::to_string(max_size)};
   }
+  // A copy only when something needs cleaning (a 2048-wide map is 25 MB).
   const float* source = latlong.data();
   std::vector<float> cleaned;
-  const size_t count = latlong.pixels.size() * 3;
-  if (!std::all_of(source, source + count, [](float x) { return std::isfinite(x); })) {
-    cleaned.assign(source, source + count);
-    for (float& x : cleaned) {
-      if (std::isnan(x) || x == -INFINITY) x = 0.0f;
-      if (x == INFINITY) x = 65504.0f;
-    }
+  if (!std::all_of(source, source + latlong.pixels.size() * 3,
+                   [](float x) { return std::isfinite(x); })) {
+    cleaned = finitePixels(latlong);
     source = cleaned.data();
   }
   (void)takeGlErrors("");

@@ -33,17 +33,6 @@ struct GpuLight {
   glm::vec4 radiance;     // rgb
 };
 
-/// Non-finite radiance would spread through filtering and every mip level: NaN and -inf become
-/// 0, +inf the largest half float (as PanoramaRenderer::setEnvironment does).
-std::vector<float> finiteCopy(const Image& image) {
-  std::vector<float> values(image.data(), image.data() + image.pixels.size() * 3);
-  for (float& x : values) {
-    if (std::isnan(x) || x == -INFINITY) x = 0.0f;
-    if (x == INFINITY) x = 65504.0f;
-  }
-  return values;
-}
-
 // The room's distance from a light, per cube face: a distance (not depth) so the lookup needs
 // no projection.
 constexpr const char* kDistanceVertex = R"glsl(#version 450 core
@@ -359,7 +348,7 @@ Expected<std::unique_ptr<ObjectGpuMesh>> ObjectGpuMesh::upload(const ObjectMesh&
     const Image& image = mesh.materials[static_cast<size_t>(range_material[r])].texture;
     if (image.empty()) continue;
     GLuint texture = 0;
-    const std::vector<float> texels = finiteCopy(image);
+    const std::vector<float> texels = gl::finitePixels(image);
     const int levels =
         1 + static_cast<int>(std::floor(std::log2(std::max(image.width, image.height))));
     glCreateTextures(GL_TEXTURE_2D, 1, &texture);
