@@ -33,10 +33,16 @@ layout(location = 22) uniform ivec3 volume_size;
 layout(location = 23) uniform vec3 volume_origin;
 layout(location = 24) uniform vec3 volume_spacing;
 // The objects as occluders of the room's indirect light (render_scene.h ObjectGpuMesh::occluders):
-// xyz centre, w radius; rgb albedo, w the object's index (its layer in object_views); the
-// object's middle, where object_views sees the room from.
-struct Occluder { vec4 centre_radius; vec4 albedo_object; vec4 eye; };
+// xyz centre, w radius; x the object's index (its layer in object_views and its entry in
+// occluding).
+struct Occluder { vec4 centre_radius; ivec4 object; };
 layout(std430, binding = 2) readonly buffer Occluders { Occluder occluders[]; };
+// Per occluding object: its middle (where object_views sees the room from); the radiance arriving
+// there from the volume without the important lights (bands 0 and 1 of E_lm / A_l: band 2 rings
+// once divided by pi / 4); what the object sends back of that light (its mean albedo / pi times
+// the irradiance's 9 coefficients). Constant over a frame: read once on the CPU.
+struct OccludingObject { vec4 eye; vec4 radiance[4]; vec4 own[9]; };
+layout(std430, binding = 3) readonly buffer OccludingObjects { OccludingObject occluding[]; };
 layout(binding = 7) uniform samplerCubeArray object_views;  // the room's distance from each object
 layout(location = 25) uniform int occluder_count;
 
@@ -140,29 +146,26 @@ vec3 volumeCoordinate(vec3 p) {
   return (g + 0.5) / vec3(size.x, size.y, size.z * 18.0);
 }
 
-// The radiance arriving at p from direction w, from the volume's irradiance coefficients
-// deconvolved (E_lm / A_l, bands 0 and 1 only: band 2 rings once divided by pi / 4).
-vec3 volumeRadiance(vec3 p, vec3 w, int set) {
-  vec3 t = volumeCoordinate(p);
-  float slab = 1.0 / 18.0;
-  float y[4] = float[](0.282095 / kPi, 0.488603 * w.y * 1.5 / kPi, 0.488603 * w.z * 1.5 / kPi,
-                       0.488603 * w.x * 1.5 / kPi);
-  vec3 l = vec3(0.0);
-  for (int k = 0; k < 4; ++k) {
-    l += y[k] * textureLod(volume, vec3(t.xy, t.z + float(set * 9 + k) * slab), 0.0).rgb;
-  }
-  return max(l, vec3(0.0));
-}
-
 // The volume's irradiance for normal n at p: set 0 all light, set 1 all but the important
 // lights (render_scene.cpp: 18 slabs along z).
+float[9] shBasis(vec3 n) {
+  return float[](0.282095, 0.488603 * n.y, 0.488603 * n.z, 0.488603 * n.x,
+                 1.092548 * n.x * n.y, 1.092548 * n.y * n.z, 0.315392 * (3.0 * n.z * n.z - 1.0),
+                 1.092548 * n.x * n.z, 0.546274 * (n.x * n.x - n.y * n.y));
+}
+
+// An irradiance from its 9 coefficients (not clamped).
+vec3 irradianceSH(vec4 sh[9], vec3 n) {
+  float y[9] = shBasis(n);
+  vec3 e = vec3(0.0);
+  for (int k = 0; k < 9; ++k) e += y[k] * sh[k].rgb;
+  return e;
+}
+
 vec3 volumeIrradiance(vec3 p, vec3 n, int set) {
   vec3 t = volumeCoordinate(p);
   float slab = 1.0 / 18.0;
-  float y[9] = float[](0.282095, 0.488603 * n.y, 0.488603 * n.z, 0.488603 * n.x,
-                       1.092548 * n.x * n.y, 1.092548 * n.y * n.z,
-                       0.315392 * (3.0 * n.z * n.z - 1.0), 1.092548 * n.x * n.z,
-                       0.546274 * (n.x * n.x - n.y * n.y));
+  float y[9] = shBasis(n);
   vec3 e = vec3(0.0);
   for (int k = 0; k < 9; ++k) {
     e += y[k] * textureLod(volume, vec3(t.xy, t.z + float(set * 9 + k) * slab), 0.0).rgb;
@@ -284,20 +287,24 @@ void main() {
       float sin2 = min(r * r / d2, 1.0);
       // Beyond about 30 radii a sphere hides under 0.1 % of the sky: left out.
       if (cos_r <= 0.0 || sin2 < 1e-3) continue;
-      int o = int(occluders[j].albedo_object.w);
+      int o = occluders[j].object.x;
       if (o != object) {
         object = o;
-        vec3 eye = occluders[j].eye.xyz;
-        vec3 from_object = p - eye;
+        vec3 from_object = p - occluding[o].eye.xyz;
         float dist = length(from_object);
         seen = dist > 0.0 &&
                dist <= texture(object_views, vec4(from_object, float(o))).r + 0.03 + 0.02 * dist;
         if (seen) {
+          // The radiance arriving at p from the object's middle is, along that ray, the radiance
+          // arriving at the middle from the same direction: the volume read there, once a frame.
           vec3 w = -from_object / dist;
+          vec3 l = occluding[o].radiance[0].rgb * 0.282095 +
+                   0.488603 * (occluding[o].radiance[1].rgb * w.y +
+                               occluding[o].radiance[2].rgb * w.z +
+                               occluding[o].radiance[3].rgb * w.x);
           // What the object sends back of the same (indirect) light; its bounce of the
           // important lights is left out, as the paper leaves it out.
-          vec3 own = occluders[j].albedo_object.rgb / kPi * volumeIrradiance(eye, -w, 1);
-          hidden = volumeRadiance(p, w, 1) - own;
+          hidden = max(l, vec3(0.0)) - max(irradianceSH(occluding[o].own, -w), vec3(0.0));
         }
       }
       if (seen) lost += hidden * kPi * sin2 * cos_r;
@@ -415,8 +422,14 @@ constexpr GLint kClipFromWorld = 0, kWorldFromModel = 1, kDiffuse = 2, kSpecular
 /// std430 layout of kCommonGlsl's Occluder.
 struct GpuOccluder {
   glm::vec4 centre_radius{0.0f};
-  glm::vec4 albedo_object{0.0f};
+  glm::ivec4 object{0};
+};
+
+/// std430 layout of kCommonGlsl's OccludingObject.
+struct GpuOccludingObject {
   glm::vec4 eye{0.0f};
+  glm::vec4 radiance[4] = {};
+  glm::vec4 own[9] = {};
 };
 
 /// Objects that block the indirect light (each with its room distance cube): the first ones.
@@ -494,6 +507,7 @@ AugmentRenderer::AugmentRenderer() {
   glCreateVertexArrays(1, &empty_vao_);
   glCreateBuffers(1, &shadow_buffer_);
   glCreateBuffers(1, &occluder_buffer_);
+  glCreateBuffers(1, &occluding_buffer_);
   glCreateQueries(GL_TIMESTAMP, 5, queries_);
 }
 
@@ -505,6 +519,7 @@ AugmentRenderer::~AugmentRenderer() {
   glDeleteVertexArrays(1, &empty_vao_);
   glDeleteBuffers(1, &shadow_buffer_);
   glDeleteBuffers(1, &occluder_buffer_);
+  glDeleteBuffers(1, &occluding_buffer_);
   glDeleteTextures(1, &object_views_);
   glDeleteTextures(1, &shadow_maps_);
   glDeleteRenderbuffers(1, &shadow_depth_);
@@ -541,6 +556,7 @@ void AugmentRenderer::bindCommon(const RenderScene& scene, GLuint program, int l
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, scene.lightBuffer());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, shadow_buffer_);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, occluder_buffer_);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, occluding_buffer_);
   glProgramUniform1i(program, kOccluderCount, occluder_count_);
   glBindTextureUnit(7, object_views_);
   glBindTextureUnit(0, scene.latlongTexture());
@@ -629,25 +645,39 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
 
   // The objects as occluders of the indirect light, and the room each one sees.
   std::vector<GpuOccluder> occluders;
+  std::vector<GpuOccludingObject> occluding;
   std::vector<glm::vec3> eyes;
   for (const AugmentObject& o : objects) {
     if (o.mesh == nullptr || static_cast<int>(eyes.size()) >= kMaxOccludingObjects) continue;
     const float scale = glm::length(glm::vec3(o.world_from_object[0]));
     const glm::vec3 middle = 0.5f * (o.mesh->boundsMin() + o.mesh->boundsMax());
     const glm::vec3 eye = glm::vec3(o.world_from_object * glm::vec4(middle, 1.0f));
+    const int index = static_cast<int>(eyes.size());
     for (const glm::vec4& sphere : o.mesh->occluders()) {
-      const glm::vec3 centre = glm::vec3(o.world_from_object * glm::vec4(glm::vec3(sphere), 1.0f));
-      occluders.push_back({glm::vec4(centre, sphere.w * scale),
-                           glm::vec4(o.mesh->meanAlbedo(), static_cast<float>(eyes.size())),
-                           glm::vec4(eye, 1.0f)});
+      const glm::vec3 at = glm::vec3(o.world_from_object * glm::vec4(glm::vec3(sphere), 1.0f));
+      occluders.push_back({glm::vec4(at, sphere.w * scale), glm::ivec4(index, 0, 0, 0)});
     }
+    // The shaders' lookup of the volume without the important lights, done once: the radiance
+    // (E_lm / A_l: A_0 = pi, A_1 = 2 pi / 3) and the object's own bounce of it.
+    const IrradianceSH sh = scene.volumeCoefficients(eye, /*unimportant_only=*/true);
+    GpuOccludingObject g;
+    g.eye = glm::vec4(eye, 1.0f);
+    for (size_t k = 0; k < 4; ++k) {
+      g.radiance[k] = glm::vec4(sh[k] * (k == 0 ? 1.0f / kPiF : 1.5f / kPiF), 0.0f);
+    }
+    for (size_t k = 0; k < 9; ++k) g.own[k] = glm::vec4(o.mesh->meanAlbedo() / kPiF * sh[k], 0.0f);
+    occluding.push_back(g);
     eyes.push_back(eye);
   }
   occluder_count_ = static_cast<int>(occluders.size());
   if (occluders.empty()) occluders.push_back({});
+  if (occluding.empty()) occluding.push_back({});
   glNamedBufferData(occluder_buffer_,
                     static_cast<GLsizeiptr>(occluders.size() * sizeof(GpuOccluder)),
                     occluders.data(), GL_DYNAMIC_DRAW);
+  glNamedBufferData(occluding_buffer_,
+                    static_cast<GLsizeiptr>(occluding.size() * sizeof(GpuOccludingObject)),
+                    occluding.data(), GL_DYNAMIC_DRAW);
   const int views = std::max(static_cast<int>(eyes.size()), 1);
   if (object_views_layers_ < views) {
     glDeleteTextures(1, &object_views_);

@@ -106,7 +106,7 @@ class AugmentRenderer {
   uint32_t object_program_ = 0, shadow_program_ = 0, depth_program_ = 0, map_program_ = 0,
            panorama_program_ = 0, empty_vao_ = 0;
   uint32_t shadow_maps_ = 0, shadow_depth_ = 0, shadow_fbo_ = 0, shadow_buffer_ = 0;
-  uint32_t occluder_buffer_ = 0, object_views_ = 0;
+  uint32_t occluder_buffer_ = 0, occluding_buffer_ = 0, object_views_ = 0;
   int occluder_count_ = 0, object_views_layers_ = 0;
   int shadow_map_resolution_ = 0, shadow_map_layers_ = 0;
   std::unique_ptr<Targets> view_targets_, face_targets_;

@@ -87,6 +87,11 @@ class RenderScene {
   glm::ivec3 volumeSize() const { return volume_size_; }
   glm::vec3 volumeOrigin() const { return volume_origin_; }
   glm::vec3 volumeSpacing() const { return volume_spacing_; }
+  /// The volume's coefficients at a world point, as the shaders' lookup gives them (trilinear,
+  /// clamped to the grid): for what is constant over a draw, read once on the CPU.
+  IrradianceSH volumeCoefficients(const glm::vec3& point, bool unimportant_only) const {
+    return volume_data_.coefficients(glm::dvec3(point), unimportant_only);
+  }
 
  private:
   RenderScene() = default;
@@ -104,6 +109,7 @@ class RenderScene {
   int room_vertex_count_ = 0;
   glm::ivec3 volume_size_{0};
   glm::vec3 volume_origin_{0.0f}, volume_spacing_{1.0f};
+  IrradianceVolume volume_data_;  // the uploaded volume, for volumeCoefficients
   double build_ms_ = 0.0;
 };
 

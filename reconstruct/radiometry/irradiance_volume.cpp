@@ -286,12 +286,21 @@ bool IrradianceVolumeOptions::check() const {
 
 glm::vec3 IrradianceVolume::irradiance(const glm::dvec3& point_in_world, const glm::dvec3& normal,
                                        bool unimportant_only) const {
+  RELUME_REQUIRE(isFinite(normal), "non-finite normal");
+  // Order-2 SH cannot follow a sharp lamp exactly: its ringing can make the irradiance slightly
+  // negative for normals facing away from a bright source. Irradiance is never negative, so clamp.
+  return glm::max(evaluateIrradianceSH(coefficients(point_in_world, unimportant_only), normal),
+                  glm::vec3(0.0f));
+}
+
+IrradianceSH IrradianceVolume::coefficients(const glm::dvec3& point_in_world,
+                                            bool unimportant_only) const {
   const std::vector<IrradianceSH>& set = unimportant_only ? unimportant : all;
   RELUME_REQUIRE(
       nx >= 1 && ny >= 1 && nz >= 1 &&
           set.size() == static_cast<size_t>(nx) * static_cast<size_t>(ny) * static_cast<size_t>(nz),
       "the volume's grid and its coefficients disagree (or it is empty)");
-  RELUME_REQUIRE(isFinite(point_in_world) && isFinite(normal), "non-finite point or normal");
+  RELUME_REQUIRE(isFinite(point_in_world), "non-finite point");
   // Continuous grid coordinates, clamped to the grid's box: a lookup outside reads the nearest
   // face of the box (the volume spans the room, so that is the nearest wall's inset).
   const glm::ivec3 n(nx, ny, nz);
@@ -325,9 +334,7 @@ glm::vec3 IrradianceVolume::irradiance(const glm::dvec3& point_in_world, const g
     const IrradianceSH& c = set[static_cast<size_t>(index(q.x, q.y, q.z))];
     for (size_t k = 0; k < 9; ++k) sh[k] += static_cast<float>(w) * c[k];
   }
-  // Order-2 SH cannot follow a sharp lamp exactly: its ringing can make the irradiance slightly
-  // negative for normals facing away from a bright source. Irradiance is never negative, so clamp.
-  return glm::max(evaluateIrradianceSH(sh, normal), glm::vec3(0.0f));
+  return sh;
 }
 
 Expected<IrradianceVolume> computeIrradianceVolume(

@@ -72,6 +72,8 @@ struct IrradianceVolume {
   /// to the grid's box); `unimportant_only` reads the second set.
   glm::vec3 irradiance(const glm::dvec3& point_in_world, const glm::dvec3& normal,
                        bool unimportant_only = false) const;
+  /// The coefficients there, trilinear between grid points (clamped to the grid's box).
+  IrradianceSH coefficients(const glm::dvec3& point_in_world, bool unimportant_only = false) const;
 };
 
 /// Computes the volume over [bounds_min, bounds_max] (the room, world metres). `radiosity` is B
