@@ -1,5 +1,6 @@
 #include "app/cli_render.h"
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -227,6 +228,10 @@ Objects stand on their origin, the bottom centre of their bounding box.
                 &A::mode, {{"fast", ShadingMode::kFast}, {"accurate", ShadingMode::kAccurate}},
                 "project", "fast"),
             flag("--before", "the photograph alone (the window's before/after)", &A::before),
+            number("--frames", "N",
+                   "frames rendered (default {default}); the stage timings printed are the "
+                   "median of all but the first, which compiles the shaders",
+                   &A::frames, inRange(2, 1000), "20"),
             object_option("--object", "FILE@X,Y,Z[,YAW[,SCALE]]",
                           "add an OBJ or PLY object (may repeat)", "chair.obj@1,0.5,0,90",
                           parseFileObject),
@@ -323,15 +328,18 @@ int runRender(const RenderProjectArgs& a) {
   settings.before = a.before;
   AugmentRenderer renderer;
 
-  // Two frames: the first compiles the shaders (75-310 ms each on llvmpipe, DESIGN.md section
-  // 6), the second is what a frame of the window costs; its timings are the ones printed.
+  // The first frame compiles the shaders (75-310 ms each on llvmpipe, DESIGN.md section 6); the
+  // others are what a frame of the window costs: their median timings are the ones printed.
   Image image;
+  std::vector<AugmentTimings> timings;
+  std::vector<double> frame_ms;
   const ViewCamera camera = a.view.value_or(project->view.camera);
   PanoramaRenderer viewer;
   if (!a.panorama) {
     if (Status s = viewer.setEnvironment(map->radiance); !s) return fail(s.message());
   }
-  for (int frame = 0; frame < 2; ++frame) {
+  for (int frame = 0; frame < a.frames; ++frame) {
+    const auto frame_start = std::chrono::steady_clock::now();
     if (a.panorama) {
       const glm::ivec2 size =
           a.size.value_or(glm::ivec2((*scene)->mapWidth(), (*scene)->mapHeight()));
@@ -351,16 +359,40 @@ int runRender(const RenderProjectArgs& a) {
       viewer.draw(view, size.x, size.y, layers);
       image = target.readback();
     }
+    if (frame > 0) {
+      timings.push_back(renderer.timings());
+      frame_ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start)
+              .count());
+    }
   }
   if (const std::string errors = takeGlErrors("GL"); !errors.empty()) return fail(errors);
 
-  const AugmentTimings& t = renderer.timings();
-  std::cout << "frame (the second, shaders compiled): " << t.lights << " shadowed lights, "
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  const auto stage = [&](double AugmentTimings::*member) {
+    std::vector<double> v;
+    for (const AugmentTimings& f : timings) v.push_back(f.*member);
+    return median(v);
+  };
+  AugmentTimings t = timings.back();
+  t.shadow_maps_ms = stage(&AugmentTimings::shadow_maps_ms);
+  t.objects_ms = stage(&AugmentTimings::objects_ms);
+  t.shadows_ms = stage(&AugmentTimings::shadows_ms);
+  t.composite_ms = stage(&AugmentTimings::composite_ms);
+  t.total_ms = stage(&AugmentTimings::total_ms);
+  std::cout << (a.frames == 2
+                    ? std::string("frame (the second, shaders compiled): ")
+                    : "frames (median of " + std::to_string(a.frames - 1) + ", shaders compiled): ")
+            << t.lights << " shadowed lights, "
             << (settings.mode == ShadingMode::kFast ? "fast" : "accurate") << "; GPU shadow maps "
             << fixed(t.shadow_maps_ms, 2) << " ms, objects " << fixed(t.objects_ms, 2)
             << " ms, shadows " << fixed(t.shadows_ms, 2) << " ms, composite "
             << fixed(t.composite_ms, 2) << " ms (GPU, timer queries), total "
-            << fixed(t.total_ms, 2) << " ms\n";
+            << fixed(t.total_ms, 2) << " ms; the frame with its read-back "
+            << fixed(median(frame_ms), 1) << " ms (wall clock)\n";
   const bool eight_bit = lowerExtension(a.output) == ".png";
   const ToneMap tone = eight_bit ? toneFor(project->view.tone, a.exposure, image, a.panorama,
                                            a.panorama ? "the panorama" : "the view")

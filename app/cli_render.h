@@ -25,6 +25,7 @@ struct RenderProjectArgs {
   std::optional<int> lights;       // unset: the project's
   std::optional<ShadingMode> mode;
   bool before = false;
+  int frames = 2;  // rendered; the timings printed are the median of all but the first
   /// Objects given here, in the room's frame, added to the project's.
   std::vector<PlacedObject> objects;
   std::vector<std::pair<std::string, std::string>> object_texts;  // option, as given

@@ -212,7 +212,7 @@ std::string benchAugment(const BenchContext& context) {
       AugmentSettings settings;
       settings.lights = n;
       settings.mode = mode;
-      Row row{n, mode, {}, {}};
+      Row row{n, mode, {}, {0.0, 0.0}, {}};
       // The error, on the panorama.
       RenderTarget panorama(map.radiance.width, map.radiance.height);
       panorama.bind();
@@ -273,8 +273,9 @@ std::string benchAugment(const BenchContext& context) {
   const ErrorFigures nothing = errorsOf(map.radiance, cycles_truth, regions);
   Table table({"shading", "lights",
                "shadow error (doing nothing " + format(nothing.shadow, 5) + ")", "object error",
-               "400x400 frame (ms)", "fps", "1280x720 frame (ms)", "fps",
-               "Cycles to the same shadow error (s)", "Cycles / Relume 400x400"});
+               "400x400 frame (ms)", "fps", "400x400 GPU maps / objects / shadows (ms)",
+               "1280x720 frame (ms)", "fps", "Cycles to the same shadow error (s)",
+               "Cycles / Relume 400x400"});
   for (const Row& r : rows) {
     const double cycles = cyclesSecondsFor(r.error.shadow, sweep);
     table.addRow({r.mode == ShadingMode::kFast ? "fast" : "accurate", std::to_string(r.lights),

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <epoxy/gl.h>
@@ -32,19 +33,22 @@ layout(location = 21) uniform int shadow_count;  // the first lights, with the o
 layout(location = 22) uniform ivec3 volume_size;
 layout(location = 23) uniform vec3 volume_origin;
 layout(location = 24) uniform vec3 volume_spacing;
-// The objects as occluders of the room's indirect light (render_scene.h ObjectGpuMesh::occluders):
-// xyz centre, w radius; x the object's index (its layer in object_views and its entry in
-// occluding).
-struct Occluder { vec4 centre_radius; ivec4 object; };
-layout(std430, binding = 2) readonly buffer Occluders { Occluder occluders[]; };
-// Per occluding object: its middle (where object_views sees the room from); the radiance arriving
-// there from the volume without the important lights (bands 0 and 1 of E_lm / A_l: band 2 rings
-// once divided by pi / 4); what the object sends back of that light (its mean albedo / pi times
-// the irradiance's 9 coefficients). Constant over a frame: read once on the CPU.
-struct OccludingObject { vec4 eye; vec4 radiance[4]; vec4 own[9]; };
+// The objects as occluders of the room's indirect light: their spheres (render_scene.h
+// ObjectGpuMesh::occluders; xyz centre, w radius), each object's consecutive.
+layout(std430, binding = 2) readonly buffer Occluders { vec4 occluders[]; };
+// Per occluding object (its layer in object_views): its middle, where object_views sees the room
+// from; its bounding sphere; the one sphere that stands for all of its spheres from afar (their
+// r^2-weighted centre, the radius of their summed r^2); its spheres' first index and count; the
+// radiance arriving at the middle from the volume without the important lights (bands 0 and 1 of
+// E_lm / A_l: band 2 rings once divided by pi / 4); what the object sends back of that light (its
+// mean albedo / pi times the irradiance's 9 coefficients). Constant over a frame: read once on
+// the CPU.
+struct OccludingObject {
+  vec4 eye; vec4 bound; vec4 far_sphere; ivec4 spheres; vec4 radiance[4]; vec4 own[9];
+};
 layout(std430, binding = 3) readonly buffer OccludingObjects { OccludingObject occluding[]; };
 layout(binding = 7) uniform samplerCubeArray object_views;  // the room's distance from each object
-layout(location = 25) uniform int occluder_count;
+layout(location = 25) uniform int occluding_count;
 
 const float kPi = 3.14159265358979;
 const float kLightLift = 0.01;  // render_scene.cpp
@@ -203,6 +207,7 @@ layout(location = 6) uniform int accurate;
 layout(location = 7) uniform vec3 eye;
 layout(location = 8) uniform mat3 probe_from_world;
 layout(location = 9) uniform float self_bias;
+layout(location = 10) uniform int glossy;  // 1 where the material has a specular colour
 layout(binding = 0) uniform sampler2D latlong;
 layout(binding = 4) uniform sampler2D albedo_map;
 in vec3 world;
@@ -223,23 +228,22 @@ void main() {
   vec3 n = normalize(world_normal);
   vec3 v = normalize(eye - world);
   if (dot(n, v) < 0.0) n = -n;  // open meshes and the inside of an object: both sides shade
+  // Optional work sits in loops, not ifs: a software rasterizer (llvmpipe) runs both sides of an
+  // if for its whole block of pixels, texture reads included, but skips a loop no pixel enters.
   vec3 albedo = diffuse;
   // A texture replaces the MTL's Kd (object_mesh.h), as the furniture's own program shows it.
-  if (textured != 0) albedo = texture(albedo_map, vec2(extra.x, 1.0 - extra.y)).rgb;
-  vec3 e;
-  if (accurate != 0) {
-    e = volumeIrradiance(world, n, 1);
-    vec3 p = world + self_bias * n;
-    for (int i = 0; i < light_count; ++i) {
-      vec3 ei = lightIrradiance(i, world, n);
-      if (ei == vec3(0.0)) continue;
-      e += ei * realVisibility(i, p) * (1.0 - objectOcclusion(i, p, self_bias));
-    }
-  } else {
-    e = volumeIrradiance(world, n, 0);
+  for (int t = 0; t < textured; ++t) albedo = texture(albedo_map, vec2(extra.x, 1.0 - extra.y)).rgb;
+  // Fast: all the volume's light. Accurate: the volume without the important lights, and each of
+  // them with its visibility (light_count is 0 when fast).
+  vec3 e = volumeIrradiance(world, n, accurate != 0 ? 1 : 0);
+  vec3 p = world + self_bias * n;
+  for (int i = 0; i < light_count; ++i) {
+    vec3 ei = lightIrradiance(i, world, n);
+    if (ei == vec3(0.0)) continue;
+    e += ei * realVisibility(i, p) * (1.0 - objectOcclusion(i, p, self_bias));
   }
   vec3 c = albedo / kPi * e;
-  if (any(greaterThan(specular, vec3(0.0)))) {
+  for (int g = 0; g < glossy; ++g) {
     float levels = float(textureQueryLevels(latlong));
     c += specular * environment(reflect(-v, n), roughness * (levels - 1.0));
   }
@@ -256,11 +260,22 @@ layout(location = 0) out vec4 colour;
 )glsl";
 
 constexpr const char* kShadowFragmentMain = R"glsl(
+// sin^2 cos of a sphere (xyz centre, w radius) seen from a receiver; 0 behind it or under 0.1 % of
+// the sky.
+float sphereWeight(vec4 sphere, vec3 p, vec3 n) {
+  vec3 dc = sphere.xyz - p;
+  float d2 = dot(dc, dc);
+  if (!(d2 > 0.0)) return 0.0;
+  float cos_r = dot(n, dc) * inversesqrt(d2);
+  float sin2 = min(sphere.w * sphere.w / d2, 1.0);
+  return cos_r > 0.0 && sin2 >= 1e-3 ? sin2 * cos_r : 0.0;
+}
+
 void main() {
   vec3 rho = extra;
   vec3 n = normalize(world_normal);
   vec3 lost = vec3(0.0);
-  if (rho != vec3(0.0) && (shadow_count > 0 || occluder_count > 0)) {
+  if (rho != vec3(0.0) && (shadow_count > 0 || occluding_count > 0)) {
     vec3 p = world + 0.005 * n;
     for (int i = 0; i < shadow_count; ++i) {
       vec3 ei = lightIrradiance(i, world, n);
@@ -271,43 +286,39 @@ void main() {
     }
     // The indirect light the objects hide, as spheres (uniform radiance over each: E = L pi
     // sin^2(alpha) cos), less the indirect light they send back; only from objects that see the
-    // receiver.
-    // Per object (its occluders are consecutive): whether it sees the receiver, and the net
-    // radiance it hides, taken once in the direction of its middle.
-    int object = -1;
-    bool seen = false;
-    vec3 hidden = vec3(0.0);
-    for (int j = 0; j < occluder_count; ++j) {
-      vec3 dc = occluders[j].centre_radius.xyz - world;
-      float r = occluders[j].centre_radius.w;
-      float d2 = dot(dc, dc);
-      if (!(d2 > 0.0)) continue;
-      float d = sqrt(d2);
-      float cos_r = dot(n, dc) / d;
-      float sin2 = min(r * r / d2, 1.0);
-      // Beyond about 30 radii a sphere hides under 0.1 % of the sky: left out.
-      if (cos_r <= 0.0 || sin2 < 1e-3) continue;
-      int o = occluders[j].object.x;
-      if (o != object) {
-        object = o;
+    // receiver. Beyond about 30 radii a sphere hides under 0.1 % of the sky: left out. Beyond
+    // three of its bounding radii an object's spheres are summed as one (their sum's error there
+    // is second order in the object's size over the distance).
+    for (int o = 0; o < occluding_count; ++o) {
+      vec3 db = occluding[o].bound.xyz - world;
+      bool near = dot(db, db) < 9.0 * occluding[o].bound.w * occluding[o].bound.w;
+      float weight = 0.0;  // sum of sin^2 cos over what the object hides
+      // Near: every sphere, in a loop the far pixels do not enter.
+      int first = occluding[o].spheres.x;
+      int last = near ? first + occluding[o].spheres.y : first;
+      for (int j = first; j < last; ++j) weight += sphereWeight(occluders[j], world, n);
+      if (!near) weight = sphereWeight(occluding[o].far_sphere, world, n);
+      // Whether the object sees the receiver, and what it hides there: once, where it hides
+      // something (a loop the other pixels do not enter).
+      for (int k = 0; k < (weight > 0.0 ? 1 : 0); ++k) {
         vec3 from_object = p - occluding[o].eye.xyz;
         float dist = length(from_object);
-        seen = dist > 0.0 &&
-               dist <= texture(object_views, vec4(from_object, float(o))).r + 0.03 + 0.02 * dist;
-        if (seen) {
-          // The radiance arriving at p from the object's middle is, along that ray, the radiance
-          // arriving at the middle from the same direction: the volume read there, once a frame.
-          vec3 w = -from_object / dist;
-          vec3 l = occluding[o].radiance[0].rgb * 0.282095 +
-                   0.488603 * (occluding[o].radiance[1].rgb * w.y +
-                               occluding[o].radiance[2].rgb * w.z +
-                               occluding[o].radiance[3].rgb * w.x);
-          // What the object sends back of the same (indirect) light; its bounce of the
-          // important lights is left out, as the paper leaves it out.
-          hidden = max(l, vec3(0.0)) - max(irradianceSH(occluding[o].own, -w), vec3(0.0));
+        if (!(dist > 0.0 &&
+              dist <= texture(object_views, vec4(from_object, float(o))).r + 0.03 + 0.02 * dist)) {
+          continue;
         }
+        // The radiance arriving at p from the object's middle is, along that ray, the radiance
+        // arriving at the middle from the same direction: the volume read there, once a frame.
+        vec3 w = -from_object / dist;
+        vec3 l = occluding[o].radiance[0].rgb * 0.282095 +
+                 0.488603 * (occluding[o].radiance[1].rgb * w.y +
+                             occluding[o].radiance[2].rgb * w.z +
+                             occluding[o].radiance[3].rgb * w.x);
+        // What the object sends back of the same (indirect) light; its bounce of the important
+        // lights is left out, as the paper leaves it out.
+        vec3 hidden = max(l, vec3(0.0)) - max(irradianceSH(occluding[o].own, -w), vec3(0.0));
+        lost += hidden * kPi * weight;
       }
-      if (seen) lost += hidden * kPi * sin2 * cos_r;
     }
   }
   colour = vec4(rho / kPi * lost, 0.0);
@@ -401,6 +412,36 @@ bool objectsSphere(const std::vector<AugmentObject>& objects, glm::vec3* centre,
   return true;
 }
 
+/// The pixels (x0, y0, x1, y1, GL's lower-left origin) the objects can cover in a view: their
+/// boxes' corners projected, widened by a pixel for the multisampling; the whole view when a
+/// corner lies behind the eye (the eye inside or beside an object).
+glm::ivec4 objectsPixels(const std::vector<AugmentObject>& objects,
+                         const glm::mat4& clip_from_world, int width, int height) {
+  const glm::ivec4 whole(0, 0, width, height);
+  glm::vec2 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (const AugmentObject& o : objects) {
+    if (o.mesh == nullptr) continue;
+    const glm::vec3 a = o.mesh->boundsMin(), b = o.mesh->boundsMax();
+    for (int corner = 0; corner < 8; ++corner) {
+      const glm::vec3 p((corner & 1) ? b.x : a.x, (corner & 2) ? b.y : a.y,
+                        (corner & 4) ? b.z : a.z);
+      const glm::vec4 clip = clip_from_world * (o.world_from_object * glm::vec4(p, 1.0f));
+      if (!(clip.w > 1e-3f)) return whole;
+      const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+      lo = glm::min(lo, ndc);
+      hi = glm::max(hi, ndc);
+    }
+  }
+  if (lo.x > hi.x) return glm::ivec4(0);
+  const auto pixel = [](float ndc, int size) {
+    return static_cast<int>(std::clamp((ndc * 0.5f + 0.5f) * static_cast<float>(size), -1.0f,
+                                       static_cast<float>(size) + 1.0f));
+  };
+  return glm::ivec4(std::max(pixel(lo.x, width) - 1, 0), std::max(pixel(lo.y, height) - 1, 0),
+                    std::min(pixel(hi.x, width) + 2, width),
+                    std::min(pixel(hi.y, height) + 2, height));
+}
+
 /// std430 layout of kCommonGlsl's ShadowMap.
 struct GpuShadowMap {
   glm::mat4 clip_from_world{1.0f};
@@ -417,17 +458,15 @@ glm::vec3 anyPerpendicular(const glm::vec3& w) {
 constexpr GLint kClipFromWorld = 0, kWorldFromModel = 1, kDiffuse = 2, kSpecular = 3,
                 kRoughness = 4, kTextured = 5, kAccurate = 6, kEye = 7, kProbeFromWorld = 8,
                 kSelfBias = 9, kLightCount = 20, kShadowCount = 21, kVolumeSize = 22,
-                kVolumeOrigin = 23, kVolumeSpacing = 24, kOccluderCount = 25;
+                kVolumeOrigin = 23, kVolumeSpacing = 24, kOccludingCount = 25, kGlossy = 10;
 
 /// std430 layout of kCommonGlsl's Occluder.
-struct GpuOccluder {
-  glm::vec4 centre_radius{0.0f};
-  glm::ivec4 object{0};
-};
-
 /// std430 layout of kCommonGlsl's OccludingObject.
 struct GpuOccludingObject {
   glm::vec4 eye{0.0f};
+  glm::vec4 bound{0.0f};
+  glm::vec4 far_sphere{0.0f};
+  glm::ivec4 spheres{0};
   glm::vec4 radiance[4] = {};
   glm::vec4 own[9] = {};
 };
@@ -557,7 +596,7 @@ void AugmentRenderer::bindCommon(const RenderScene& scene, GLuint program, int l
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, shadow_buffer_);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, occluder_buffer_);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, occluding_buffer_);
-  glProgramUniform1i(program, kOccluderCount, occluder_count_);
+  glProgramUniform1i(program, kOccludingCount, occluding_count_);
   glBindTextureUnit(7, object_views_);
   glBindTextureUnit(0, scene.latlongTexture());
   glBindTextureUnit(1, scene.realShadowTexture());
@@ -644,7 +683,7 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
                     maps.data(), GL_DYNAMIC_DRAW);
 
   // The objects as occluders of the indirect light, and the room each one sees.
-  std::vector<GpuOccluder> occluders;
+  std::vector<glm::vec4> occluders;
   std::vector<GpuOccludingObject> occluding;
   std::vector<glm::vec3> eyes;
   for (const AugmentObject& o : objects) {
@@ -652,16 +691,31 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     const float scale = glm::length(glm::vec3(o.world_from_object[0]));
     const glm::vec3 middle = 0.5f * (o.mesh->boundsMin() + o.mesh->boundsMax());
     const glm::vec3 eye = glm::vec3(o.world_from_object * glm::vec4(middle, 1.0f));
-    const int index = static_cast<int>(eyes.size());
+    GpuOccludingObject g;
+    g.eye = glm::vec4(eye, 1.0f);
+    g.spheres = glm::ivec4(static_cast<int>(occluders.size()),
+                           static_cast<int>(o.mesh->occluders().size()), 0, 0);
+    // The spheres, and the one that stands for them from afar: the r^2-weighted centre, the
+    // summed r^2 (what their sum of r^2 / d^2 tends to).
+    glm::vec3 weighted(0.0f);
+    float r2 = 0.0f;
     for (const glm::vec4& sphere : o.mesh->occluders()) {
       const glm::vec3 at = glm::vec3(o.world_from_object * glm::vec4(glm::vec3(sphere), 1.0f));
-      occluders.push_back({glm::vec4(at, sphere.w * scale), glm::ivec4(index, 0, 0, 0)});
+      const float r = sphere.w * scale;
+      occluders.emplace_back(at, r);
+      weighted += r * r * at;
+      r2 += r * r;
     }
+    g.far_sphere = r2 > 0.0f ? glm::vec4(weighted / r2, std::sqrt(r2)) : glm::vec4(eye, 0.0f);
+    // The bounding sphere of the spheres (the near region is three of its radii).
+    float bound = 0.0f;
+    for (size_t k = static_cast<size_t>(g.spheres.x); k < occluders.size(); ++k) {
+      bound = std::max(bound, glm::distance(glm::vec3(occluders[k]), eye) + occluders[k].w);
+    }
+    g.bound = glm::vec4(eye, bound);
     // The shaders' lookup of the volume without the important lights, done once: the radiance
     // (E_lm / A_l: A_0 = pi, A_1 = 2 pi / 3) and the object's own bounce of it.
     const IrradianceSH sh = scene.volumeCoefficients(eye, /*unimportant_only=*/true);
-    GpuOccludingObject g;
-    g.eye = glm::vec4(eye, 1.0f);
     for (size_t k = 0; k < 4; ++k) {
       g.radiance[k] = glm::vec4(sh[k] * (k == 0 ? 1.0f / kPiF : 1.5f / kPiF), 0.0f);
     }
@@ -669,11 +723,10 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     occluding.push_back(g);
     eyes.push_back(eye);
   }
-  occluder_count_ = static_cast<int>(occluders.size());
-  if (occluders.empty()) occluders.push_back({});
+  occluding_count_ = static_cast<int>(occluding.size());
+  if (occluders.empty()) occluders.emplace_back(0.0f);
   if (occluding.empty()) occluding.push_back({});
-  glNamedBufferData(occluder_buffer_,
-                    static_cast<GLsizeiptr>(occluders.size() * sizeof(GpuOccluder)),
+  glNamedBufferData(occluder_buffer_, static_cast<GLsizeiptr>(occluders.size() * sizeof(glm::vec4)),
                     occluders.data(), GL_DYNAMIC_DRAW);
   glNamedBufferData(occluding_buffer_,
                     static_cast<GLsizeiptr>(occluding.size() * sizeof(GpuOccludingObject)),
@@ -707,12 +760,16 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
   const glm::mat4 clip_from_world = projection * view_from_world;
   const glm::mat3 probe_from_world = glm::transpose(glm::mat3(scene.pose().world_from_probe));
 
-  // 2. Overlay: the room's depth, then the objects shaded, multisampled.
+  // 2. Overlay: the room's depth, then the objects shaded, multisampled; only where the objects
+  // can be (the rest of the overlay is cleared to nothing).
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.msaa_fbo);
   glViewport(0, 0, face.width, face.height);
   const float clear[4] = {0.0f, 0.0f, 0.0f, 0.0f}, one = 1.0f;
   glClearNamedFramebufferfv(t.msaa_fbo, GL_COLOR, 0, clear);
   glClearNamedFramebufferfv(t.msaa_fbo, GL_DEPTH, 0, &one);
+  const glm::ivec4 box = objectsPixels(objects, clip_from_world, face.width, face.height);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(box.x, box.y, std::max(box.z - box.x, 0), std::max(box.w - box.y, 0));
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDisable(GL_BLEND);
@@ -749,11 +806,14 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
       glProgramUniform3fv(object_program_, kSpecular, 1, &r.specular[0]);
       glProgramUniform1f(object_program_, kRoughness, r.roughness);
       glProgramUniform1i(object_program_, kTextured, r.texture != 0 ? 1 : 0);
+      glProgramUniform1i(object_program_, kGlossy,
+                         glm::any(glm::greaterThan(r.specular, glm::vec3(0.0f))) ? 1 : 0);
       if (r.texture != 0) glBindTextureUnit(4, r.texture);
       glDrawArrays(GL_TRIANGLES, r.first, r.count);
     }
   }
   glBindVertexArray(0);
+  glDisable(GL_SCISSOR_TEST);
   glBlitNamedFramebuffer(t.msaa_fbo, overlay_fbo, 0, 0, face.width, face.height, 0, 0, face.width,
                          face.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   stamp(2);
@@ -774,7 +834,7 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
   }
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glBindVertexArray(0);
-  if (shadow_count > 0 || occluder_count_ > 0) {
+  if (shadow_count > 0 || occluding_count_ > 0) {
     bindCommon(scene, shadow_program_, light_count, shadow_count);
     glUseProgram(shadow_program_);
     glProgramUniformMatrix4fv(shadow_program_, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);

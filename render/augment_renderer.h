@@ -107,7 +107,7 @@ class AugmentRenderer {
            panorama_program_ = 0, empty_vao_ = 0;
   uint32_t shadow_maps_ = 0, shadow_depth_ = 0, shadow_fbo_ = 0, shadow_buffer_ = 0;
   uint32_t occluder_buffer_ = 0, occluding_buffer_ = 0, object_views_ = 0;
-  int occluder_count_ = 0, object_views_layers_ = 0;
+  int occluding_count_ = 0, object_views_layers_ = 0;
   int shadow_map_resolution_ = 0, shadow_map_layers_ = 0;
   std::unique_ptr<Targets> view_targets_, face_targets_;
   uint32_t face_overlay_ = 0, face_shadow_ = 0;

@@ -203,17 +203,20 @@ Status RenderScene::uploadVolume(const IrradianceVolume& volume) {
   volume_data_.nz = volume.nz;
   volume_data_.all = volume.all;
   volume_data_.unimportant = volume.unimportant;
-  std::vector<glm::vec3> texels(count * 18);
+  // RGBA, not RGB: llvmpipe filters four-channel float texels several times faster.
+  std::vector<glm::vec4> texels(count * 18);
   for (int set = 0; set < 2; ++set) {
     const std::vector<IrradianceSH>& sh = set == 0 ? volume.all : volume.unimportant;
     for (int k = 0; k < 9; ++k) {
       const size_t slab = static_cast<size_t>(set * 9 + k) * count;
-      for (size_t i = 0; i < count; ++i) texels[slab + i] = sh[i][static_cast<size_t>(k)];
+      for (size_t i = 0; i < count; ++i) {
+        texels[slab + i] = glm::vec4(sh[i][static_cast<size_t>(k)], 0.0f);
+      }
     }
   }
   glCreateTextures(GL_TEXTURE_3D, 1, &volume_);
-  glTextureStorage3D(volume_, 1, GL_RGB32F, volume.nx, volume.ny, volume.nz * 18);
-  glTextureSubImage3D(volume_, 0, 0, 0, 0, volume.nx, volume.ny, volume.nz * 18, GL_RGB, GL_FLOAT,
+  glTextureStorage3D(volume_, 1, GL_RGBA32F, volume.nx, volume.ny, volume.nz * 18);
+  glTextureSubImage3D(volume_, 0, 0, 0, 0, volume.nx, volume.ny, volume.nz * 18, GL_RGBA, GL_FLOAT,
                       texels.data());
   glTextureParameteri(volume_, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTextureParameteri(volume_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
