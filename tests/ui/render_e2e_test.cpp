@@ -41,11 +41,22 @@ class RenderE2E : public test::WindowTest {
     click(window, *anchor("menu: Render button"));
     return waitCount("render: scene ready (", times, 120s);
   }
-  // A drag that starts on an object or a handle: the pointer rests there first, so that the
-  // frame before the press knows the left button is render mode's, not the view's.
+  // A drag that starts on an object or a handle: the pointer rests there until a frame has seen
+  // it, so that the frame before the press knows the left button is render mode's, not the
+  // view's.
   void dragObject(const std::string& window, glm::ivec2 from, glm::ivec2 to) {
     x_->xdotool({"mousemove", "--window", window, std::to_string(from.x), std::to_string(from.y),
                  "sleep", "0.4"});
+    // A frame (up to seconds under the sanitizers) has seen the pointer on the object.
+    EXPECT_TRUE(test::waitUntil(
+        [&] {
+          const std::string out = log();
+          const size_t last = out.rfind("render: pointer ");
+          return last != std::string::npos && out.compare(last, 19, "render: pointer on ") == 0;
+        },
+        60s))
+        << "the pointer at " << from.x << "," << from.y << " is not on an object or handle:\n"
+        << log();
     drag(window, from, to);
   }
 };

@@ -291,6 +291,10 @@ void RenderMode::input(Frame& frame) {
     drag_ = Drag::kNone;
     hover_ = false;
   }
+  // For the window tests: a press waits until a frame has seen the pointer there (a slow frame
+  // can hold the pointer's arrival and the press together).
+  services_.log.place("render hover", hover_ ? "render: pointer on an object or a handle"
+                                             : "render: pointer off the objects");
   if (drag_ != Drag::kNone) {
     frame.gesture_active = true;
     frame.merge_key = "render drag " + drag_name_;
