@@ -2,8 +2,9 @@
 // radiometry test room (tools/blender/make_radiometry_room.py) rendered by Cycles with a diffuse
 // sphere and with the bundled armchair added (tools/blender/make_augmentation_fixtures.py), from
 // the probe position, as panoramas. Relume renders the same augmentations from the unaugmented
-// probe (Cycles' own render of the empty room at the same size and seed) with the exact mesh
-// imported, and the errors are compared with those of doing nothing, solid-angle weighted:
+// probe (Cycles' own render of the empty room at the same size and seed), with the exact mesh
+// imported and with the room modelled from picks (support/blender_rooms.h), and the errors are
+// compared with those of doing nothing, solid-angle weighted:
 //   - in the shadow region (where the truth differs from the unaugmented probe): at most a third
 //     of doing nothing's mean absolute luminance error;
 //   - on the object (its fully covered pixels): the mean luminance within 10 % of the truth's;
@@ -21,6 +22,8 @@
 
 #include "reconstruct/io/hdr_io.h"
 #include "reconstruct/model/mesh_import.h"
+#include "reconstruct/model/room_mesh.h"
+#include "reconstruct/model/room_solve.h"
 #include "reconstruct/probe/latlong.h"
 #include "reconstruct/radiometry/radiometry.h"
 #include "reconstruct/scene/augmentation.h"
@@ -28,6 +31,7 @@
 #include "render/gl_context.h"
 #include "render/render_scene.h"
 #include "render/render_target.h"
+#include "support/blender_rooms.h"
 #include "support/test_support.h"
 
 namespace relume {
@@ -61,31 +65,58 @@ struct Room {
   Radiometry radiometry;
 };
 
-const Room& room() {
+/// The room of `mesh` seen from `pose`, estimated from the unaugmented probe.
+std::unique_ptr<Room> estimatedRoom(RoomMesh mesh, const ProbePose& pose) {
+  auto room = std::make_unique<Room>();
+  room->mesh = std::move(mesh);
+  room->map.radiance = fixture("empty.exr");
+  room->map.confidence = ScalarImage(room->map.radiance.width, room->map.radiance.height, 1.0f);
+  room->pose = pose;
+  glm::dvec3 lo(1e9), hi(-1e9);
+  for (const auto& v : room->mesh.mesh.vertices()) {
+    const auto& p = room->mesh.mesh.point(v);
+    lo = glm::min(lo, glm::dvec3(p[0], p[1], p[2]));
+    hi = glm::max(hi, glm::dvec3(p[0], p[1], p[2]));
+  }
+  const RadiometryOptions options;  // a new project's
+  Expected<Radiometry> estimate =
+      estimateRadiometry(room->mesh, room->map, room->pose, lo, hi, options);
+  EXPECT_TRUE(estimate.ok()) << estimate.error().message;
+  if (!estimate) return room;
+  std::printf(
+      "estimate: %zu important lights carrying %.1f %% of the direct light (%d candidates)\n",
+      estimate->lights.lights.size(), 100.0 * estimate->lights.carried_share,
+      estimate->lights.candidates);
+  room->radiometry = std::move(estimate).value();
+  return room;
+}
+
+/// The exact mesh imported, the probe where Cycles' camera was.
+const Room& importedRoom() {
   static const std::unique_ptr<Room> r = [] {
-    auto room = std::make_unique<Room>();
     Expected<RoomMesh> mesh = importRoomMesh(test::fixturePath("blender/radiometry_room/room.obj"));
     EXPECT_TRUE(mesh.ok()) << mesh.error().message;
-    room->mesh = std::move(mesh).value();
-    room->map.radiance = fixture("empty.exr");
-    room->map.confidence = ScalarImage(room->map.radiance.width, room->map.radiance.height, 1.0f);
-    room->pose.centre_in_world = vec3(truth()["probe"]["position_m"]);
-    glm::dvec3 lo(1e9), hi(-1e9);
-    for (const auto& v : room->mesh.mesh.vertices()) {
-      const auto& p = room->mesh.mesh.point(v);
-      lo = glm::min(lo, glm::dvec3(p[0], p[1], p[2]));
-      hi = glm::max(hi, glm::dvec3(p[0], p[1], p[2]));
-    }
-    const RadiometryOptions options;  // a new project's
-    Expected<Radiometry> estimate =
-        estimateRadiometry(room->mesh, room->map, room->pose, lo, hi, options);
-    std::printf(
-        "estimate: %zu important lights carrying %.1f %% of the direct light (%d candidates)\n",
-        estimate->lights.lights.size(), 100.0 * estimate->lights.carried_share,
-        estimate->lights.candidates);
-    EXPECT_TRUE(estimate.ok()) << estimate.error().message;
-    room->radiometry = std::move(estimate).value();
-    return room;
+    ProbePose pose;
+    pose.centre_in_world = vec3(truth()["probe"]["position_m"]);
+    return estimatedRoom(std::move(mesh).value(), pose);
+  }();
+  return *r;
+}
+
+/// The room modelled from exact picks and solved: its own mesh, probe height and pose (the
+/// Blender scene's frame, to the solver's precision).
+const Room& modelledRoom() {
+  static const std::unique_ptr<Room> r = [] {
+    std::ifstream in(test::fixturePath("blender/radiometry_room/truth.json"));
+    const Project project = test::modelledBlenderRoom(json::parse(in));
+    Expected<RoomSolution> solution = solveRoom(project.roomInputs());
+    EXPECT_TRUE(solution.ok()) << solution.error().message;
+    Expected<RoomMesh> mesh = buildRoomMesh(*solution, project.primitives, project.materials);
+    EXPECT_TRUE(mesh.ok()) << mesh.error().message;
+    ProbePose pose;
+    pose.centre_in_world = probeCentre(*solution);
+    pose.world_from_probe = solution->world_from_probe;
+    return estimatedRoom(std::move(mesh).value(), pose);
   }();
   return *r;
 }
@@ -114,9 +145,9 @@ struct Errors {
 };
 
 /// Renders `object` into the room and compares with the truth `name`.exr by region.
-Errors compareAugmentation(const std::string& name, const PlacedObject& placed,
-                           const ObjectMesh& mesh, ShadingMode mode, Image* rendered) {
-  const Room& r = room();
+Errors compareAugmentation(const Room& r, const std::string& label, const std::string& name,
+                           const PlacedObject& placed, const ObjectMesh& mesh, ShadingMode mode,
+                           Image* rendered) {
   auto context = createHeadlessContext();
   EXPECT_TRUE(context.ok()) << context.error().message;
   auto scene = RenderScene::build(r.mesh, r.radiometry, r.map.radiance, r.pose);
@@ -153,12 +184,12 @@ Errors compareAugmentation(const std::string& name, const PlacedObject& placed,
       "%s (%s): object %.4f sr mean %.4f vs truth %.4f (%+.1f %%); shadow %.4f sr mean %.4f vs "
       "truth %.4f (unaugmented %.4f), error %.5f, doing nothing %.5f (ratio %.2f); whole error "
       "%.5f, doing nothing %.5f\n",
-      name.c_str(), mode == ShadingMode::kFast ? "fast" : "accurate", e.object.solid_angle_sr,
+      label.c_str(), mode == ShadingMode::kFast ? "fast" : "accurate", e.object.solid_angle_sr,
       e.object.relume_mean, e.object.truth_mean,
       100.0 * (e.object.relume_mean / e.object.truth_mean - 1.0), e.shadow.solid_angle_sr,
       e.shadow.relume_mean, e.shadow.truth_mean, e.shadow.nothing_mean, e.shadow.relume,
       e.shadow.nothing, e.shadow.relume / e.shadow.nothing, e.whole.relume, e.whole.nothing);
-  const std::string key = name + (mode == ShadingMode::kFast ? "_fast" : "_accurate");
+  const std::string key = label + (mode == ShadingMode::kFast ? "_fast" : "_accurate");
   test::reportMeasured(key + "_object_mean_error_percent",
                        100.0 * (e.object.relume_mean / e.object.truth_mean - 1.0));
   test::reportMeasured(key + "_shadow_error_ratio_to_nothing", e.shadow.relume / e.shadow.nothing);
@@ -204,7 +235,8 @@ TEST(AugmentBlender, ADiffuseSphereAndItsShadowMatchCycles) {
                                            glm::vec3(vec3(o["source"]["albedo"])), 128);
   for (ShadingMode mode : {ShadingMode::kAccurate, ShadingMode::kFast}) {
     Image rendered;
-    const Errors e = compareAugmentation("sphere", placed, mesh, mode, &rendered);
+    const Errors e =
+        compareAugmentation(importedRoom(), "sphere", "sphere", placed, mesh, mode, &rendered);
     EXPECT_LE(e.shadow.relume, e.shadow.nothing / 3.0);
     EXPECT_LE(std::abs(e.object.relume_mean / e.object.truth_mean - 1.0), 0.10);
     EXPECT_LT(e.whole.relume, e.whole.nothing);
@@ -229,12 +261,33 @@ TEST(AugmentBlender, TheBundledArmchairAndItsShadowMatchCycles) {
     m.specular = glm::vec3(0.0f);
   }
   Image rendered;
-  const Errors e =
-      compareAugmentation("armchair", placed, *mesh, ShadingMode::kAccurate, &rendered);
+  const Errors e = compareAugmentation(importedRoom(), "armchair", "armchair", placed, *mesh,
+                                       ShadingMode::kAccurate, &rendered);
   EXPECT_LE(e.shadow.relume, e.shadow.nothing / 3.0);
   EXPECT_LE(std::abs(e.object.relume_mean / e.object.truth_mean - 1.0), 0.10);
   EXPECT_LT(e.whole.relume, e.whole.nothing);
   writeOnFailure("armchair", "armchair", rendered);
+}
+
+// The same sphere in the room as a user models it from picks (its reflectances estimated, its
+// mesh its own): the same targets.
+TEST(AugmentBlender, TheSphereInTheModelledRoomMatchesCycles) {
+  const json& o = truthObject("sphere");
+  const PlacedObject placed = placedFromTruth(o);
+  const ObjectMesh mesh = makeSphereObject(o["source"]["radius_m"].get<double>(),
+                                           glm::vec3(vec3(o["source"]["albedo"])), 128);
+  for (ShadingMode mode : {ShadingMode::kAccurate, ShadingMode::kFast}) {
+    Image rendered;
+    const Errors e = compareAugmentation(modelledRoom(), "modelled_sphere", "sphere", placed, mesh,
+                                         mode, &rendered);
+    EXPECT_LE(e.shadow.relume, e.shadow.nothing / 3.0);
+    EXPECT_LE(std::abs(e.object.relume_mean / e.object.truth_mean - 1.0), 0.10);
+    EXPECT_LT(e.whole.relume, e.whole.nothing);
+    writeOnFailure(
+        "sphere",
+        std::string("modelled-sphere-") + (mode == ShadingMode::kFast ? "fast" : "accurate"),
+        rendered);
+  }
 }
 
 }  // namespace
