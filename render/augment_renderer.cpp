@@ -196,27 +196,63 @@ void main() {
 }
 )glsl";
 
-// The objects' colour: diffuse from the volume (fast) or the volume without the important lights
-// plus every light with its visibility (accurate), glossy from the photograph.
-constexpr const char* kObjectFragmentHead = R"glsl(#version 450 core
+// The objects' surfaces, deferred: a software rasterizer shades every pixel of every 4x4 block a
+// small triangle touches, so the objects' thousands of small triangles write only what shading
+// needs here, and the shading runs once per pixel afterwards.
+constexpr const char* kSurfaceFragment = R"glsl(#version 450 core
 layout(location = 2) uniform vec3 diffuse;
 layout(location = 3) uniform vec3 specular;
 layout(location = 4) uniform float roughness;
 layout(location = 5) uniform int textured;
-layout(location = 6) uniform int accurate;
 layout(location = 7) uniform vec3 eye;
-layout(location = 8) uniform mat3 probe_from_world;
 layout(location = 9) uniform float self_bias;
-layout(location = 10) uniform int glossy;  // 1 where the material has a specular colour
-layout(binding = 0) uniform sampler2D latlong;
 layout(binding = 4) uniform sampler2D albedo_map;
 in vec3 world;
 in vec3 world_normal;
 in vec3 extra;
+layout(location = 0) out vec4 surface_position;  // xyz world, w 1 where an object is
+layout(location = 1) out vec4 surface_normal;    // xyz towards the eye, w roughness
+layout(location = 2) out vec4 surface_albedo;    // rgb, w the self-shadow bias
+layout(location = 3) out vec4 surface_specular;  // rgb
+void main() {
+  vec3 n = normalize(world_normal);
+  if (dot(n, eye - world) < 0.0) n = -n;  // open meshes and the inside of an object: both sides
+  vec3 albedo = diffuse;
+  // A texture replaces the MTL's Kd (object_mesh.h), as the furniture's own program shows it. In
+  // a loop, not an if: llvmpipe runs both sides of an if for its whole block of pixels, texture
+  // reads included, but skips a loop no pixel enters.
+  for (int t = 0; t < textured; ++t) albedo = texture(albedo_map, vec2(extra.x, 1.0 - extra.y)).rgb;
+  surface_position = vec4(world, 1.0);
+  surface_normal = vec4(n, roughness);
+  surface_albedo = vec4(albedo, self_bias);
+  surface_specular = vec4(specular, 0.0);
+}
+)glsl";
+
+// The objects' coverage of each pixel's samples (resolved: the overlay's alpha).
+constexpr const char* kCoverageFragment = R"glsl(#version 450 core
+layout(location = 0) out vec4 colour;
+void main() { colour = vec4(1.0); }
+)glsl";
+
+// The objects' colour, once per pixel of their box: diffuse from the volume (fast) or the volume
+// without the important lights plus every light with its visibility (accurate), glossy from the
+// photograph; times the pixel's coverage. A pixel its objects cover only off centre (an edge)
+// takes a covered neighbour's surface.
+constexpr const char* kShadeFragmentHead = R"glsl(#version 450 core
+layout(location = 6) uniform int accurate;
+layout(location = 7) uniform vec3 eye;
+layout(location = 8) uniform mat3 probe_from_world;
+layout(binding = 0) uniform sampler2D latlong;
+layout(binding = 9) uniform sampler2D surface_position;
+layout(binding = 10) uniform sampler2D surface_normal;
+layout(binding = 11) uniform sampler2D surface_albedo;
+layout(binding = 12) uniform sampler2D surface_specular;
+layout(binding = 13) uniform sampler2D coverage;
 layout(location = 0) out vec4 colour;
 )glsl";
 
-constexpr const char* kObjectFragmentMain = R"glsl(
+constexpr const char* kShadeFragmentMain = R"glsl(
 vec3 environment(vec3 dir_world, float lod) {
   vec3 d = probe_from_world * dir_world;
   float h = length(d.xy);
@@ -225,29 +261,45 @@ vec3 environment(vec3 dir_world, float lod) {
 }
 
 void main() {
-  vec3 n = normalize(world_normal);
-  vec3 v = normalize(eye - world);
-  if (dot(n, v) < 0.0) n = -n;  // open meshes and the inside of an object: both sides shade
-  // Optional work sits in loops, not ifs: a software rasterizer (llvmpipe) runs both sides of an
-  // if for its whole block of pixels, texture reads included, but skips a loop no pixel enters.
-  vec3 albedo = diffuse;
-  // A texture replaces the MTL's Kd (object_mesh.h), as the furniture's own program shows it.
-  for (int t = 0; t < textured; ++t) albedo = texture(albedo_map, vec2(extra.x, 1.0 - extra.y)).rgb;
-  // Fast: all the volume's light. Accurate: the volume without the important lights, and each of
-  // them with its visibility (light_count is 0 when fast).
-  vec3 e = volumeIrradiance(world, n, accurate != 0 ? 1 : 0);
-  vec3 p = world + self_bias * n;
-  for (int i = 0; i < light_count; ++i) {
-    vec3 ei = lightIrradiance(i, world, n);
-    if (ei == vec3(0.0)) continue;
-    e += ei * realVisibility(i, p) * (1.0 - objectOcclusion(i, p, self_bias));
+  ivec2 q = ivec2(gl_FragCoord.xy);
+  float covered = texelFetch(coverage, q, 0).a;
+  ivec2 at = q;
+  vec4 position = texelFetch(surface_position, q, 0);
+  const ivec2 kNeighbours[4] = ivec2[](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
+  ivec2 last = textureSize(surface_position, 0) - 1;
+  // (Optional work in loops, not ifs: see kSurfaceFragment.)
+  for (int k = 0; k < (position.w == 0.0 && covered > 0.0 ? 4 : 0); ++k) {
+    ivec2 next = clamp(q + kNeighbours[k], ivec2(0), last);
+    vec4 p = texelFetch(surface_position, next, 0);
+    if (position.w == 0.0 && p.w > 0.0) {
+      position = p;
+      at = next;
+    }
   }
-  vec3 c = albedo / kPi * e;
-  for (int g = 0; g < glossy; ++g) {
-    float levels = float(textureQueryLevels(latlong));
-    c += specular * environment(reflect(-v, n), roughness * (levels - 1.0));
+  colour = vec4(0.0);
+  for (int once = 0; once < (position.w > 0.0 && covered > 0.0 ? 1 : 0); ++once) {
+    vec3 world = position.xyz;
+    vec4 nr = texelFetch(surface_normal, at, 0);
+    vec4 ab = texelFetch(surface_albedo, at, 0);
+    vec3 specular = texelFetch(surface_specular, at, 0).rgb;
+    vec3 n = normalize(nr.xyz);
+    vec3 v = normalize(eye - world);
+    // Fast: all the volume's light. Accurate: the volume without the important lights, and each
+    // of them with its visibility (light_count is 0 when fast).
+    vec3 e = volumeIrradiance(world, n, accurate != 0 ? 1 : 0);
+    vec3 p = world + ab.w * n;
+    for (int i = 0; i < light_count; ++i) {
+      vec3 ei = lightIrradiance(i, world, n);
+      if (ei == vec3(0.0)) continue;
+      e += ei * realVisibility(i, p) * (1.0 - objectOcclusion(i, p, ab.w));
+    }
+    vec3 c = ab.rgb / kPi * e;
+    for (int g = 0; g < (any(greaterThan(specular, vec3(0.0))) ? 1 : 0); ++g) {
+      float levels = float(textureQueryLevels(latlong));
+      c += specular * environment(reflect(-v, n), nr.w * (levels - 1.0));
+    }
+    colour = vec4(c * covered, covered);
   }
-  colour = vec4(c, 1.0);
 }
 )glsl";
 
@@ -458,7 +510,7 @@ glm::vec3 anyPerpendicular(const glm::vec3& w) {
 constexpr GLint kClipFromWorld = 0, kWorldFromModel = 1, kDiffuse = 2, kSpecular = 3,
                 kRoughness = 4, kTextured = 5, kAccurate = 6, kEye = 7, kProbeFromWorld = 8,
                 kSelfBias = 9, kLightCount = 20, kShadowCount = 21, kVolumeSize = 22,
-                kVolumeOrigin = 23, kVolumeSpacing = 24, kOccludingCount = 25, kGlossy = 10;
+                kVolumeOrigin = 23, kVolumeSpacing = 24, kOccludingCount = 25;
 
 /// std430 layout of kCommonGlsl's Occluder.
 /// std430 layout of kCommonGlsl's OccludingObject.
@@ -482,6 +534,8 @@ struct AugmentRenderer::Targets {
   int width = 0, height = 0, samples = 0;
   GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;
   GLuint overlay_fbo = 0, overlay = 0;
+  GLuint coverage_fbo = 0, coverage = 0;
+  GLuint surface_fbo = 0, surfaces[4] = {0, 0, 0, 0}, surface_depth = 0;
   GLuint shadow_fbo = 0, shadow = 0, shadow_depth = 0;
 
   Targets(int w, int h, int s) : width(w), height(h), samples(s) {
@@ -496,6 +550,22 @@ struct AugmentRenderer::Targets {
     overlay = texture(w, h);
     glCreateFramebuffers(1, &overlay_fbo);
     glNamedFramebufferTexture(overlay_fbo, GL_COLOR_ATTACHMENT0, overlay, 0);
+    coverage = texture(w, h);
+    glCreateFramebuffers(1, &coverage_fbo);
+    glNamedFramebufferTexture(coverage_fbo, GL_COLOR_ATTACHMENT0, coverage, 0);
+    // Position and normal in full floats; albedo and specular colour in half floats.
+    glCreateFramebuffers(1, &surface_fbo);
+    const GLenum draw[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
+                            GL_COLOR_ATTACHMENT3};
+    for (int k = 0; k < 4; ++k) {
+      surfaces[k] = texture(w, h, k < 2 ? GL_RGBA32F : GL_RGBA16F);
+      glNamedFramebufferTexture(surface_fbo, draw[k], surfaces[k], 0);
+    }
+    glNamedFramebufferDrawBuffers(surface_fbo, 4, draw);
+    glCreateRenderbuffers(1, &surface_depth);
+    glNamedRenderbufferStorage(surface_depth, GL_DEPTH24_STENCIL8, w, h);
+    glNamedFramebufferRenderbuffer(surface_fbo, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                                   surface_depth);
     shadow = texture(w, h);
     glCreateRenderbuffers(1, &shadow_depth);
     glNamedRenderbufferStorage(shadow_depth, GL_DEPTH24_STENCIL8, w, h);
@@ -503,17 +573,17 @@ struct AugmentRenderer::Targets {
     glNamedFramebufferTexture(shadow_fbo, GL_COLOR_ATTACHMENT0, shadow, 0);
     glNamedFramebufferRenderbuffer(shadow_fbo, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
                                    shadow_depth);
-    for (GLuint fbo : {msaa_fbo, overlay_fbo, shadow_fbo}) {
+    for (GLuint fbo : {msaa_fbo, overlay_fbo, coverage_fbo, surface_fbo, shadow_fbo}) {
       const GLenum status = glCheckNamedFramebufferStatus(fbo, GL_DRAW_FRAMEBUFFER);
       RELUME_REQUIRE(status == GL_FRAMEBUFFER_COMPLETE,
                      "augment targets " + std::to_string(w) + "x" + std::to_string(h) +
                          " incomplete: " + gl::framebufferStatusName(status));
     }
   }
-  static GLuint texture(int w, int h) {
+  static GLuint texture(int w, int h, GLenum format = GL_RGBA16F) {
     GLuint t = 0;
     glCreateTextures(GL_TEXTURE_2D, 1, &t);
-    glTextureStorage2D(t, 1, GL_RGBA16F, w, h);
+    glTextureStorage2D(t, 1, format, w, h);
     glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTextureParameteri(t, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -524,18 +594,25 @@ struct AugmentRenderer::Targets {
     glDeleteFramebuffers(1, &msaa_fbo);
     glDeleteFramebuffers(1, &overlay_fbo);
     glDeleteFramebuffers(1, &shadow_fbo);
+    glDeleteFramebuffers(1, &coverage_fbo);
+    glDeleteFramebuffers(1, &surface_fbo);
     glDeleteRenderbuffers(1, &msaa_colour);
     glDeleteRenderbuffers(1, &msaa_depth);
     glDeleteRenderbuffers(1, &shadow_depth);
+    glDeleteRenderbuffers(1, &surface_depth);
     glDeleteTextures(1, &overlay);
+    glDeleteTextures(1, &coverage);
+    glDeleteTextures(4, surfaces);
     glDeleteTextures(1, &shadow);
   }
 };
 
 AugmentRenderer::AugmentRenderer() {
+  surface_program_ = gl::linkProgram("AugmentSurfaces", kSceneVertex, kSurfaceFragment);
+  coverage_program_ = gl::linkProgram("AugmentCoverage", kSceneVertex, kCoverageFragment);
   object_program_ =
-      gl::linkProgram("AugmentObjects", kSceneVertex,
-                      join(kObjectFragmentHead, kCommonGlsl, kObjectFragmentMain).c_str());
+      gl::linkProgram("AugmentObjects", gl::kFullScreenTriangleVertex,
+                      join(kShadeFragmentHead, kCommonGlsl, kShadeFragmentMain).c_str());
   shadow_program_ =
       gl::linkProgram("AugmentShadows", kSceneVertex,
                       join(kShadowFragmentHead, kCommonGlsl, kShadowFragmentMain).c_str());
@@ -551,8 +628,8 @@ AugmentRenderer::AugmentRenderer() {
 }
 
 AugmentRenderer::~AugmentRenderer() {
-  for (GLuint p :
-       {object_program_, shadow_program_, depth_program_, map_program_, panorama_program_}) {
+  for (GLuint p : {surface_program_, coverage_program_, object_program_, shadow_program_,
+                   depth_program_, map_program_, panorama_program_}) {
     glDeleteProgram(p);
   }
   glDeleteVertexArrays(1, &empty_vao_);
@@ -760,14 +837,15 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
   const glm::mat4 clip_from_world = projection * view_from_world;
   const glm::mat3 probe_from_world = glm::transpose(glm::mat3(scene.pose().world_from_probe));
 
-  // 2. Overlay: the room's depth, then the objects shaded, multisampled; only where the objects
-  // can be (the rest of the overlay is cleared to nothing).
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.msaa_fbo);
-  glViewport(0, 0, face.width, face.height);
-  const float clear[4] = {0.0f, 0.0f, 0.0f, 0.0f}, one = 1.0f;
-  glClearNamedFramebufferfv(t.msaa_fbo, GL_COLOR, 0, clear);
-  glClearNamedFramebufferfv(t.msaa_fbo, GL_DEPTH, 0, &one);
+  // 2. Overlay, only where the objects can be (the rest of it is cleared to nothing): their
+  // coverage of each pixel's samples (multisampled, resolved), their surfaces at the pixels'
+  // centres, then their colour from those, once per pixel. The room is drawn for its depth first
+  // in both, a little behind its true depth: an object touching a wall or standing on the floor
+  // (a face in the room's plane) wins over it instead of fighting it pixel by pixel.
   const glm::ivec4 box = objectsPixels(objects, clip_from_world, face.width, face.height);
+  const float clear[4] = {0.0f, 0.0f, 0.0f, 0.0f}, one = 1.0f;
+  glViewport(0, 0, face.width, face.height);
+  glClearNamedFramebufferfv(overlay_fbo, GL_COLOR, 0, clear);
   glEnable(GL_SCISSOR_TEST);
   glScissor(box.x, box.y, std::max(box.z - box.x, 0), std::max(box.w - box.y, 0));
   glEnable(GL_DEPTH_TEST);
@@ -775,47 +853,75 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
   const glm::mat4 identity(1.0f);
-  glUseProgram(depth_program_);
-  glProgramUniformMatrix4fv(depth_program_, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
-  glProgramUniformMatrix4fv(depth_program_, kWorldFromModel, 1, GL_FALSE, &identity[0][0]);
-  // The room a little behind its true depth: an object touching a wall or standing on the floor
-  // (a face in the room's plane) wins over it instead of fighting it pixel by pixel.
-  glEnable(GL_POLYGON_OFFSET_FILL);
-  glPolygonOffset(1.0f, 4.0f);
-  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  scene.drawRoom();
-  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  glDisable(GL_POLYGON_OFFSET_FILL);
-
-  const int light_count = settings.mode == ShadingMode::kAccurate ? scene.lightCount() : 0;
-  bindCommon(scene, object_program_, light_count, shadow_count);
-  glUseProgram(object_program_);
-  glProgramUniformMatrix4fv(object_program_, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
-  glProgramUniform1i(object_program_, kAccurate, settings.mode == ShadingMode::kAccurate ? 1 : 0);
-  glProgramUniform3fv(object_program_, kEye, 1, &eye[0]);
-  glProgramUniformMatrix3fv(object_program_, kProbeFromWorld, 1, GL_FALSE, &probe_from_world[0][0]);
+  const auto drawRoomDepth = [&] {
+    glUseProgram(depth_program_);
+    glProgramUniformMatrix4fv(depth_program_, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
+    glProgramUniformMatrix4fv(depth_program_, kWorldFromModel, 1, GL_FALSE, &identity[0][0]);
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.0f, 4.0f);
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    scene.drawRoom();
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+  };
+  // The coverage.
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.msaa_fbo);
+  glClearNamedFramebufferfv(t.msaa_fbo, GL_COLOR, 0, clear);
+  glClearNamedFramebufferfv(t.msaa_fbo, GL_DEPTH, 0, &one);
+  drawRoomDepth();
+  glUseProgram(coverage_program_);
+  glProgramUniformMatrix4fv(coverage_program_, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
   for (const AugmentObject& o : objects) {
     if (o.mesh == nullptr) continue;
-    glProgramUniformMatrix4fv(object_program_, kWorldFromModel, 1, GL_FALSE,
+    glProgramUniformMatrix4fv(coverage_program_, kWorldFromModel, 1, GL_FALSE,
+                              &o.world_from_object[0][0]);
+    glBindVertexArray(o.mesh->vao());
+    glDrawArrays(GL_TRIANGLES, 0, 3 * o.mesh->triangleCount());
+  }
+  glBindVertexArray(0);
+  // The surfaces.
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.surface_fbo);
+  for (int k = 0; k < 4; ++k) glClearNamedFramebufferfv(t.surface_fbo, GL_COLOR, k, clear);
+  glClearNamedFramebufferfv(t.surface_fbo, GL_DEPTH, 0, &one);
+  drawRoomDepth();
+  glUseProgram(surface_program_);
+  glProgramUniformMatrix4fv(surface_program_, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
+  glProgramUniform3fv(surface_program_, kEye, 1, &eye[0]);
+  for (const AugmentObject& o : objects) {
+    if (o.mesh == nullptr) continue;
+    glProgramUniformMatrix4fv(surface_program_, kWorldFromModel, 1, GL_FALSE,
                               &o.world_from_object[0][0]);
     const float scale = glm::length(glm::vec3(o.world_from_object[0]));
-    glProgramUniform1f(object_program_, kSelfBias, 0.01f * std::max(scale, 0.1f));
+    glProgramUniform1f(surface_program_, kSelfBias, 0.01f * std::max(scale, 0.1f));
     glBindVertexArray(o.mesh->vao());
     for (const ObjectGpuMesh::Range& r : o.mesh->ranges()) {
-      glProgramUniform3fv(object_program_, kDiffuse, 1, &r.diffuse[0]);
-      glProgramUniform3fv(object_program_, kSpecular, 1, &r.specular[0]);
-      glProgramUniform1f(object_program_, kRoughness, r.roughness);
-      glProgramUniform1i(object_program_, kTextured, r.texture != 0 ? 1 : 0);
-      glProgramUniform1i(object_program_, kGlossy,
-                         glm::any(glm::greaterThan(r.specular, glm::vec3(0.0f))) ? 1 : 0);
+      glProgramUniform3fv(surface_program_, kDiffuse, 1, &r.diffuse[0]);
+      glProgramUniform3fv(surface_program_, kSpecular, 1, &r.specular[0]);
+      glProgramUniform1f(surface_program_, kRoughness, r.roughness);
+      glProgramUniform1i(surface_program_, kTextured, r.texture != 0 ? 1 : 0);
       if (r.texture != 0) glBindTextureUnit(4, r.texture);
       glDrawArrays(GL_TRIANGLES, r.first, r.count);
     }
   }
   glBindVertexArray(0);
+  glDisable(GL_DEPTH_TEST);
+  glBlitNamedFramebuffer(t.msaa_fbo, t.coverage_fbo, box.x, box.y, box.z, box.w, box.x, box.y,
+                         box.z, box.w, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  // The colour.
+  const int light_count = settings.mode == ShadingMode::kAccurate ? scene.lightCount() : 0;
+  bindCommon(scene, object_program_, light_count, shadow_count);
+  glUseProgram(object_program_);
+  glProgramUniform1i(object_program_, kAccurate, settings.mode == ShadingMode::kAccurate ? 1 : 0);
+  glProgramUniform3fv(object_program_, kEye, 1, &eye[0]);
+  glProgramUniformMatrix3fv(object_program_, kProbeFromWorld, 1, GL_FALSE, &probe_from_world[0][0]);
+  for (int k = 0; k < 4; ++k) glBindTextureUnit(9 + k, t.surfaces[k]);
+  glBindTextureUnit(13, t.coverage);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, overlay_fbo);
+  glBindVertexArray(empty_vao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
   glDisable(GL_SCISSOR_TEST);
-  glBlitNamedFramebuffer(t.msaa_fbo, overlay_fbo, 0, 0, face.width, face.height, 0, 0, face.width,
-                         face.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glEnable(GL_DEPTH_TEST);
   stamp(2);
 
   // 3. Shadow layer: the objects' depth, then the room's lost light where it is visible.

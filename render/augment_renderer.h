@@ -103,8 +103,8 @@ class AugmentRenderer {
   void stamp(int index);
   void endTimers(int lights);
 
-  uint32_t object_program_ = 0, shadow_program_ = 0, depth_program_ = 0, map_program_ = 0,
-           panorama_program_ = 0, empty_vao_ = 0;
+  uint32_t surface_program_ = 0, coverage_program_ = 0, object_program_ = 0, shadow_program_ = 0,
+           depth_program_ = 0, map_program_ = 0, panorama_program_ = 0, empty_vao_ = 0;
   uint32_t shadow_maps_ = 0, shadow_depth_ = 0, shadow_fbo_ = 0, shadow_buffer_ = 0;
   uint32_t occluder_buffer_ = 0, occluding_buffer_ = 0, object_views_ = 0;
   int occluding_count_ = 0, object_views_layers_ = 0;
