@@ -2,7 +2,8 @@
 // room of support/window_room.h (an imported OBJ and its ray-cast probe) opened as a project and
 // estimated; the toolbar's Render button opens the Render panel and builds the render scene; the
 // library's Sphere armed and dropped on the floor with a click; the sphere dragged along the
-// floor, turned with Q and by its ring's knob, scaled with ]; undo and redo; the bundled armchair
+// floor, turned with Q and by its ring's knob, scaled with ] and by its square handle; undo and
+// redo; fast shading chosen in the panel; the bundled armchair
 // read in the background and dropped; B shows the photograph alone and back; Ctrl+S saves; the
 // project reopened restores both objects. Screenshots go to the test
 // output (and docs/images/render-mode.png with RELUME_UPDATE_DOCS=1).
@@ -140,6 +141,24 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   // ] scales the selected sphere by 10 %.
   keys({"bracketright"});
   ASSERT_TRUE(waitLog("render: scaled 'sphere 1' to 1.100"));
+  // Its square handle dragged outwards scales it further; undo goes back to 1.1.
+  ASSERT_TRUE(waitLog("render: scale handle at"));
+  const glm::ivec2 square = *anchor("render: scale handle");
+  const glm::ivec2 middle = *anchor("render: selected object");
+  const glm::ivec2 outwards = square + (square - middle) / 2;
+  dragObject(window, square, outwards);
+  ASSERT_TRUE(waitCount("render: scaled 'sphere 1' to ", 2));
+  out = log();
+  out = out.substr(out.rfind("render: scaled 'sphere 1' to "));
+  ASSERT_TRUE(std::regex_search(out, at, std::regex("scaled 'sphere 1' to ([0-9.]+)")));
+  EXPECT_GT(std::stod(at[1]), 1.2) << "dragged half its distance again outwards";
+  x_->xdotool({"mousemove", "--window", window, "700", "200", "sleep", "0.3"});
+  keys({"ctrl+z"});
+  ASSERT_TRUE(waitCount("relume: undo (", 3));
+
+  // Fast shading from the panel's control (saved with the project).
+  ASSERT_TRUE(waitLog("fast button at"));
+  click(window, *anchor("fast button"));
 
   // A piece of the bundled furniture: read in the background (centimetres, Y up), then dropped
   // on the floor further away, to the right.
@@ -175,6 +194,7 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   EXPECT_NEAR(o.position_m.y, moved.y, 2e-3);
   EXPECT_NEAR(o.yaw_deg, 15.0, 1e-9);
   EXPECT_NEAR(o.scale, 1.1, 1e-9);
+  EXPECT_EQ(reopened->augmentation.settings.mode, ShadingMode::kFast);
   const PlacedObject& chair = reopened->augmentation.objects[1];
   EXPECT_EQ(chair.name, "armchair2 1");
   EXPECT_EQ(chair.source.kind, ObjectSource::Kind::kFile);

@@ -467,6 +467,9 @@ void RenderMode::overlay(Frame& frame, ImDrawList* background) {
         background->AddRectFilled(ImVec2(h->corner.x - r, h->corner.y - r),
                                   ImVec2(h->corner.x + r, h->corner.y + r),
                                   rgba(255, 210, 80, 230));
+        services_.log.place("render scale handle", "render: scale handle at " +
+                                                       std::to_string(int(h->corner.x)) + "," +
+                                                       std::to_string(int(h->corner.y)));
       }
       services_.log.place("render object", "render: selected object at " +
                                                std::to_string(int(h->centre.x)) + "," +

@@ -170,9 +170,11 @@ void settings(Augmentation& edited, RenderPanelState& state, const RenderPanelIn
   ImGui::PopItemWidth();
   int mode = s.mode == ShadingMode::kFast ? 0 : 1;
   ImGui::RadioButton("fast", &mode, 0);
+  noteAnchor("fast button", result);
   ItemTooltip("Objects lit by the irradiance volume's total irradiance.");
   ImGui::SameLine();
   ImGui::RadioButton("accurate", &mode, 1);
+  noteAnchor("accurate button", result);
   ItemTooltip(
       "The volume without the important lights, plus each important light per pixel with its "
       "visibility.");
