@@ -306,6 +306,26 @@ std::string benchAugment(const BenchContext& context) {
           "run:\n\n"
        << cycles_table.markdown() << "\n";
   }
+  // The targets, from the rows with 32 lights (or the most there are).
+  md << "\n#### Targets (32 important lights)\n\n";
+  for (const Row& r : rows) {
+    if (r.lights != std::min(32, lights_found)) continue;
+    const char* mode = r.mode == ShadingMode::kFast ? "fast" : "accurate";
+    const double fps400 = 1e3 / r.ms[0], fps720 = 1e3 / r.ms[1];
+    md << "- " << mode << ", 400x400 at 30 fps or more: " << (fps400 >= 30.0 ? "**met**" : "not met")
+       << " (" << format(fps400, 1) << " fps); 1280x720 at 15 fps or more: "
+       << (fps720 >= 15.0 ? "**met**" : "not met") << " (" << format(fps720, 1) << " fps)";
+    const double cycles = cyclesSecondsFor(r.error.shadow, sweep);
+    if (cycles > 0.0) {
+      const double ratio = cycles / (r.ms[0] * 1e-3);
+      md << "; at least 100x faster than Cycles at its shadow error: "
+         << (ratio >= 100.0 ? "**met**" : "not met") << " (" << format(ratio, 0) << "x)";
+    } else {
+      md << "; against Cycles: " << (sweep.empty() ? "no blender in this run" : "beyond its sweep");
+    }
+    md << ".\n";
+  }
+  md << "\n";
   return md.str();
 }
 

@@ -48,7 +48,7 @@ struct AugmentSettings {
   ShadingMode mode = ShadingMode::kAccurate;
   /// The photograph alone (objects and their shadows left out): the window's before/after.
   bool before = false;
-  int shadow_resolution = 512;  // per light, for the objects' shadow maps
+  int shadow_resolution = 256;  // per light, for the objects' shadow maps
   int samples = 4;              // multisampling of the overlay (1: off)
 };
 
