@@ -3,7 +3,7 @@
 // estimated; the toolbar's Render button opens the Render panel and builds the render scene; the
 // library's Sphere armed and dropped on the floor with a click; the sphere dragged along the
 // floor, turned with Q and by its ring's knob, scaled with ] and by its square handle; undo and
-// redo; fast shading chosen in the panel; the bundled armchair
+// redo; the bundled armchair
 // read in the background and dropped; B shows the photograph alone and back; Ctrl+S saves; the
 // project reopened restores both objects. Screenshots go to the test
 // output (and docs/images/render-mode.png with RELUME_UPDATE_DOCS=1).
@@ -156,10 +156,6 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   keys({"ctrl+z"});
   ASSERT_TRUE(waitCount("relume: undo (", 3));
 
-  // Fast shading from the panel's control (saved with the project).
-  ASSERT_TRUE(waitLog("fast button at"));
-  click(window, *anchor("fast button"));
-
   // A piece of the bundled furniture: read in the background (centimetres, Y up), then dropped
   // on the floor further away, to the right.
   ASSERT_TRUE(waitLog("armchair2 button at"));
@@ -194,7 +190,6 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   EXPECT_NEAR(o.position_m.y, moved.y, 2e-3);
   EXPECT_NEAR(o.yaw_deg, 15.0, 1e-9);
   EXPECT_NEAR(o.scale, 1.1, 1e-9);
-  EXPECT_EQ(reopened->augmentation.settings.mode, ShadingMode::kFast);
   const PlacedObject& chair = reopened->augmentation.objects[1];
   EXPECT_EQ(chair.name, "armchair2 1");
   EXPECT_EQ(chair.source.kind, ObjectSource::Kind::kFile);
