@@ -196,13 +196,7 @@ Status RenderScene::uploadVolume(const IrradianceVolume& volume) {
   volume_size_ = glm::ivec3(volume.nx, volume.ny, volume.nz);
   volume_origin_ = glm::vec3(volume.origin);
   volume_spacing_ = glm::vec3(volume.spacing);
-  volume_data_.origin = volume.origin;
-  volume_data_.spacing = volume.spacing;
-  volume_data_.nx = volume.nx;
-  volume_data_.ny = volume.ny;
-  volume_data_.nz = volume.nz;
-  volume_data_.all = volume.all;
-  volume_data_.unimportant = volume.unimportant;
+  volume_data_ = volume;
   // RGBA, not RGB: llvmpipe filters four-channel float texels several times faster.
   std::vector<glm::vec4> texels(count * 18);
   for (int set = 0; set < 2; ++set) {

@@ -228,22 +228,31 @@ const json& truthObject(const std::string& name) {
   return none;
 }
 
-TEST(AugmentBlender, ADiffuseSphereAndItsShadowMatchCycles) {
+/// The targets: the shadow region's error at most a third of doing nothing's, the
+/// object's mean within 10 %, the whole panorama better than doing nothing.
+void expectTargets(const Errors& e) {
+  EXPECT_LE(e.shadow.relume, e.shadow.nothing / 3.0);
+  EXPECT_LE(std::abs(e.object.relume_mean / e.object.truth_mean - 1.0), 0.10);
+  EXPECT_LT(e.whole.relume, e.whole.nothing);
+}
+
+/// Cycles' diffuse sphere rendered into `r`, accurate and fast, against the targets; `label`
+/// names the figures and the images written on failure.
+void expectSphereMatchesCycles(const Room& r, const std::string& label) {
   const json& o = truthObject("sphere");
   const PlacedObject placed = placedFromTruth(o);
   const ObjectMesh mesh = makeSphereObject(o["source"]["radius_m"].get<double>(),
                                            glm::vec3(vec3(o["source"]["albedo"])), 128);
   for (ShadingMode mode : {ShadingMode::kAccurate, ShadingMode::kFast}) {
     Image rendered;
-    const Errors e =
-        compareAugmentation(importedRoom(), "sphere", "sphere", placed, mesh, mode, &rendered);
-    EXPECT_LE(e.shadow.relume, e.shadow.nothing / 3.0);
-    EXPECT_LE(std::abs(e.object.relume_mean / e.object.truth_mean - 1.0), 0.10);
-    EXPECT_LT(e.whole.relume, e.whole.nothing);
-    writeOnFailure("sphere",
-                   std::string("sphere-") + (mode == ShadingMode::kFast ? "fast" : "accurate"),
+    expectTargets(compareAugmentation(r, label, "sphere", placed, mesh, mode, &rendered));
+    writeOnFailure("sphere", label + (mode == ShadingMode::kFast ? "-fast" : "-accurate"),
                    rendered);
   }
+}
+
+TEST(AugmentBlender, ADiffuseSphereAndItsShadowMatchCycles) {
+  expectSphereMatchesCycles(importedRoom(), "sphere");
 }
 
 TEST(AugmentBlender, TheBundledArmchairAndItsShadowMatchCycles) {
@@ -263,31 +272,14 @@ TEST(AugmentBlender, TheBundledArmchairAndItsShadowMatchCycles) {
   Image rendered;
   const Errors e = compareAugmentation(importedRoom(), "armchair", "armchair", placed, *mesh,
                                        ShadingMode::kAccurate, &rendered);
-  EXPECT_LE(e.shadow.relume, e.shadow.nothing / 3.0);
-  EXPECT_LE(std::abs(e.object.relume_mean / e.object.truth_mean - 1.0), 0.10);
-  EXPECT_LT(e.whole.relume, e.whole.nothing);
+  expectTargets(e);
   writeOnFailure("armchair", "armchair", rendered);
 }
 
 // The same sphere in the room as a user models it from picks (its reflectances estimated, its
 // mesh its own): the same targets.
 TEST(AugmentBlender, TheSphereInTheModelledRoomMatchesCycles) {
-  const json& o = truthObject("sphere");
-  const PlacedObject placed = placedFromTruth(o);
-  const ObjectMesh mesh = makeSphereObject(o["source"]["radius_m"].get<double>(),
-                                           glm::vec3(vec3(o["source"]["albedo"])), 128);
-  for (ShadingMode mode : {ShadingMode::kAccurate, ShadingMode::kFast}) {
-    Image rendered;
-    const Errors e = compareAugmentation(modelledRoom(), "modelled_sphere", "sphere", placed, mesh,
-                                         mode, &rendered);
-    EXPECT_LE(e.shadow.relume, e.shadow.nothing / 3.0);
-    EXPECT_LE(std::abs(e.object.relume_mean / e.object.truth_mean - 1.0), 0.10);
-    EXPECT_LT(e.whole.relume, e.whole.nothing);
-    writeOnFailure(
-        "sphere",
-        std::string("modelled-sphere-") + (mode == ShadingMode::kFast ? "fast" : "accurate"),
-        rendered);
-  }
+  expectSphereMatchesCycles(modelledRoom(), "modelled_sphere");
 }
 
 }  // namespace
