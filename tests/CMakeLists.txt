@@ -15,34 +15,35 @@ target_compile_definitions(relume_test_support PRIVATE
   RELUME_FIXTURES="${RELUME_FIXTURES}" RELUME_SAMPLES="${RELUME_SAMPLES}"
   RELUME_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output")
 
-# relume_add_tests(FOLDER LIBS...): one executable per FOLDER/*_test.cpp, linking LIBS; labelled
-# with the layer (the first part of FOLDER).
+# relume_add_tests(FOLDER LIBS...): one executable for all of FOLDER/*_test.cpp (named
+# relume_tests_FOLDER, slashes as underscores), linking LIBS; each test is still its own ctest
+# run, labelled with the layer (the first part of FOLDER). One executable a folder, not one a
+# file: linking ~70 executables against the whole static libraries was a large part of CI's time
+# (about 12 s a link in the sanitizer build).
 function(relume_add_tests folder)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
   string(REGEX REPLACE "/.*" "" layer ${folder})
-  foreach(source ${test_sources})
-    get_filename_component(name ${source} NAME_WE)
-    add_executable(${name} ${source})
-    target_link_libraries(${name} PRIVATE ${ARGN} relume_test_support GTest::gtest
-                          GTest::gtest_main relume_policy)
-    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_compile_definitions(${name} PRIVATE
-      RELUME_FIXTURES="${RELUME_FIXTURES}" RELUME_SAMPLES="${RELUME_SAMPLES}"
-      RELUME_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output"
-      RELUME_BINARY="$<TARGET_FILE:relume>")
-    if(layer STREQUAL "app" OR layer STREQUAL "ui")
-      add_dependencies(${name} relume)  # these run the real executable
-    endif()
-    set(test_environment "RELUME_TEST_RUN=1")
-    if(RELUME_SANITIZE AND NOT layer STREQUAL "reconstruct")
-      # Mesa's driver, unloaded by eglTerminate, leaves allocations LeakSanitizer cannot attribute
-      # (an "unknown module", so no suppression matches): leak checking covers reconstruct/,
-      # which holds no GL; ASan and UBSan still check every test for memory errors.
-      set(test_environment "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
-    endif()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-      PROPERTIES LABELS ${layer} ENVIRONMENT "${test_environment}")
-  endforeach()
+  string(REPLACE "/" "_" name "relume_tests_${folder}")
+  add_executable(${name} ${test_sources})
+  target_link_libraries(${name} PRIVATE ${ARGN} relume_test_support GTest::gtest
+                        GTest::gtest_main relume_policy)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    RELUME_FIXTURES="${RELUME_FIXTURES}" RELUME_SAMPLES="${RELUME_SAMPLES}"
+    RELUME_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output"
+    RELUME_BINARY="$<TARGET_FILE:relume>")
+  if(layer STREQUAL "app" OR layer STREQUAL "ui")
+    add_dependencies(${name} relume)  # these run the real executable
+  endif()
+  set(test_environment "RELUME_TEST_RUN=1")
+  if(RELUME_SANITIZE AND NOT layer STREQUAL "reconstruct")
+    # Mesa's driver, unloaded by eglTerminate, leaves allocations LeakSanitizer cannot attribute
+    # (an "unknown module", so no suppression matches): leak checking covers reconstruct/,
+    # which holds no GL; ASan and UBSan still check every test for memory errors.
+    set(test_environment "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
+    PROPERTIES LABELS ${layer} ENVIRONMENT "${test_environment}")
 endfunction()
 
 # Each domain's tests link that domain only (a lat-long test links no Ceres); the model and
