@@ -86,6 +86,24 @@ ErrorFigures errorsOf(const Image& image, const Image& truth, const Regions& reg
           std::abs(y_object / std::max(t_object, 1e-12) - 1.0)};
 }
 
+/// `image` averaged over blocks of factor x factor pixels (its size a multiple of factor).
+Image boxDownsample(const Image& image, int factor) {
+  Image out(image.width / factor, image.height / factor);
+  const float weight = 1.0f / static_cast<float>(factor * factor);
+  for (int y = 0; y < out.height; ++y) {
+    for (int x = 0; x < out.width; ++x) {
+      glm::vec3 sum(0.0f);
+      for (int dy = 0; dy < factor; ++dy) {
+        for (int dx = 0; dx < factor; ++dx) {
+          sum += image.pixels[static_cast<size_t>(y * factor + dy) * image.width + x * factor + dx];
+        }
+      }
+      out.pixels[static_cast<size_t>(y) * out.width + x] = weight * sum;
+    }
+  }
+  return out;
+}
+
 /// Cycles at `samples` per pixel: the sphere panorama rendered by the fixtures' script, and the
 /// render's own seconds (without Blender's start-up). Nothing when Blender is missing or fails.
 bool renderCycles(const fs::path& source, const fs::path& work, int samples, Image* image,
@@ -196,9 +214,33 @@ std::string benchAugment(const BenchContext& context) {
   const std::vector<int> light_counts =
       context.quick ? std::vector<int>{1, 8, 32} : std::vector<int>{1, 2, 4, 8, 16, 32, 64};
   const int lights_found = (*scene)->lightCount();
-  struct Row {
-    int lights;
+  // What is measured: the default (soft shadows, the shadow layer at half the view's resolution)
+  // for every light count; at 32 lights also the shadow layer at full resolution, and hard
+  // shadows (each light a point at its centre, one shadow-map tap: the straightforward method's
+  // shadows, without its stencil volumes) as the baseline of the error.
+  struct Config {
     ShadingMode mode;
+    int lights;
+    int shadow_scale;
+    bool soft;
+  };
+  std::vector<Config> configs;
+  for (ShadingMode mode : {ShadingMode::kFast, ShadingMode::kAccurate}) {
+    for (int n : light_counts) {
+      if (n > lights_found) continue;
+      configs.push_back({mode, n, 2, true});
+      if (n == std::min(32, lights_found)) {
+        configs.push_back({mode, n, 1, true});
+        configs.push_back({mode, n, 2, false});
+      }
+    }
+  }
+  const auto shadowsName = [](const Config& c) {
+    return std::string(c.soft ? "soft" : "hard (baseline)") +
+           (c.shadow_scale == 1 ? ", full resolution" : ", 1/" + std::to_string(c.shadow_scale));
+  };
+  struct Row {
+    Config config;
     ErrorFigures error;
     double ms[2] = {0.0, 0.0};  // 400x400, 1280x720
     AugmentTimings stages;      // the last 400x400 frame's GPU stages
@@ -206,48 +248,54 @@ std::string benchAugment(const BenchContext& context) {
   std::vector<Row> rows;
   const glm::ivec2 sizes[2] = {{400, 400}, {1280, 720}};
   const int frames = context.quick ? 4 : 12;
-  for (ShadingMode mode : {ShadingMode::kFast, ShadingMode::kAccurate}) {
-    for (int n : light_counts) {
-      if (n > lights_found) continue;
-      AugmentSettings settings;
-      settings.lights = n;
-      settings.mode = mode;
-      Row row{n, mode, {}, {0.0, 0.0}, {}};
-      // The error, on the panorama.
-      RenderTarget panorama(map.radiance.width, map.radiance.height);
+  // The error at about the 400x400 view's angular resolution (5.7 pixels a degree; the 512x256
+  // panorama has 1.4): the panorama rendered 4x larger, averaged down to Cycles' pixels.
+  constexpr int kErrorSupersampling = 4;
+  const int error_width = kErrorSupersampling * map.radiance.width;
+  const int error_height = kErrorSupersampling * map.radiance.height;
+  for (const Config& config : configs) {
+    AugmentSettings settings;
+    settings.lights = config.lights;
+    settings.mode = config.mode;
+    settings.shadow_scale = config.shadow_scale;
+    settings.soft_shadows = config.soft;
+    Row row{config, {}, {0.0, 0.0}, {}};
+    {
+      RenderTarget panorama(error_width, error_height);
       panorama.bind();
       const std::vector<AugmentObject> still = {{gpu->get(), glm::translate(glm::mat4(1.0f), at)}};
-      renderer.drawPanorama(**scene, still, settings, map.radiance.width, map.radiance.height);
-      row.error = errorsOf(panorama.readback(), cycles_truth, regions);
-      // The frame time while the sphere moves (a drag: a new position every frame).
-      for (int s = 0; s < 2; ++s) {
-        RenderTarget target(sizes[s].x, sizes[s].y, ColorFormat::kRgba16F);
-        PanoramaView view;
-        view.camera = camera;
-        view.tone_map = false;
-        int frame = 0;
-        const double seconds = medianSeconds(
-            [&] {
-              for (int f = 0; f < frames; ++f, ++frame) {
-                const glm::vec3 moved = at + glm::vec3(0.02f * std::sin(0.3f * frame), 0.0f, 0.0f);
-                const std::vector<AugmentObject> objects = {
-                    {gpu->get(), glm::translate(glm::mat4(1.0f), moved)}};
-                const ViewLayers layers = renderer.renderLayers(**scene, objects, settings, camera,
-                                                                sizes[s].x, sizes[s].y);
-                target.bind();
-                viewer.draw(view, sizes[s].x, sizes[s].y, layers);
-              }
-              glFinish();
-            },
-            3);
-        row.ms[s] = 1e3 * seconds / frames;
-        if (s == 0) row.stages = renderer.timings();
-      }
-      rows.push_back(row);
-      std::fprintf(stderr, "  augment: %s, %d lights: shadow error %.5f, %.1f / %.1f ms\n",
-                   mode == ShadingMode::kFast ? "fast" : "accurate", n, row.error.shadow, row.ms[0],
-                   row.ms[1]);
+      renderer.drawPanorama(**scene, still, settings, error_width, error_height);
+      row.error =
+          errorsOf(boxDownsample(panorama.readback(), kErrorSupersampling), cycles_truth, regions);
     }
+    // The frame time while the sphere moves (a drag: a new position every frame).
+    for (int s = 0; s < 2; ++s) {
+      RenderTarget target(sizes[s].x, sizes[s].y, ColorFormat::kRgba16F);
+      PanoramaView view;
+      view.camera = camera;
+      view.tone_map = false;
+      int frame = 0;
+      const double seconds = medianSeconds(
+          [&] {
+            for (int f = 0; f < frames; ++f, ++frame) {
+              const glm::vec3 moved = at + glm::vec3(0.02f * std::sin(0.3f * frame), 0.0f, 0.0f);
+              const std::vector<AugmentObject> objects = {
+                  {gpu->get(), glm::translate(glm::mat4(1.0f), moved)}};
+              const ViewLayers layers =
+                  renderer.renderLayers(**scene, objects, settings, camera, sizes[s].x, sizes[s].y);
+              target.bind();
+              viewer.draw(view, sizes[s].x, sizes[s].y, layers);
+            }
+            glFinish();
+          },
+          3);
+      row.ms[s] = 1e3 * seconds / frames;
+      if (s == 0) row.stages = renderer.timings();
+    }
+    rows.push_back(row);
+    std::fprintf(stderr, "  augment: %s, %d lights, %s: shadow error %.5f, %.1f / %.1f ms\n",
+                 config.mode == ShadingMode::kFast ? "fast" : "accurate", config.lights,
+                 shadowsName(config).c_str(), row.error.shadow, row.ms[0], row.ms[1]);
   }
 
   // The peer: Cycles at rising samples per pixel, the same panorama, in this run.
@@ -271,16 +319,17 @@ std::string benchAugment(const BenchContext& context) {
   }
 
   const ErrorFigures nothing = errorsOf(map.radiance, cycles_truth, regions);
-  Table table({"shading", "lights",
+  Table table({"shading", "lights", "shadows",
                "shadow error (doing nothing " + format(nothing.shadow, 5) + ")", "object error",
                "400x400 frame (ms)", "fps", "400x400 GPU maps / objects / shadows (ms)",
                "1280x720 frame (ms)", "fps", "Cycles to the same shadow error (s)",
                "Cycles / Relume 400x400"});
   for (const Row& r : rows) {
     const double cycles = cyclesSecondsFor(r.error.shadow, sweep);
-    table.addRow({r.mode == ShadingMode::kFast ? "fast" : "accurate", std::to_string(r.lights),
-                  format(r.error.shadow, 5), format(100.0 * r.error.object, 1) + " %",
-                  format(r.ms[0], 1), format(1e3 / r.ms[0], 1),
+    table.addRow({r.config.mode == ShadingMode::kFast ? "fast" : "accurate",
+                  std::to_string(r.config.lights), shadowsName(r.config), format(r.error.shadow, 5),
+                  format(100.0 * r.error.object, 1) + " %", format(r.ms[0], 1),
+                  format(1e3 / r.ms[0], 1),
                   format(r.stages.shadow_maps_ms, 1) + " / " + format(r.stages.objects_ms, 1) +
                       " / " + format(r.stages.shadows_ms, 1),
                   format(r.ms[1], 1), format(1e3 / r.ms[1], 1),
@@ -295,8 +344,13 @@ std::string benchAugment(const BenchContext& context) {
         "(Relume renders it from Cycles' empty-room panorama), "
      << lights_found
      << " important lights found (every emitter patch a candidate). Error against Cycles at 1536 "
-        "samples per pixel, solid-angle weighted on the 512x256 panorama: the mean absolute "
-        "luminance error in the sphere's shadow region, and the object's mean luminance error. "
+        "samples per pixel, solid-angle weighted on the 512x256 panorama (Relume's rendered at "
+        "2048x1024, about the 400x400 view's pixels a degree, and averaged down): the mean "
+        "absolute luminance error in the sphere's shadow region, and the object's mean luminance "
+        "error. Shadows: soft from each light's disk, or hard (each light a point at its centre, "
+        "one shadow-map tap: the shadows of the straightforward method, stencil shadow volumes "
+        "from point lights, though its frame time is not that method's); the shadow layer at "
+        "full resolution or at 1/2 of the view's, upsampled along the room's surfaces. "
         "Frame: the sphere moves every frame, object shadow maps, overlay, shadow layer and the "
         "viewer's composite, median of 3 runs of "
      << frames << " frames, on " << device << ".\n\n"
@@ -308,13 +362,28 @@ std::string benchAugment(const BenchContext& context) {
   }
   // The targets, from the rows with 32 lights (or the most there are).
   md << "\n#### Targets (32 important lights)\n\n";
+  const auto baselineOf = [&](const Row& r) -> const Row* {
+    for (const Row& b : rows) {
+      if (!b.config.soft && b.config.mode == r.config.mode && b.config.lights == r.config.lights) {
+        return &b;
+      }
+    }
+    return nullptr;
+  };
   for (const Row& r : rows) {
-    if (r.lights != std::min(32, lights_found)) continue;
-    const char* mode = r.mode == ShadingMode::kFast ? "fast" : "accurate";
+    if (r.config.lights != std::min(32, lights_found) || !r.config.soft) continue;
+    const char* mode = r.config.mode == ShadingMode::kFast ? "fast" : "accurate";
     const double fps400 = 1e3 / r.ms[0], fps720 = 1e3 / r.ms[1];
-    md << "- " << mode << ", 400x400 at 30 fps or more: " << (fps400 >= 30.0 ? "**met**" : "not met")
-       << " (" << format(fps400, 1) << " fps); 1280x720 at 15 fps or more: "
-       << (fps720 >= 15.0 ? "**met**" : "not met") << " (" << format(fps720, 1) << " fps)";
+    md << "- " << mode << ", " << shadowsName(r.config)
+       << ": 400x400 at 30 fps or more: " << (fps400 >= 30.0 ? "**met**" : "not met") << " ("
+       << format(fps400, 1)
+       << " fps); 1280x720 at 15 fps or more: " << (fps720 >= 15.0 ? "**met**" : "not met") << " ("
+       << format(fps720, 1) << " fps)";
+    if (const Row* b = baselineOf(r)) {
+      md << "; shadow error no more than the hard-shadow baseline's (" << format(b->error.shadow, 5)
+         << "): " << (r.error.shadow <= b->error.shadow ? "**met**" : "not met") << " ("
+         << format(r.error.shadow, 5) << ")";
+    }
     const double cycles = cyclesSecondsFor(r.error.shadow, sweep);
     if (cycles > 0.0) {
       const double ratio = cycles / (r.ms[0] * 1e-3);

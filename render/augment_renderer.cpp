@@ -1,6 +1,7 @@
 #include "render/augment_renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -49,6 +50,12 @@ struct OccludingObject {
 layout(std430, binding = 3) readonly buffer OccludingObjects { OccludingObject occluding[]; };
 layout(binding = 7) uniform samplerCubeArray object_views;  // the room's distance from each object
 layout(location = 25) uniform int occluding_count;
+layout(location = 26) uniform int hard_shadows;  // each light a point at its centre
+// Which shadowed lights can shadow each 16x16 tile of the view (AugmentRenderer::lightTiles): a
+// bit per light, tile_grid.y words a tile, tile_grid.x tiles a row.
+layout(std430, binding = 4) readonly buffer LightTiles { uint light_tiles[]; };
+layout(location = 27) uniform vec2 tile_from_pixel;  // of the pass's pixels (gl_FragCoord)
+layout(location = 28) uniform ivec2 tile_grid;
 
 const float kPi = 3.14159265358979;
 const float kLightLift = 0.01;  // render_scene.cpp
@@ -81,9 +88,11 @@ vec3 lightIrradiance(int i, vec3 p, vec3 n) {
   return lights[i].radiance.rgb * (area * cos_r * cos_l / (d2 + area / kPi));
 }
 
-// How much of light i reaches p past the real room: the distance cube map, 5 taps across a
-// small cone (about the light's angular radius, at least 0.5 degrees).
-float realVisibility(int i, vec3 p) {
+// How much of light i reaches p (normal n) past the real room: the distance cube map, 5 taps
+// across a small cone (about the light's angular radius, at least 0.5 degrees). The bias grows
+// with the receiver's slope to the light: off its centre, a tap meets the receiver's own plane
+// nearer the light by about the tap's angle times the distance times tan(slope).
+float realVisibility(int i, vec3 p, vec3 n) {
   vec3 eye = lights[i].centre_area.xyz + kLightLift * lights[i].normal.xyz;
   vec3 d = p - eye;
   float dist = length(d);
@@ -93,7 +102,9 @@ float realVisibility(int i, vec3 p) {
   vec3 b = cross(w, a);
   float radius = sqrt(lights[i].centre_area.w / kPi);
   float spread = clamp(radius / dist, 0.009, 0.2);
-  float bias = 0.02 + 0.01 * dist;
+  float texel = 2.0 / float(textureSize(real_shadows, 0).x);
+  float c = clamp(-dot(n, w), 0.1, 1.0);
+  float bias = 0.02 + 0.01 * dist + dist * (0.5 * spread + texel) * sqrt(1.0 - c * c) / c;
   float lit = 0.0;
   vec2 taps[5] = vec2[](vec2(0.0), vec2(1, 0), vec2(-1, 0), vec2(0, 1), vec2(0, -1));
   for (int k = 0; k < 5; ++k) {
@@ -118,6 +129,10 @@ float objectOcclusion(int i, vec3 p, float bias) {
   float tan_half = shadow_maps[i].params.y;
   float radius = shadow_maps[i].params.z;
   float layer = float(i);
+  // Hard: the light a point at its centre, one tap (the straightforward method's shadows).
+  for (int k = 0; k < hard_shadows; ++k) {
+    return textureLod(object_shadows, vec3(uv, layer), 0.0).r < z_r - bias ? 1.0 : 0.0;
+  }
   mat2 rot = diskRotation();
   // Blocker search: the receiver's cone to the light's disk, as wide as it is at the near plane.
   float search = clamp(radius * (z_r - near) / (z_r * near * 2.0 * tan_half), 0.0, 0.25);
@@ -129,6 +144,8 @@ float objectOcclusion(int i, vec3 p, float bias) {
     if (z < z_r - bias) { blockers += 1.0; blocker_depth += z; }
   }
   if (blockers == 0.0) return 0.0;
+  // Every tap of the (wider) search blocked: the umbra, without the filter's taps.
+  if (blockers == 16.0) return 1.0;
   blocker_depth /= blockers;
   // The penumbra the disk gives at that blocker depth, in the map's uv at the blockers.
   float filter_radius = radius * (z_r - blocker_depth) /
@@ -291,7 +308,7 @@ void main() {
     for (int i = 0; i < light_count; ++i) {
       vec3 ei = lightIrradiance(i, world, n);
       if (ei == vec3(0.0)) continue;
-      e += ei * realVisibility(i, p) * (1.0 - objectOcclusion(i, p, ab.w));
+      e += ei * realVisibility(i, p, n) * (1.0 - objectOcclusion(i, p, ab.w));
     }
     vec3 c = ab.rgb / kPi * e;
     for (int g = 0; g < (any(greaterThan(specular, vec3(0.0))) ? 1 : 0); ++g) {
@@ -303,15 +320,18 @@ void main() {
 }
 )glsl";
 
-// The light the objects take away from the real surfaces (see the header).
+// The light the objects take away from the real surfaces (see the header), at the shadow layer's
+// pixels: rgb, and the surface's distance from the eye in alpha (0: no room surface there) for
+// the upsampling below.
 constexpr const char* kShadowFragmentHead = R"glsl(#version 450 core
 in vec3 world;
 in vec3 world_normal;
 in vec3 extra;
 layout(location = 0) out vec4 colour;
+layout(location = 7) uniform vec3 eye;
 )glsl";
 
-constexpr const char* kShadowFragmentMain = R"glsl(
+constexpr const char* kLostLightGlsl = R"glsl(
 // sin^2 cos of a sphere (xyz centre, w radius) seen from a receiver; 0 behind it or under 0.1 % of
 // the sky.
 float sphereWeight(vec4 sphere, vec3 p, vec3 n) {
@@ -323,18 +343,26 @@ float sphereWeight(vec4 sphere, vec3 p, vec3 n) {
   return cos_r > 0.0 && sin2 >= 1e-3 ? sin2 * cos_r : 0.0;
 }
 
-void main() {
-  vec3 rho = extra;
-  vec3 n = normalize(world_normal);
+// The light the objects take away at a real surface point of reflectance rho, normal n.
+vec3 lostLight(vec3 at, vec3 n, vec3 rho) {
   vec3 lost = vec3(0.0);
   if (rho != vec3(0.0) && (shadow_count > 0 || occluding_count > 0)) {
-    vec3 p = world + 0.005 * n;
-    for (int i = 0; i < shadow_count; ++i) {
-      vec3 ei = lightIrradiance(i, world, n);
-      if (ei == vec3(0.0)) continue;
-      float blocked = objectOcclusion(i, p, 0.01);
-      if (blocked == 0.0) continue;
-      lost += ei * blocked * realVisibility(i, p);
+    vec3 p = at + 0.005 * n;
+    // Only the lights whose map's frustum reaches this pixel's tile: most of the pixels of a
+    // view lie in the shadow cone of a few of them.
+    ivec2 tile = ivec2(gl_FragCoord.xy * tile_from_pixel);
+    int first_word = (tile.y * tile_grid.x + tile.x) * tile_grid.y;
+    for (int word = 0; word < tile_grid.y; ++word) {
+      uint mask = light_tiles[first_word + word];
+      while (mask != 0u) {
+        int i = 32 * word + findLSB(mask);
+        mask &= mask - 1u;
+        vec3 ei = lightIrradiance(i, at, n);
+        if (ei == vec3(0.0)) continue;
+        float blocked = objectOcclusion(i, p, 0.01);
+        if (blocked == 0.0) continue;
+        lost += ei * blocked * realVisibility(i, p, n);
+      }
     }
     // The indirect light the objects hide, as spheres (uniform radiance over each: E = L pi
     // sin^2(alpha) cos), less the indirect light they send back; only from objects that see the
@@ -342,14 +370,14 @@ void main() {
     // three of its bounding radii an object's spheres are summed as one (their sum's error there
     // is second order in the object's size over the distance).
     for (int o = 0; o < occluding_count; ++o) {
-      vec3 db = occluding[o].bound.xyz - world;
+      vec3 db = occluding[o].bound.xyz - at;
       bool near = dot(db, db) < 9.0 * occluding[o].bound.w * occluding[o].bound.w;
       float weight = 0.0;  // sum of sin^2 cos over what the object hides
       // Near: every sphere, in a loop the far pixels do not enter.
       int first = occluding[o].spheres.x;
       int last = near ? first + occluding[o].spheres.y : first;
-      for (int j = first; j < last; ++j) weight += sphereWeight(occluders[j], world, n);
-      if (!near) weight = sphereWeight(occluding[o].far_sphere, world, n);
+      for (int j = first; j < last; ++j) weight += sphereWeight(occluders[j], at, n);
+      if (!near) weight = sphereWeight(occluding[o].far_sphere, at, n);
       // Whether the object sees the receiver, and what it hides there: once, where it hides
       // something (a loop the other pixels do not enter).
       for (int k = 0; k < (weight > 0.0 ? 1 : 0); ++k) {
@@ -373,7 +401,46 @@ void main() {
       }
     }
   }
-  colour = vec4(rho / kPi * lost, 0.0);
+  return rho / kPi * lost;
+}
+)glsl";
+
+constexpr const char* kShadowFragmentMain = R"glsl(
+void main() {
+  colour = vec4(lostLight(world, normalize(world_normal), extra), max(distance(world, eye), 1e-6));
+}
+)glsl";
+
+// The shadow layer at the view's pixels from the one `scale` times coarser (the light lost in
+// shadows varies slowly over a surface): the 2x2 nearest of its pixels, bilinearly weighted and
+// each by how near its surface's distance from the eye is to this pixel's (a pixel of the desk's
+// top takes nothing from the floor beyond its edge). Where none of them lies on this pixel's
+// surface (an edge in the room, or beside an object that hides the surface there), the pixel's
+// own lost light, in a loop the other pixels do not enter.
+constexpr const char* kUpsampleFragmentMain = R"glsl(
+layout(location = 10) uniform vec2 to_coarse;  // the coarse layer's size over the view's
+layout(binding = 8) uniform sampler2D coarse;
+void main() {
+  float z = distance(world, eye);
+  vec2 f = gl_FragCoord.xy * to_coarse - 0.5;
+  ivec2 base = ivec2(floor(f));
+  vec2 t = f - vec2(base);
+  ivec2 last = textureSize(coarse, 0) - 1;
+  vec3 sum = vec3(0.0);
+  float weights = 0.0, best = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    ivec2 o = ivec2(k & 1, k >> 1);
+    vec4 c = texelFetch(coarse, clamp(base + o, ivec2(0), last), 0);
+    float r = (c.a - z) / (0.05 * z);  // 5 % of the distance: a grazing floor's next pixels
+    float same = c.a > 0.0 ? exp(-r * r) : 0.0;
+    float w = (o.x == 1 ? t.x : 1.0 - t.x) * (o.y == 1 ? t.y : 1.0 - t.y) * same + 1e-6 * same;
+    sum += w * c.rgb;
+    weights += w;
+    best = max(best, same);
+  }
+  vec3 lost = weights > 0.0 ? sum / weights : vec3(0.0);
+  for (int k = 0; k < (best < 0.3 ? 1 : 0); ++k) lost = lostLight(world, normalize(world_normal), extra);
+  colour = vec4(lost, z);
 }
 )glsl";
 
@@ -435,7 +502,9 @@ void main() {
 }
 )glsl";
 
-std::string join(const char* a, const char* b, const char* c) { return std::string(a) + b + c; }
+std::string join(const char* a, const char* b, const char* c, const char* d = "") {
+  return std::string(a) + b + c + d;
+}
 
 /// The lights that get shadow maps: the first `settings.lights` of the scene's (-1: all).
 int shadowedLights(const AugmentSettings& settings, const RenderScene& scene) {
@@ -494,6 +563,35 @@ glm::ivec4 objectsPixels(const std::vector<AugmentObject>& objects,
                     std::min(pixel(hi.y, height) + 2, height));
 }
 
+/// The NDC rectangle (x0, y0, x1, y1) a convex polytope covers in a view, given its 8 corners
+/// (a frustum: 0-3 its near square, 4-7 its far square in the same order): the corners in front
+/// of the eye and the points where its 12 edges cross the eye's plane. Empty (x0 > x1) when all
+/// of it lies behind the eye.
+glm::vec4 ndcRectangle(const std::array<glm::vec3, 8>& corners, const glm::mat4& clip_from_world) {
+  constexpr float kInFront = 1e-4f;  // clip w
+  glm::vec2 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  const auto add = [&](const glm::vec4& c) {
+    const glm::vec2 ndc = glm::clamp(glm::vec2(c) / c.w, glm::vec2(-1.0f), glm::vec2(1.0f));
+    lo = glm::min(lo, ndc);
+    hi = glm::max(hi, ndc);
+  };
+  std::array<glm::vec4, 8> clip;
+  for (size_t k = 0; k < 8; ++k) {
+    clip[k] = clip_from_world * glm::vec4(corners[k], 1.0f);
+    if (clip[k].w >= kInFront) add(clip[k]);
+  }
+  // The 12 edges: the near square's, the far square's, and the four between them.
+  constexpr size_t kFrom[12] = {0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3};
+  constexpr size_t kTo[12] = {1, 2, 3, 0, 5, 6, 7, 4, 4, 5, 6, 7};
+  for (size_t e = 0; e < 12; ++e) {
+    const glm::vec4 ca = clip[kFrom[e]], cb = clip[kTo[e]];
+    if ((ca.w >= kInFront) == (cb.w >= kInFront)) continue;
+    const float t = (kInFront - ca.w) / (cb.w - ca.w);  // the signs differ: cb.w != ca.w
+    add(ca + t * (cb - ca));
+  }
+  return glm::vec4(lo, hi);
+}
+
 /// std430 layout of kCommonGlsl's ShadowMap.
 struct GpuShadowMap {
   glm::mat4 clip_from_world{1.0f};
@@ -509,8 +607,9 @@ glm::vec3 anyPerpendicular(const glm::vec3& w) {
 // Uniform locations shared by the scene programs.
 constexpr GLint kClipFromWorld = 0, kWorldFromModel = 1, kDiffuse = 2, kSpecular = 3,
                 kRoughness = 4, kTextured = 5, kAccurate = 6, kEye = 7, kProbeFromWorld = 8,
-                kSelfBias = 9, kLightCount = 20, kShadowCount = 21, kVolumeSize = 22,
-                kVolumeOrigin = 23, kVolumeSpacing = 24, kOccludingCount = 25;
+                kSelfBias = 9, kToCoarse = 10, kLightCount = 20, kShadowCount = 21,
+                kVolumeSize = 22, kVolumeOrigin = 23, kVolumeSpacing = 24, kOccludingCount = 25,
+                kHardShadows = 26, kTileFromPixel = 27, kTileGrid = 28;
 
 /// std430 layout of kCommonGlsl's Occluder.
 /// std430 layout of kCommonGlsl's OccludingObject.
@@ -537,8 +636,12 @@ struct AugmentRenderer::Targets {
   GLuint coverage_fbo = 0, coverage = 0;
   GLuint surface_fbo = 0, surfaces[4] = {0, 0, 0, 0}, surface_depth = 0;
   GLuint shadow_fbo = 0, shadow = 0, shadow_depth = 0;
+  // The shadow layer at 1 / scale of the view's resolution (none when scale is 1).
+  int scale = 1, coarse_width = 0, coarse_height = 0;
+  GLuint coarse_fbo = 0, coarse = 0, coarse_depth = 0;
 
-  Targets(int w, int h, int s) : width(w), height(h), samples(s) {
+  Targets(int w, int h, int s, int shadow_scale)
+      : width(w), height(h), samples(s), scale(shadow_scale) {
     glCreateRenderbuffers(1, &msaa_colour);
     glCreateRenderbuffers(1, &msaa_depth);
     glNamedRenderbufferStorageMultisample(msaa_colour, s, GL_RGBA16F, w, h);
@@ -567,18 +670,29 @@ struct AugmentRenderer::Targets {
     glNamedFramebufferRenderbuffer(surface_fbo, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
                                    surface_depth);
     shadow = texture(w, h);
-    glCreateRenderbuffers(1, &shadow_depth);
-    glNamedRenderbufferStorage(shadow_depth, GL_DEPTH24_STENCIL8, w, h);
-    glCreateFramebuffers(1, &shadow_fbo);
-    glNamedFramebufferTexture(shadow_fbo, GL_COLOR_ATTACHMENT0, shadow, 0);
-    glNamedFramebufferRenderbuffer(shadow_fbo, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
-                                   shadow_depth);
-    for (GLuint fbo : {msaa_fbo, overlay_fbo, coverage_fbo, surface_fbo, shadow_fbo}) {
+    withDepth(shadow, w, h, &shadow_fbo, &shadow_depth);
+    std::vector<GLuint> fbos = {msaa_fbo, overlay_fbo, coverage_fbo, surface_fbo, shadow_fbo};
+    if (scale > 1) {
+      coarse_width = (w + scale - 1) / scale;
+      coarse_height = (h + scale - 1) / scale;
+      coarse = texture(coarse_width, coarse_height, GL_RGBA32F);
+      withDepth(coarse, coarse_width, coarse_height, &coarse_fbo, &coarse_depth);
+      fbos.push_back(coarse_fbo);
+    }
+    for (GLuint fbo : fbos) {
       const GLenum status = glCheckNamedFramebufferStatus(fbo, GL_DRAW_FRAMEBUFFER);
       RELUME_REQUIRE(status == GL_FRAMEBUFFER_COMPLETE,
                      "augment targets " + std::to_string(w) + "x" + std::to_string(h) +
                          " incomplete: " + gl::framebufferStatusName(status));
     }
+  }
+  /// A framebuffer drawing into `colour` (w x h) with a depth buffer of its own.
+  static void withDepth(GLuint colour, int w, int h, GLuint* fbo, GLuint* depth) {
+    glCreateRenderbuffers(1, depth);
+    glNamedRenderbufferStorage(*depth, GL_DEPTH24_STENCIL8, w, h);
+    glCreateFramebuffers(1, fbo);
+    glNamedFramebufferTexture(*fbo, GL_COLOR_ATTACHMENT0, colour, 0);
+    glNamedFramebufferRenderbuffer(*fbo, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, *depth);
   }
   static GLuint texture(int w, int h, GLenum format = GL_RGBA16F) {
     GLuint t = 0;
@@ -604,6 +718,9 @@ struct AugmentRenderer::Targets {
     glDeleteTextures(1, &coverage);
     glDeleteTextures(4, surfaces);
     glDeleteTextures(1, &shadow);
+    glDeleteFramebuffers(1, &coarse_fbo);
+    glDeleteRenderbuffers(1, &coarse_depth);
+    glDeleteTextures(1, &coarse);
   }
 };
 
@@ -613,9 +730,12 @@ AugmentRenderer::AugmentRenderer() {
   object_program_ =
       gl::linkProgram("AugmentObjects", gl::kFullScreenTriangleVertex,
                       join(kShadeFragmentHead, kCommonGlsl, kShadeFragmentMain).c_str());
-  shadow_program_ =
-      gl::linkProgram("AugmentShadows", kSceneVertex,
-                      join(kShadowFragmentHead, kCommonGlsl, kShadowFragmentMain).c_str());
+  shadow_program_ = gl::linkProgram(
+      "AugmentShadows", kSceneVertex,
+      join(kShadowFragmentHead, kCommonGlsl, kLostLightGlsl, kShadowFragmentMain).c_str());
+  upsample_program_ = gl::linkProgram(
+      "AugmentShadowUpsample", kSceneVertex,
+      join(kShadowFragmentHead, kCommonGlsl, kLostLightGlsl, kUpsampleFragmentMain).c_str());
   depth_program_ = gl::linkProgram("AugmentDepth", kSceneVertex, kDepthFragment);
   map_program_ = gl::linkProgram("AugmentShadowMaps", kMapVertex, kMapFragment);
   panorama_program_ =
@@ -624,18 +744,20 @@ AugmentRenderer::AugmentRenderer() {
   glCreateBuffers(1, &shadow_buffer_);
   glCreateBuffers(1, &occluder_buffer_);
   glCreateBuffers(1, &occluding_buffer_);
+  glCreateBuffers(1, &light_tile_buffer_);
   glCreateQueries(GL_TIMESTAMP, 5, queries_);
 }
 
 AugmentRenderer::~AugmentRenderer() {
   for (GLuint p : {surface_program_, coverage_program_, object_program_, shadow_program_,
-                   depth_program_, map_program_, panorama_program_}) {
+                   upsample_program_, depth_program_, map_program_, panorama_program_}) {
     glDeleteProgram(p);
   }
   glDeleteVertexArrays(1, &empty_vao_);
   glDeleteBuffers(1, &shadow_buffer_);
   glDeleteBuffers(1, &occluder_buffer_);
   glDeleteBuffers(1, &occluding_buffer_);
+  glDeleteBuffers(1, &light_tile_buffer_);
   glDeleteTextures(1, &object_views_);
   glDeleteTextures(1, &shadow_maps_);
   glDeleteRenderbuffers(1, &shadow_depth_);
@@ -673,12 +795,43 @@ void AugmentRenderer::bindCommon(const RenderScene& scene, GLuint program, int l
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, shadow_buffer_);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, occluder_buffer_);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, occluding_buffer_);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, light_tile_buffer_);
   glProgramUniform1i(program, kOccludingCount, occluding_count_);
+  glProgramUniform1i(program, kHardShadows, soft_shadows_ ? 0 : 1);
   glBindTextureUnit(7, object_views_);
   glBindTextureUnit(0, scene.latlongTexture());
   glBindTextureUnit(1, scene.realShadowTexture());
   glBindTextureUnit(2, shadow_maps_);
   glBindTextureUnit(3, scene.volumeTexture());
+}
+
+glm::ivec2 AugmentRenderer::lightTiles(const glm::mat4& clip_from_world, int width, int height,
+                                       int shadow_count) {
+  constexpr int kTile = 16;
+  const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
+  const int words = std::max((shadow_count + 31) / 32, 1);
+  std::vector<uint32_t> masks(static_cast<size_t>(tiles_x) * tiles_y * words, 0u);
+  for (int i = 0; i < shadow_count && i < static_cast<int>(light_frusta_.size()); ++i) {
+    const glm::vec4 r =
+        ndcRectangle(light_frusta_[static_cast<size_t>(i)].corners, clip_from_world);
+    if (r.x > r.z || r.y > r.w) continue;
+    // The tiles of the pixels the rectangle touches, a pixel wider on each side.
+    const auto tileOf = [](float ndc, int size, int tiles, float widen) {
+      const float pixel = (ndc * 0.5f + 0.5f) * static_cast<float>(size) + widen;
+      return std::clamp(static_cast<int>(std::floor(pixel / kTile)), 0, tiles - 1);
+    };
+    const int x0 = tileOf(r.x, width, tiles_x, -1.0f), x1 = tileOf(r.z, width, tiles_x, 1.0f);
+    const int y0 = tileOf(r.y, height, tiles_y, -1.0f), y1 = tileOf(r.w, height, tiles_y, 1.0f);
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        masks[(static_cast<size_t>(y) * tiles_x + x) * words + static_cast<size_t>(i / 32)] |=
+            1u << (i % 32);
+      }
+    }
+  }
+  glNamedBufferData(light_tile_buffer_, static_cast<GLsizeiptr>(masks.size() * sizeof(uint32_t)),
+                    masks.data(), GL_DYNAMIC_DRAW);
+  return {tiles_x, words};
 }
 
 void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
@@ -715,6 +868,7 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
   glDisable(GL_CULL_FACE);
   glViewport(0, 0, resolution, resolution);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_fbo_);
+  light_frusta_.assign(static_cast<size_t>(count), LightFrustum{});
   for (int i = 0; i < count && any; ++i) {
     const RenderLight& light = scene.lights()[static_cast<size_t>(i)];
     const glm::vec3 eye = light.centre + 0.01f * light.normal;
@@ -736,8 +890,27 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
       near = 1e-3f;
       far = room;
     }
-    const glm::mat4 view = glm::lookAt(eye, eye + forward, anyPerpendicular(forward));
+    const glm::vec3 side = anyPerpendicular(forward);
+    const glm::mat4 view = glm::lookAt(eye, eye + forward, side);
     const glm::mat4 projection = glm::perspective(2.0f * std::atan(tan_half), 1.0f, near, far);
+    // The part of the map's frustum the room can hold (lightTiles): up to the room's farthest
+    // corner along the axis.
+    float deepest = near;
+    for (int corner = 0; corner < 8; ++corner) {
+      const glm::vec3 lo = scene.boundsMin(), hi = scene.boundsMax();
+      const glm::vec3 c((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y,
+                        (corner & 4) ? hi.z : lo.z);
+      deepest = std::max(deepest, glm::dot(c - eye, forward));
+    }
+    const glm::vec3 other = glm::cross(forward, side);
+    LightFrustum& frustum = light_frusta_[static_cast<size_t>(i)];
+    for (int k = 0; k < 8; ++k) {
+      const float depth = k < 4 ? near : deepest;
+      const float u = (k == 0 || k == 3 || k == 4 || k == 7) ? -1.0f : 1.0f;
+      const float v = (k % 4) < 2 ? -1.0f : 1.0f;
+      frustum.corners[static_cast<size_t>(k)] =
+          eye + depth * (forward + tan_half * (u * side + v * other));
+    }
     GpuShadowMap& m = maps[static_cast<size_t>(i)];
     m.clip_from_world = projection * view;
     m.params = glm::vec4(near, tan_half, std::sqrt(light.area_m2 / kPiF), 1.0f);
@@ -924,31 +1097,63 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
   glEnable(GL_DEPTH_TEST);
   stamp(2);
 
-  // 3. Shadow layer: the objects' depth, then the room's lost light where it is visible.
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_fbo);
-  glViewport(0, 0, face.width, face.height);
-  glClearNamedFramebufferfv(shadow_fbo, GL_COLOR, 0, clear);
-  glClearNamedFramebufferfv(shadow_fbo, GL_DEPTH, 0, &one);
-  glUseProgram(depth_program_);
-  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  for (const AugmentObject& o : objects) {
-    if (o.mesh == nullptr) continue;
-    glProgramUniformMatrix4fv(depth_program_, kWorldFromModel, 1, GL_FALSE,
-                              &o.world_from_object[0][0]);
-    glBindVertexArray(o.mesh->vao());
-    glDrawArrays(GL_TRIANGLES, 0, 3 * o.mesh->triangleCount());
-  }
-  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  glBindVertexArray(0);
-  if (shadow_count > 0 || occluding_count_ > 0) {
-    bindCommon(scene, shadow_program_, light_count, shadow_count);
-    glUseProgram(shadow_program_);
-    glProgramUniformMatrix4fv(shadow_program_, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
-    glProgramUniformMatrix4fv(shadow_program_, kWorldFromModel, 1, GL_FALSE, &identity[0][0]);
+  // 3. Shadow layer: the objects' depth, then the room's lost light where it is visible; at
+  // 1 / scale of the view's pixels and upsampled (kUpsampleFragmentMain) when scale > 1.
+  const auto drawObjectsDepth = [&] {
+    glUseProgram(depth_program_);
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    for (const AugmentObject& o : objects) {
+      if (o.mesh == nullptr) continue;
+      glProgramUniformMatrix4fv(depth_program_, kWorldFromModel, 1, GL_FALSE,
+                                &o.world_from_object[0][0]);
+      glBindVertexArray(o.mesh->vao());
+      glDrawArrays(GL_TRIANGLES, 0, 3 * o.mesh->triangleCount());
+    }
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glBindVertexArray(0);
+  };
+  const glm::ivec2 tile_grid = lightTiles(clip_from_world, face.width, face.height, shadow_count);
+  // view_pixels_per_pixel: the size of the pass's pixel in the view's (the coarse layer's is
+  // larger).
+  const auto drawRoomWith = [&](GLuint program, glm::vec2 view_pixels_per_pixel) {
+    bindCommon(scene, program, light_count, shadow_count);
+    glUseProgram(program);
+    const glm::vec2 tile_from_pixel = view_pixels_per_pixel / 16.0f;
+    glProgramUniform2fv(program, kTileFromPixel, 1, &tile_from_pixel[0]);
+    glProgramUniform2iv(program, kTileGrid, 1, &tile_grid[0]);
+    glProgramUniformMatrix4fv(program, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
+    glProgramUniformMatrix4fv(program, kWorldFromModel, 1, GL_FALSE, &identity[0][0]);
+    glProgramUniform3fv(program, kEye, 1, &eye[0]);
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(1.0f, 4.0f);  // as in the overlay: an object's face in a wall hides it
     scene.drawRoom();
     glDisable(GL_POLYGON_OFFSET_FILL);
+  };
+  const bool lost_light = shadow_count > 0 || occluding_count_ > 0;
+  const bool coarse = t.scale > 1 && lost_light;
+  if (coarse) {
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.coarse_fbo);
+    glViewport(0, 0, t.coarse_width, t.coarse_height);
+    glClearNamedFramebufferfv(t.coarse_fbo, GL_COLOR, 0, clear);
+    glClearNamedFramebufferfv(t.coarse_fbo, GL_DEPTH, 0, &one);
+    drawObjectsDepth();
+    drawRoomWith(shadow_program_,
+                 glm::vec2(static_cast<float>(face.width) / static_cast<float>(t.coarse_width),
+                           static_cast<float>(face.height) / static_cast<float>(t.coarse_height)));
+  }
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_fbo);
+  glViewport(0, 0, face.width, face.height);
+  glClearNamedFramebufferfv(shadow_fbo, GL_COLOR, 0, clear);
+  glClearNamedFramebufferfv(shadow_fbo, GL_DEPTH, 0, &one);
+  drawObjectsDepth();
+  if (coarse) {
+    glBindTextureUnit(8, t.coarse);
+    glProgramUniform2f(upsample_program_, kToCoarse,
+                       static_cast<float>(t.coarse_width) / static_cast<float>(face.width),
+                       static_cast<float>(t.coarse_height) / static_cast<float>(face.height));
+    drawRoomWith(upsample_program_, glm::vec2(1.0f));
+  } else if (lost_light) {
+    drawRoomWith(shadow_program_, glm::vec2(1.0f));
   }
   glDisable(GL_DEPTH_TEST);
   stamp(3);
@@ -970,11 +1175,13 @@ AugmentLayers AugmentRenderer::renderLayers(const RenderScene& scene,
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous_framebuffer);
   glGetIntegerv(GL_VIEWPORT, previous_viewport);
   const int samples = std::clamp(settings.samples, 1, 8);
+  const int scale = std::clamp(settings.shadow_scale, 1, 8);
   if (!view_targets_ || view_targets_->width != width || view_targets_->height != height ||
-      view_targets_->samples != samples) {
-    view_targets_ = std::make_unique<Targets>(width, height, samples);
+      view_targets_->samples != samples || view_targets_->scale != scale) {
+    view_targets_ = std::make_unique<Targets>(width, height, samples, scale);
   }
   const int shadow_count = shadowedLights(settings, scene);
+  soft_shadows_ = settings.soft_shadows;
   beginTimers();
   renderShadowMaps(scene, objects, shadow_count, std::clamp(settings.shadow_resolution, 16, 4096));
   stamp(1);
@@ -1016,8 +1223,10 @@ void AugmentRenderer::drawPanorama(const RenderScene& scene,
   timings_ = AugmentTimings{};
   if (layers_on) {
     const int samples = std::clamp(settings.samples, 1, 8);
-    if (!face_targets_ || face_size_ != size || face_targets_->samples != samples) {
-      face_targets_ = std::make_unique<Targets>(size, size, samples);
+    const int scale = std::clamp(settings.shadow_scale, 1, 8);
+    if (!face_targets_ || face_size_ != size || face_targets_->samples != samples ||
+        face_targets_->scale != scale) {
+      face_targets_ = std::make_unique<Targets>(size, size, samples, scale);
       glDeleteTextures(1, &face_overlay_);
       glDeleteTextures(1, &face_shadow_);
       for (GLuint* t : {&face_overlay_, &face_shadow_}) {
@@ -1031,6 +1240,7 @@ void AugmentRenderer::drawPanorama(const RenderScene& scene,
       face_size_ = size;
     }
     const int shadow_count = shadowedLights(settings, scene);
+    soft_shadows_ = settings.soft_shadows;
     beginTimers();
     renderShadowMaps(scene, objects, shadow_count,
                      std::clamp(settings.shadow_resolution, 16, 4096));

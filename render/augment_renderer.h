@@ -23,12 +23,14 @@
 // The perspective composite is PanoramaRenderer's (it samples the photograph exactly as the
 // viewer does); the lat-long panorama renders the layers into six cube faces and composites them
 // per panorama pixel.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
 
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
 
 #include "reconstruct/probe/view_camera.h"
 #include "reconstruct/scene/augmentation.h"
@@ -50,6 +52,13 @@ struct AugmentSettings {
   bool before = false;
   int shadow_resolution = 256;  // per light, for the objects' shadow maps
   int samples = 4;              // multisampling of the overlay (1: off)
+  /// The shadow layer's pixel in the view's pixels (1 to 8): the light lost in shadows is
+  /// computed at 1 / scale of the view's resolution and upsampled along the room's surfaces,
+  /// exactly where that fails (edges in the room, beside the objects).
+  int shadow_scale = 2;
+  /// Soft shadows from each light's disk (percentage-closer soft shadows); false: each light a
+  /// point at its centre with one shadow-map tap (hard shadows, the benchmark's baseline).
+  bool soft_shadows = true;
 };
 
 /// GPU time per stage of the last frame (timer queries), milliseconds. `composite_ms` is the
@@ -87,6 +96,10 @@ class AugmentRenderer {
 
  private:
   struct Targets;
+  /// The corners of a light's shadow-map frustum within the room (0-3 near, 4-7 far).
+  struct LightFrustum {
+    std::array<glm::vec3, 8> corners{};
+  };
   struct Face {
     glm::mat3 probe_from_view{1.0f};
     float tan_half_fov_y = 1.0f;
@@ -99,15 +112,22 @@ class AugmentRenderer {
                   const Targets& targets);
   void bindCommon(const RenderScene& scene, uint32_t program, int light_count,
                   int shadow_count) const;
+  /// Which of the first `shadow_count` lights' frusta reach each 16x16 tile of a view: a bit per
+  /// light into the tile buffer; returns the grid (tiles a row, words a tile).
+  glm::ivec2 lightTiles(const glm::mat4& clip_from_world, int width, int height, int shadow_count);
   void beginTimers();
   void stamp(int index);
   void endTimers(int lights);
 
   uint32_t surface_program_ = 0, coverage_program_ = 0, object_program_ = 0, shadow_program_ = 0,
-           depth_program_ = 0, map_program_ = 0, panorama_program_ = 0, empty_vao_ = 0;
+           upsample_program_ = 0, depth_program_ = 0, map_program_ = 0, panorama_program_ = 0,
+           empty_vao_ = 0;
   uint32_t shadow_maps_ = 0, shadow_depth_ = 0, shadow_fbo_ = 0, shadow_buffer_ = 0;
   uint32_t occluder_buffer_ = 0, occluding_buffer_ = 0, object_views_ = 0;
+  uint32_t light_tile_buffer_ = 0;
+  std::vector<LightFrustum> light_frusta_;  // of the last shadow maps
   int occluding_count_ = 0, object_views_layers_ = 0;
+  bool soft_shadows_ = true;
   int shadow_map_resolution_ = 0, shadow_map_layers_ = 0;
   std::unique_ptr<Targets> view_targets_, face_targets_;
   uint32_t face_overlay_ = 0, face_shadow_ = 0;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 
+#include <epoxy/gl.h>
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -372,6 +373,113 @@ TEST_F(AugmentRendererTest, ZeroImportantLightsLeaveOnlyTheObject) {
   const Image accurate = panorama({grey});
   const glm::ivec2 top = pixelOf(accurate, glm::vec3(0.5f, -0.5f, 0.3f));
   EXPECT_EQ(accurate.at(top.x, top.y), glm::vec3(0.0f));
+}
+
+// The shadow layer of a view, RGBA: the lost light, and the surface's distance from the eye.
+std::vector<glm::vec4> shadowLayer(const ViewLayers& layers, int w, int h) {
+  std::vector<glm::vec4> pixels(static_cast<size_t>(w) * h);
+  glGetTextureImage(layers.shadow, 0, GL_RGBA, GL_FLOAT,
+                    static_cast<GLsizei>(pixels.size() * sizeof(glm::vec4)), pixels.data());
+  return pixels;
+}
+
+// The shadow layer at half the view's resolution, upsampled, against the full one: the same where
+// the shadow is smooth, and nothing carried across a step in depth (the pillar's edge against the
+// wall behind it) onto a surface the objects do not shadow.
+TEST_F(AugmentRendererTest, TheHalfResolutionShadowLayerKeepsToItsSurfaces) {
+  const AugmentObject o = place(box({0.2f, 0.2f, 1.2f}, glm::vec3(0.6f)), {-0.55f, 0.85f, 0.0f});
+  ViewCamera camera;
+  const glm::vec3 d = glm::normalize(glm::vec3(-0.3f, 1.1f, 0.4f) - kProbe);
+  camera.yaw_deg = glm::degrees(std::atan2(d.x, d.y));
+  camera.pitch_deg = glm::degrees(std::asin(d.z));
+  camera.fov_y_deg = 40.0f;
+  const int w = 200, h = 150;
+  AugmentSettings full, half;
+  full.shadow_scale = 1;
+  half.shadow_scale = 2;
+  const std::vector<glm::vec4> a =
+      shadowLayer(renderer_->renderLayers(*scene_, {o}, full, camera, w, h), w, h);
+  const std::vector<glm::vec4> b =
+      shadowLayer(renderer_->renderLayers(*scene_, {o}, half, camera, w, h), w, h);
+  float most = 0.0f;
+  for (const glm::vec4& p : a) most = std::max(most, p.x);
+  ASSERT_GT(most, 0.01f);
+  const auto at = [&](const std::vector<glm::vec4>& v, int x, int y) {
+    return v[static_cast<size_t>(std::clamp(y, 0, h - 1)) * w + std::clamp(x, 0, w - 1)];
+  };
+  int smooth = 0, steps = 0, smooth_off = 0, carried = 0;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const glm::vec4 p = at(a, x, y);
+      if (p.w <= 0.0f) continue;  // the object
+      bool uniform = true, step_to_shadow = false;
+      for (int dy = -2; dy <= 2; ++dy) {
+        for (int dx = -2; dx <= 2; ++dx) {
+          const glm::vec4 q = at(a, x + dx, y + dy);
+          uniform = uniform && q.w > 0.0f && std::abs(q.w - p.w) < 0.03f * p.w &&
+                    std::abs(q.x - p.x) < 0.01f * most;
+          step_to_shadow =
+              step_to_shadow || (std::abs(dx) <= 1 && std::abs(dy) <= 1 && q.w > 0.0f &&
+                                 std::abs(q.w - p.w) > 0.1f * p.w && q.x > 0.05f * most);
+        }
+      }
+      const float lost = at(b, x, y).x;
+      if (uniform) {
+        ++smooth;
+        smooth_off += std::abs(lost - p.x) > 0.02f * most ? 1 : 0;
+      }
+      if (step_to_shadow && p.x == 0.0f) {
+        ++steps;
+        carried += lost > 0.01f * most ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(smooth, 1000);
+  EXPECT_LE(smooth_off, smooth / 100) << smooth_off << " of " << smooth << " smooth pixels differ";
+  EXPECT_GT(steps, 5) << "the view shows no shadow beside a step in depth";
+  EXPECT_EQ(carried, 0) << carried << " of " << steps << " pixels beside a step took its shadow";
+  if (HasFailure()) {
+    // The two layers' lost light (x 1 / most), their difference, and the distance (x 1 / 8 m).
+    Image full_image(w, h), half_image(w, h), difference(w, h), distance(w, h);
+    for (size_t i = 0; i < a.size(); ++i) {
+      full_image.pixels[i] = glm::vec3(a[i].x / most);
+      half_image.pixels[i] = glm::vec3(b[i].x / most);
+      difference.pixels[i] = glm::vec3(std::abs(a[i].x - b[i].x) / most);
+      distance.pixels[i] = glm::vec3(a[i].w / 8.0f);
+    }
+    (void)writePng(test::outputDir() / "shadow_full.png", full_image);
+    (void)writePng(test::outputDir() / "shadow_half.png", half_image);
+    (void)writePng(test::outputDir() / "shadow_difference.png", difference);
+    (void)writePng(test::outputDir() / "shadow_distance.png", distance);
+  }
+}
+
+// Lights beyond the first 32 (a second word of each tile's light bits): 40 copies of the one
+// light take 40 times its light from the umbra.
+TEST_F(AugmentRendererTest, FortyLightsTakeFortyTimesOneLightsShare) {
+  const glm::vec3 at(0.3f, -0.6f, 0.0f);
+  const float h = 0.5f;
+  const AugmentObject o = place(box({h, h, h}, glm::vec3(0.6f)), at);
+  ViewCamera camera;
+  const glm::vec3 d = glm::normalize(shadowPoint(at, h) - kProbe);
+  camera.yaw_deg = glm::degrees(std::atan2(d.x, d.y));
+  camera.pitch_deg = glm::degrees(std::asin(d.z));
+  camera.fov_y_deg = 60.0f;
+  const int w = 160, h_px = 120;
+  const auto centreLost = [&] {
+    const std::vector<glm::vec4> layer =
+        shadowLayer(renderer_->renderLayers(*scene_, {o}, {}, camera, w, h_px), w, h_px);
+    return layer[static_cast<size_t>(h_px / 2) * w + w / 2].x;
+  };
+  const float one = centreLost();
+  ASSERT_GT(one, 0.0f);
+  ProbePose pose;
+  pose.centre_in_world = glm::dvec3(kProbe);
+  auto scene = RenderScene::build(*room_, testRadiometry(40), uniformMap(), pose);
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  scene_ = std::move(scene).value();
+  ASSERT_EQ(scene_->lightCount(), 40);
+  EXPECT_NEAR(centreLost(), 40.0f * one, 0.01f * 40.0f * one);
 }
 
 // A million triangles still draw (one perspective frame), at a reported frame time.
