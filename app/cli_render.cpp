@@ -227,6 +227,10 @@ Objects stand on their origin, the bottom centre of their bounding box.
                 "--mode", "fast|accurate", "object shading (default {default}: the project's)",
                 &A::mode, {{"fast", ShadingMode::kFast}, {"accurate", ShadingMode::kAccurate}},
                 "project", "fast"),
+            number("--shadow-scale", "N",
+                   "the shadow layer's pixel in the output's pixels: 1 full resolution, 2 half "
+                   "(the project's; default {default} in a new project)",
+                   &A::shadow_scale, RenderSettings{}.shadow_scale, inRange(1, 4), "1"),
             flag("--before", "the photograph alone (the window's before/after)", &A::before),
             number("--frames", "N",
                    "frames rendered (default {default}); the stage timings printed are the "
@@ -325,6 +329,7 @@ int runRender(const RenderProjectArgs& a) {
   AugmentSettings settings;
   settings.lights = a.lights.value_or(project->augmentation.settings.lights);
   settings.mode = a.mode.value_or(project->augmentation.settings.mode);
+  settings.shadow_scale = a.shadow_scale.value_or(project->augmentation.settings.shadow_scale);
   settings.before = a.before;
   AugmentRenderer renderer;
 
@@ -387,7 +392,10 @@ int runRender(const RenderProjectArgs& a) {
                     ? std::string("frame (the second, shaders compiled): ")
                     : "frames (median of " + std::to_string(a.frames - 1) + ", shaders compiled): ")
             << t.lights << " shadowed lights, "
-            << (settings.mode == ShadingMode::kFast ? "fast" : "accurate") << "; GPU shadow maps "
+            << (settings.mode == ShadingMode::kFast ? "fast" : "accurate") << ", shadows at "
+            << (settings.shadow_scale == 1 ? std::string("full resolution")
+                                           : "1/" + std::to_string(settings.shadow_scale))
+            << "; GPU shadow maps "
             << fixed(t.shadow_maps_ms, 2) << " ms, objects " << fixed(t.objects_ms, 2)
             << " ms, shadows " << fixed(t.shadows_ms, 2) << " ms, composite "
             << fixed(t.composite_ms, 2) << " ms (GPU, timer queries), total "

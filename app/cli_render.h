@@ -1,6 +1,6 @@
 #pragma once
 // `relume render PROJECT OUT [--view YAW,PITCH,FOV | --panorama] [--size WxH] [--lights N]
-// [--mode fast|accurate] [--before] [--object FILE@X,Y,Z[,YAW[,SCALE]]] [--sphere ...]
+// [--mode fast|accurate] [--shadow-scale N] [--before] [--object FILE@X,Y,Z[,YAW[,SCALE]]] [--sphere ...]
 // [--box ...]`: what render mode shows, headless (render/augment_renderer.h): the project's
 // photograph with its virtual objects (the project's augmentation and any given here), lit by
 // the room, with their shadows on the real surfaces.
@@ -24,6 +24,7 @@ struct RenderProjectArgs {
   std::optional<glm::ivec2> size;  // unset: 960x540, a panorama the probe map's size
   std::optional<int> lights;       // unset: the project's
   std::optional<ShadingMode> mode;
+  std::optional<int> shadow_scale;  // unset: the project's
   bool before = false;
   int frames = 2;  // rendered; the timings printed are the median of all but the first
   /// Objects given here, in the room's frame, added to the project's.

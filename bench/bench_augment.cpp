@@ -334,9 +334,11 @@ std::string benchAugment(const BenchContext& context) {
                       " / " + format(r.stages.shadows_ms, 1),
                   format(r.ms[1], 1), format(1e3 / r.ms[1], 1),
                   sweep.empty() ? "no blender"
-                  : cycles < 0  ? "> sweep"
+                  : cycles < 0  ? "> " + format(sweep.back().first, 1)
                                 : format(cycles, 1),
-                  sweep.empty() || cycles < 0 ? "" : format(cycles / (r.ms[0] * 1e-3), 0) + "x"});
+                  sweep.empty() ? ""
+                  : cycles < 0  ? "> " + format(sweep.back().first / (r.ms[0] * 1e-3), 0) + "x"
+                                : format(cycles / (r.ms[0] * 1e-3), 0) + "x"});
   }
   std::ostringstream md;
   md << "### Render mode: frame time against error (`relume_bench --only augment`)\n\n"
@@ -389,8 +391,15 @@ std::string benchAugment(const BenchContext& context) {
       const double ratio = cycles / (r.ms[0] * 1e-3);
       md << "; at least 100x faster than Cycles at its shadow error: "
          << (ratio >= 100.0 ? "**met**" : "not met") << " (" << format(ratio, 0) << "x)";
+    } else if (sweep.empty()) {
+      md << "; against Cycles: no blender in this run";
     } else {
-      md << "; against Cycles: " << (sweep.empty() ? "no blender in this run" : "beyond its sweep");
+      // Cycles' largest sample count does not reach this error: its time there is a lower bound.
+      const double ratio = sweep.back().first / (r.ms[0] * 1e-3);
+      md << "; at least 100x faster than Cycles at its shadow error: "
+         << (ratio >= 100.0 ? "**met**" : "not known") << " (more than " << format(ratio, 0)
+         << "x: Cycles' " << format(sweep.back().first, 1)
+         << " s at its largest sample count does not reach it)";
     }
     md << ".\n";
   }

@@ -127,7 +127,11 @@ float objectOcclusion(int i, vec3 p, float bias) {
   float z_r = clip.w;  // depth along the light's axis
   float near = shadow_maps[i].params.x;
   float tan_half = shadow_maps[i].params.y;
-  float radius = shadow_maps[i].params.z;
+  // The light's disk as the receiver sees it: foreshortened by the angle between the light's
+  // normal and the receiver (the circle of its projected area).
+  vec3 from_light = p - shadow_maps[i].eye.xyz;
+  float cos_l = dot(lights[i].normal.xyz, from_light) * inversesqrt(max(dot(from_light, from_light), 1e-12));
+  float radius = shadow_maps[i].params.z * sqrt(clamp(cos_l, 0.05, 1.0));
   float layer = float(i);
   // Hard: the light a point at its centre, one tap (the straightforward method's shadows).
   for (int k = 0; k < hard_shadows; ++k) {
@@ -138,15 +142,16 @@ float objectOcclusion(int i, vec3 p, float bias) {
   float search = clamp(radius * (z_r - near) / (z_r * near * 2.0 * tan_half), 0.0, 0.25);
   vec2 texel = 1.0 / vec2(textureSize(object_shadows, 0).xy);
   search = max(search, 2.0 * texel.x);
+  // The farthest blocker sizes the penumbra: the mean of a curved blocker's depths (a sphere's
+  // front cap) lies nearer the light than its silhouette and made penumbrae too wide (Cycles).
   float blockers = 0.0, blocker_depth = 0.0;
   for (int k = 0; k < 16; ++k) {
     float z = textureLod(object_shadows, vec3(uv + search * (rot * kDisk[k]), layer), 0.0).r;
-    if (z < z_r - bias) { blockers += 1.0; blocker_depth += z; }
+    if (z < z_r - bias) { blockers += 1.0; blocker_depth = max(blocker_depth, z); }
   }
   if (blockers == 0.0) return 0.0;
   // Every tap of the (wider) search blocked: the umbra, without the filter's taps.
   if (blockers == 16.0) return 1.0;
-  blocker_depth /= blockers;
   // The penumbra the disk gives at that blocker depth, in the map's uv at the blockers.
   float filter_radius = radius * (z_r - blocker_depth) /
                         (z_r * max(blocker_depth, 1e-4) * 2.0 * tan_half);

@@ -16,7 +16,10 @@
 //      light i (so light that real geometry already blocks is not taken twice, and no shadow
 //      reaches through a wall) and B_virt the fraction of light i the objects block, from its
 //      shadow map with percentage-closer soft shadows (blocker search, then a filter as wide as
-//      the penumbra the light's disk gives at that blocker depth);
+//      the penumbra the light's disk, foreshortened as the receiver sees it, gives at the
+//      farthest blocker found); computed at 1 / shadow_scale of the view's pixels and upsampled
+//      along the room's surfaces, each pixel evaluating only the lights whose map frustum
+//      reaches its 16x16 tile;
 //   4. composite: out = (1 - alpha) (photo - min(dL, photo)) + overlay, where photo is the
 //      probe's radiance in the pixel's direction. Where nothing changed (alpha = 0, dL = 0) out
 //      is the photograph bit for bit.

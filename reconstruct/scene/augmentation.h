@@ -52,6 +52,9 @@ struct RenderSettings {
   /// else at most this many (by decreasing share).
   int lights = -1;
   ShadingMode mode = ShadingMode::kAccurate;
+  /// The shadow layer's pixel, in the view's pixels: 1 full resolution, 2 half (the light lost
+  /// in soft shadows is smooth; edges in the room are kept exactly).
+  int shadow_scale = 2;
   bool operator==(const RenderSettings&) const = default;
 };
 

@@ -536,7 +536,10 @@ const Table<RenderSettings>& renderSettingsTable() {
       {field("lights", &R::lights,
              whole([](int x) { return x >= -1; }, "must be >= -1 (-1: every important light)")),
        field("mode", &R::mode,
-             named<ShadingMode>(parseShadingMode, shadingModeName, "mode", "fast or accurate"))},
+             named<ShadingMode>(parseShadingMode, shadingModeName, "mode", "fast or accurate")),
+       field("shadow_scale", &R::shadow_scale,
+             whole([](int x) { return x >= 1 && x <= 4; },
+                   "must be 1 to 4 (the shadow layer's pixel in the view's)"))},
       {}};
   return table;
 }

@@ -169,6 +169,7 @@ inline Augmentation exampleAugmentation(const std::filesystem::path& dir) {
   a.objects = {chair, ball, crate};
   a.settings.lights = 8;
   a.settings.mode = ShadingMode::kFast;
+  a.settings.shadow_scale = 1;
   return a;
 }
 

@@ -150,6 +150,7 @@ TEST(RenderDocument, TheAugmentationIsSavedAndRestored) {
   doc.augmentation.objects.push_back(chair);
   doc.augmentation.settings.lights = 3;
   doc.augmentation.settings.mode = ShadingMode::kFast;
+  doc.augmentation.settings.shadow_scale = 1;
   EXPECT_TRUE(hasUnsavedChanges(session, doc)) << "an object is unsaved work";
   EXPECT_TRUE(autosaveDue(session, doc, /*force=*/true));
   const Status saved = saveProjectTo(session, doc, file);

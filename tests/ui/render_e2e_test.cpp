@@ -175,6 +175,15 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   ASSERT_TRUE(waitLog("render: after (with the objects)"));
   screenshot(window, "render-mode.png", /*docs=*/true, kViewPointer);
 
+  // The shadows at full resolution (the default is half): render mode logs the shading it draws
+  // with, and the project keeps it.
+  ASSERT_TRUE(waitLog("render: accurate, every important light, shadows at 1/2"));
+  const glm::ivec2 full = *anchor("full shadows button");
+  ASSERT_LT(full.y, kH) << "the control is below the window";
+  click(window, full);
+  ASSERT_TRUE(waitLog("render: accurate, every important light, shadows at full resolution"));
+  x_->xdotool({"mousemove", "--window", window, "700", "200", "sleep", "0.3"});
+
   keys({"ctrl+s"});
   ASSERT_TRUE(waitLog("saved project " + saved.string() + " (0 lines, 0 primitives, 2 objects)"));
   ASSERT_NO_FATAL_FAILURE(quit(relume));
@@ -196,6 +205,7 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   EXPECT_EQ(chair.source.path.filename(), "armchair2.obj");
   EXPECT_EQ(chair.source.import.metres_per_unit, 0.01);
   EXPECT_NEAR(chair.position_m.z, 0.0, 1e-6);
+  EXPECT_EQ(reopened->augmentation.settings.shadow_scale, 1);
 
   // Reopened in the window: the object is back (drawn once the estimate, from the cache, is).
   window = start(relume, args, "reopened", {kW, kH}, {640, 400});

@@ -401,6 +401,17 @@ void RenderMode::update(Frame& frame) {
                                      : "render: after (with the objects)");
     announced_before_ = panel_.before;
   }
+  const RenderSettings& shading = doc.augmentation.settings;
+  if (announced_settings_ != shading) {
+    services_.log.line(std::string("render: ") +
+                       (shading.mode == ShadingMode::kFast ? "fast" : "accurate") + ", " +
+                       (shading.lights < 0 ? std::string("every important light")
+                                           : std::to_string(shading.lights) + " important lights") +
+                       ", shadows at " +
+                       (shading.shadow_scale == 1 ? std::string("full resolution")
+                                                  : "1/" + std::to_string(shading.shadow_scale)));
+    announced_settings_ = shading;
+  }
   frame.layers = ViewLayers{};
   if (!scene_ || !renderer_ || doc.augmentation.objects.empty()) return;
   std::vector<AugmentObject> objects;
@@ -412,6 +423,7 @@ void RenderMode::update(Frame& frame) {
   AugmentSettings settings;
   settings.lights = doc.augmentation.settings.lights;
   settings.mode = doc.augmentation.settings.mode;
+  settings.shadow_scale = doc.augmentation.settings.shadow_scale;
   settings.before = panel_.before;
   frame.layers = renderer_->renderLayers(*scene_, objects, settings, doc.settings.camera,
                                          frame.framebuffer.x, frame.framebuffer.y);

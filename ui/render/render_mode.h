@@ -86,6 +86,7 @@ class RenderMode final : public ModeController {
   AugmentTimings timings_;
   bool drew_ = false;  // timings_ are of a drawn frame
   bool announced_before_ = false;
+  std::optional<RenderSettings> announced_settings_;  // the shading last logged
 };
 
 }  // namespace relume

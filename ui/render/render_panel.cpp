@@ -159,7 +159,6 @@ void objects(Augmentation& edited, RenderPanelState& state, const RenderPanelInp
 
 void settings(Augmentation& edited, RenderPanelState& state, const RenderPanelInput& in,
               RenderPanelResult& result) {
-  ImGui::Separator();
   RenderSettings& s = edited.settings;
   int lights = s.lights < 0 ? in.light_count : std::min(s.lights, in.light_count);
   ImGui::PushItemWidth(-ImGui::GetFontSize() * 8);
@@ -179,6 +178,19 @@ void settings(Augmentation& edited, RenderPanelState& state, const RenderPanelIn
       "The volume without the important lights, plus each important light per pixel with its "
       "visibility.");
   s.mode = mode == 0 ? ShadingMode::kFast : ShadingMode::kAccurate;
+  int half = s.shadow_scale > 1 ? 1 : 0;
+  ImGui::TextUnformatted("shadows at");
+  ImGui::SameLine();
+  ImGui::RadioButton("full", &half, 0);
+  noteAnchor("full shadows button", result);
+  ItemTooltip("The light the objects take from the room, computed at every pixel of the view.");
+  ImGui::SameLine();
+  ImGui::RadioButton("half resolution", &half, 1);
+  noteAnchor("half shadows button", result);
+  ItemTooltip(
+      "At every other pixel each way, about twice as fast, and filled in along the room's "
+      "surfaces (their edges stay exact).");
+  s.shadow_scale = half == 1 ? std::max(s.shadow_scale, 2) : 1;
   ImGui::Checkbox("before (the photograph alone, B)", &state.before);
   noteAnchor("before checkbox", result);
   if (in.timings && in.timings->total_ms > 0.0) {
@@ -187,6 +199,7 @@ void settings(Augmentation& edited, RenderPanelState& state, const RenderPanelIn
                         t.lights, t.shadow_maps_ms, t.objects_ms);
     ImGui::TextDisabled("     shadows %.1f, composite %.1f ms", t.shadows_ms, t.composite_ms);
   }
+  ImGui::Separator();
 }
 
 }  // namespace
@@ -210,9 +223,10 @@ RenderPanelResult DrawRenderPanel(const char* title, bool* open, Augmentation& e
   } else if (!in.scene_ready) {
     ImGui::TextDisabled("Preparing the render scene...");
   } else {
+    // The shading first: it stays in view however long the object list grows.
+    settings(edited, state, in, result);
     library(state, in, result);
     objects(edited, state, in, result);
-    settings(edited, state, in, result);
   }
   DrawPanelMessage(state.message, state.message_is_error);
   ImGui::PopTextWrapPos();

@@ -60,7 +60,8 @@ TEST(ProjectAugmentation, RoundTripsExactlyWithTheFilePathRelative) {
             (std::set<std::string>{"name", "source", "position_m", "yaw_deg", "scale"}));
   EXPECT_EQ(objects[0]["source"]["up"], "y");
   EXPECT_EQ(objects[1]["source"]["albedo"], Json::parse("[0.18, 0.5, 0.9]"));  // shortest floats
-  EXPECT_EQ(saved["augmentation"]["settings"], Json::parse(R"({"lights": 8, "mode": "fast"})"));
+  EXPECT_EQ(saved["augmentation"]["settings"],
+            Json::parse(R"({"lights": 8, "mode": "fast", "shadow_scale": 1})"));
   // Saving what was loaded writes the same bytes.
   const fs::path again = dir / "projects" / "again.relume.json";
   ASSERT_TRUE(saveProject(*loaded, again));
@@ -74,7 +75,8 @@ TEST(ProjectAugmentation, AnEmptyAugmentationIsWrittenWithItsSettings) {
   ASSERT_TRUE(saveProject(project, file));
   const Json saved = Json::parse(readText(file));
   EXPECT_EQ(saved["augmentation"],
-            Json::parse(R"({"objects": [], "settings": {"lights": -1, "mode": "accurate"}})"));
+            Json::parse(R"({"objects": [], "settings": {"lights": -1, "mode": "accurate",
+                                                 "shadow_scale": 2}})"));
   // A format-3 file without the member: no objects, the default settings.
   writeText(file, R"({"format_version": 3, "probe": {"path": "p.exr", "mapping": "equirect"}})");
   Expected<Project> loaded = loadProject(file);
@@ -189,6 +191,8 @@ TEST(ProjectAugmentation, BadValuesAreRefusedNamingTheMember) {
        "augmentation.settings.lights: must be >= -1 (-1: every important light)"},
       {"\"lights\": 16", "\"lights\": 1.5",
        "augmentation.settings.lights: expected an integer, got a number"},
+      {"\"lights\": 16", "\"lights\": 16, \"shadow_scale\": 0",
+       "augmentation.settings.shadow_scale: must be 1 to 4 (the shadow layer's pixel in the view's)"},
       {"\"settings\": {", "\"settings\": 3, \"x\": {",
        "augmentation.settings: expected an object, got a number"},
       {"\"objects\": [", "\"objects\": {\"a\": 1}, \"x\": [",

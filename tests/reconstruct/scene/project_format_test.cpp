@@ -352,7 +352,8 @@ TEST(ProjectFormat, AugmentationIsFormat3sOnly) {
         "augmentation.objects[i].source.radius_m", "augmentation.objects[i].source.size_m",
         "augmentation.objects[i].source.albedo", "augmentation.objects[i].position_m",
         "augmentation.objects[i].yaw_deg", "augmentation.objects[i].scale",
-        "augmentation.settings.lights", "augmentation.settings.mode"}) {
+        "augmentation.settings.lights", "augmentation.settings.mode",
+        "augmentation.settings.shadow_scale"}) {
     EXPECT_TRUE(has(3, path)) << path;
   }
 }
