@@ -79,9 +79,9 @@ TEST(CliRender, APanoramaWithASphereChangesThePhotographAndBeforeDoesNot) {
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("object 'sphere 1' (sphere, radius 0.2 m)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("frame (the second, shaders compiled): "), std::string::npos) << r.out;
-  const RunResult before = runCli({"render", project.string(), (dir / "before.exr").string(),
-                                   "--panorama", "--sphere", "0.2@0.6,0.6,0", "--before",
-                                   "--quiet"});
+  const RunResult before =
+      runCli({"render", project.string(), (dir / "before.exr").string(), "--panorama", "--sphere",
+              "0.2@0.6,0.6,0", "--before", "--quiet"});
   ASSERT_EQ(before.code, 0) << before.out << before.err;
   const Image with = readExr(dir / "sphere.exr"), photo = readExr(dir / "before.exr");
   ASSERT_EQ(with.width, kMapWidth);
@@ -109,8 +109,8 @@ TEST(CliRender, TheProjectsObjectsRenderAsTheCommandLinesDo) {
                                   "--view", "200,-30,90", "--size", "96x64", "--quiet"});
   ASSERT_EQ(saved.code, 0) << saved.out << saved.err;
   const fs::path plain = writeProject(dir);
-  const RunResult given = runCli({"render", plain.string(), (dir / "given.exr").string(),
-                                  "--view", "200,-30,90", "--size", "96x64", "--box",
+  const RunResult given = runCli({"render", plain.string(), (dir / "given.exr").string(), "--view",
+                                  "200,-30,90", "--size", "96x64", "--box",
                                   "0.4x0.3x0.5@0.7,0.5,0,30,0.5", "--mode", "fast", "--quiet"});
   ASSERT_EQ(given.code, 0) << given.out << given.err;
   const Image a = readExr(dir / "saved.exr"), b = readExr(dir / "given.exr");
@@ -120,6 +120,40 @@ TEST(CliRender, TheProjectsObjectsRenderAsTheCommandLinesDo) {
                                  "200,-30,90", "--size", "96x64", "--quiet"});
   ASSERT_EQ(none.code, 0) << none.err;
   EXPECT_GT(differing(a, readExr(dir / "none.exr")), 100u);
+}
+
+// --frames renders that many frames and prints the median of all but the first; the shadow
+// layer's scale is the project's unless given, and the same scale renders the same pixels.
+TEST(CliRender, FramesAndTheShadowScaleAreTheProjectsOrGiven) {
+  const fs::path dir = test::outputDir();
+  Augmentation augmentation;
+  augmentation.settings.shadow_scale = 1;
+  const fs::path full = writeProject(dir, augmentation);
+  const std::vector<std::string> view = {"--view",   "200,-30,90",    "--size", "96x64",
+                                         "--sphere", "0.2@0.7,0.5,0", "--quiet"};
+  const auto render = [&](const fs::path& project, const std::string& out,
+                          std::vector<std::string> extra) {
+    std::vector<std::string> args = {"render", project.string(), (dir / out).string()};
+    args.insert(args.end(), view.begin(), view.end());
+    args.insert(args.end(), extra.begin(), extra.end());
+    return runCli(args);
+  };
+  const RunResult saved = render(full, "full.exr", {"--frames", "4"});
+  ASSERT_EQ(saved.code, 0) << saved.out << saved.err;
+  EXPECT_NE(saved.out.find("frames (median of 3, shaders compiled): "), std::string::npos)
+      << saved.out;
+  EXPECT_NE(saved.out.find(", shadows at full resolution; "), std::string::npos) << saved.out;
+  const fs::path plain = writeProject(dir);
+  const RunResult half = render(plain, "half.exr", {});
+  ASSERT_EQ(half.code, 0) << half.out << half.err;
+  EXPECT_NE(half.out.find(", shadows at 1/2; "), std::string::npos) << half.out;
+  const RunResult given = render(plain, "given.exr", {"--shadow-scale", "1"});
+  ASSERT_EQ(given.code, 0) << given.out << given.err;
+  EXPECT_EQ(differing(readExr(dir / "full.exr"), readExr(dir / "given.exr")), 0u);
+  const RunResult bad = render(plain, "bad.exr", {"--shadow-scale", "0"});
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.err.find("--shadow-scale: must be in [1, 4], got '0'"), std::string::npos)
+      << bad.err;
 }
 
 TEST(CliRender, AnObjFileInCentimetresWithYUpStandsInTheRoom) {
@@ -133,10 +167,10 @@ TEST(CliRender, AnObjFileInCentimetresWithYUpStandsInTheRoom) {
   }
   obj << "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
   obj.close();
-  const RunResult r = runCli({"render", project.string(), (dir / "cube.png").string(),
-                              "--view", "200,-30,90", "--size", "64x48", "--object",
-                              (dir / "cube.obj").string() + "@0.6,0.6,0,45", "--units", "0.01",
-                              "--up", "y", "--quiet"});
+  const RunResult r =
+      runCli({"render", project.string(), (dir / "cube.png").string(), "--view", "200,-30,90",
+              "--size", "64x48", "--object", (dir / "cube.obj").string() + "@0.6,0.6,0,45",
+              "--units", "0.01", "--up", "y", "--quiet"});
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("12 triangles"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("exposure: auto"), std::string::npos) << r.out;
@@ -158,10 +192,14 @@ TEST(CliRender, BadObjectsAreNamed) {
                                 "--size", "32x16", "--quiet"});
   EXPECT_EQ(cut.code, 0) << cut.err;
   EXPECT_NE(cut.err.find("warning: object 'box 1'"), std::string::npos) << cut.err;
-  for (const std::vector<std::string>& bad :
-       {std::vector<std::string>{"--sphere", "0@1,1,0"}, {"--sphere", "0.2@1,1"},
-        {"--box", "1x1@0,0,0"}, {"--sphere", "0.2@1,1,0,1.5"}, {"--object", "@1,1,0"},
-        {"--view", "0,0,70", "--panorama"}, {"--mode", "slow"}, {"--lights", "-2"}}) {
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"--sphere", "0@1,1,0"},
+                                              {"--sphere", "0.2@1,1"},
+                                              {"--box", "1x1@0,0,0"},
+                                              {"--sphere", "0.2@1,1,0,1.5"},
+                                              {"--object", "@1,1,0"},
+                                              {"--view", "0,0,70", "--panorama"},
+                                              {"--mode", "slow"},
+                                              {"--lights", "-2"}}) {
     std::vector<std::string> args = {"render", project.string(), out};
     args.insert(args.end(), bad.begin(), bad.end());
     const RunResult r = runCli(args);
