@@ -393,9 +393,7 @@ int runRender(const RenderProjectArgs& a) {
                     : "frames (median of " + std::to_string(a.frames - 1) + ", shaders compiled): ")
             << t.lights << " shadowed lights, "
             << (settings.mode == ShadingMode::kFast ? "fast" : "accurate") << ", shadows at "
-            << (settings.shadow_scale == 1 ? std::string("full resolution")
-                                           : "1/" + std::to_string(settings.shadow_scale))
-            << "; GPU shadow maps "
+            << shadowScaleName(settings.shadow_scale) << "; GPU shadow maps "
             << fixed(t.shadow_maps_ms, 2) << " ms, objects " << fixed(t.objects_ms, 2)
             << " ms, shadows " << fixed(t.shadows_ms, 2) << " ms, composite "
             << fixed(t.composite_ms, 2) << " ms (GPU, timer queries), total "

@@ -236,8 +236,8 @@ std::string benchAugment(const BenchContext& context) {
     }
   }
   const auto shadowsName = [](const Config& c) {
-    return std::string(c.soft ? "soft" : "hard (baseline)") +
-           (c.shadow_scale == 1 ? ", full resolution" : ", 1/" + std::to_string(c.shadow_scale));
+    return std::string(c.soft ? "soft" : "hard (baseline)") + ", " +
+           shadowScaleName(c.shadow_scale);
   };
   struct Row {
     Config config;

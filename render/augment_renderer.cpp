@@ -516,6 +516,11 @@ int shadowedLights(const AugmentSettings& settings, const RenderScene& scene) {
   return settings.lights < 0 ? scene.lightCount() : std::min(settings.lights, scene.lightCount());
 }
 
+/// Corner k (0-7; bit 0 x, bit 1 y, bit 2 z at the high side) of the box [lo, hi].
+glm::vec3 boxCorner(const glm::vec3& lo, const glm::vec3& hi, int k) {
+  return glm::vec3((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z);
+}
+
 /// The bounding sphere of every object's box, world metres.
 bool objectsSphere(const std::vector<AugmentObject>& objects, glm::vec3* centre, float* radius) {
   glm::vec3 lo(0.0f), hi(0.0f);
@@ -524,9 +529,7 @@ bool objectsSphere(const std::vector<AugmentObject>& objects, glm::vec3* centre,
     if (o.mesh == nullptr) continue;
     const glm::vec3 a = o.mesh->boundsMin(), b = o.mesh->boundsMax();
     for (int corner = 0; corner < 8; ++corner) {
-      const glm::vec3 p((corner & 1) ? b.x : a.x, (corner & 2) ? b.y : a.y,
-                        (corner & 4) ? b.z : a.z);
-      const glm::vec3 w = glm::vec3(o.world_from_object * glm::vec4(p, 1.0f));
+      const glm::vec3 w = glm::vec3(o.world_from_object * glm::vec4(boxCorner(a, b, corner), 1.0f));
       lo = any ? glm::min(lo, w) : w;
       hi = any ? glm::max(hi, w) : w;
       any = true;
@@ -549,9 +552,8 @@ glm::ivec4 objectsPixels(const std::vector<AugmentObject>& objects,
     if (o.mesh == nullptr) continue;
     const glm::vec3 a = o.mesh->boundsMin(), b = o.mesh->boundsMax();
     for (int corner = 0; corner < 8; ++corner) {
-      const glm::vec3 p((corner & 1) ? b.x : a.x, (corner & 2) ? b.y : a.y,
-                        (corner & 4) ? b.z : a.z);
-      const glm::vec4 clip = clip_from_world * (o.world_from_object * glm::vec4(p, 1.0f));
+      const glm::vec4 clip =
+          clip_from_world * (o.world_from_object * glm::vec4(boxCorner(a, b, corner), 1.0f));
       if (!(clip.w > 1e-3f)) return whole;
       const glm::vec2 ndc = glm::vec2(clip) / clip.w;
       lo = glm::min(lo, ndc);
@@ -615,6 +617,20 @@ constexpr GLint kClipFromWorld = 0, kWorldFromModel = 1, kDiffuse = 2, kSpecular
                 kSelfBias = 9, kToCoarse = 10, kLightCount = 20, kShadowCount = 21,
                 kVolumeSize = 22, kVolumeOrigin = 23, kVolumeSpacing = 24, kOccludingCount = 25,
                 kHardShadows = 26, kTileFromPixel = 27, kTileGrid = 28;
+
+/// The light tiles' size, view pixels (AugmentRenderer::lightTiles, kCommonGlsl's light_tiles).
+constexpr int kLightTile = 16;
+
+/// Every object's triangles with `program`, in use, its kWorldFromModel set per object.
+void drawObjectTriangles(GLuint program, const std::vector<AugmentObject>& objects) {
+  for (const AugmentObject& o : objects) {
+    if (o.mesh == nullptr) continue;
+    glProgramUniformMatrix4fv(program, kWorldFromModel, 1, GL_FALSE, &o.world_from_object[0][0]);
+    glBindVertexArray(o.mesh->vao());
+    glDrawArrays(GL_TRIANGLES, 0, 3 * o.mesh->triangleCount());
+  }
+  glBindVertexArray(0);
+}
 
 /// std430 layout of kCommonGlsl's Occluder.
 /// std430 layout of kCommonGlsl's OccludingObject.
@@ -788,7 +804,7 @@ void AugmentRenderer::endTimers(int lights) {
 }
 
 void AugmentRenderer::bindCommon(const RenderScene& scene, GLuint program, int light_count,
-                                 int shadow_count) const {
+                                 int shadow_count, bool soft_shadows) const {
   glProgramUniform1i(program, kLightCount, light_count);
   glProgramUniform1i(program, kShadowCount, shadow_count);
   const glm::ivec3 size = scene.volumeSize();
@@ -802,7 +818,7 @@ void AugmentRenderer::bindCommon(const RenderScene& scene, GLuint program, int l
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, occluding_buffer_);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, light_tile_buffer_);
   glProgramUniform1i(program, kOccludingCount, occluding_count_);
-  glProgramUniform1i(program, kHardShadows, soft_shadows_ ? 0 : 1);
+  glProgramUniform1i(program, kHardShadows, soft_shadows ? 0 : 1);
   glBindTextureUnit(7, object_views_);
   glBindTextureUnit(0, scene.latlongTexture());
   glBindTextureUnit(1, scene.realShadowTexture());
@@ -812,8 +828,8 @@ void AugmentRenderer::bindCommon(const RenderScene& scene, GLuint program, int l
 
 glm::ivec2 AugmentRenderer::lightTiles(const glm::mat4& clip_from_world, int width, int height,
                                        int shadow_count) {
-  constexpr int kTile = 16;
-  const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
+  const int tiles_x = (width + kLightTile - 1) / kLightTile;
+  const int tiles_y = (height + kLightTile - 1) / kLightTile;
   const int words = std::max((shadow_count + 31) / 32, 1);
   std::vector<uint32_t> masks(static_cast<size_t>(tiles_x) * tiles_y * words, 0u);
   for (int i = 0; i < shadow_count && i < static_cast<int>(light_frusta_.size()); ++i) {
@@ -823,7 +839,7 @@ glm::ivec2 AugmentRenderer::lightTiles(const glm::mat4& clip_from_world, int wid
     // The tiles of the pixels the rectangle touches, a pixel wider on each side.
     const auto tileOf = [](float ndc, int size, int tiles, float widen) {
       const float pixel = (ndc * 0.5f + 0.5f) * static_cast<float>(size) + widen;
-      return std::clamp(static_cast<int>(std::floor(pixel / kTile)), 0, tiles - 1);
+      return std::clamp(static_cast<int>(std::floor(pixel / kLightTile)), 0, tiles - 1);
     };
     const int x0 = tileOf(r.x, width, tiles_x, -1.0f), x1 = tileOf(r.z, width, tiles_x, 1.0f);
     const int y0 = tileOf(r.y, height, tiles_y, -1.0f), y1 = tileOf(r.w, height, tiles_y, 1.0f);
@@ -902,9 +918,7 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     // corner along the axis.
     float deepest = near;
     for (int corner = 0; corner < 8; ++corner) {
-      const glm::vec3 lo = scene.boundsMin(), hi = scene.boundsMax();
-      const glm::vec3 c((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y,
-                        (corner & 4) ? hi.z : lo.z);
+      const glm::vec3 c = boxCorner(scene.boundsMin(), scene.boundsMax(), corner);
       deepest = std::max(deepest, glm::dot(c - eye, forward));
     }
     const glm::vec3 other = glm::cross(forward, side);
@@ -925,15 +939,8 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     glClearNamedFramebufferfv(shadow_fbo_, GL_COLOR, 0, &cleared);
     glClearNamedFramebufferfv(shadow_fbo_, GL_DEPTH, 0, &one);
     glProgramUniformMatrix4fv(map_program_, kClipFromWorld, 1, GL_FALSE, &m.clip_from_world[0][0]);
-    for (const AugmentObject& o : objects) {
-      if (o.mesh == nullptr) continue;
-      glProgramUniformMatrix4fv(map_program_, kWorldFromModel, 1, GL_FALSE,
-                                &o.world_from_object[0][0]);
-      glBindVertexArray(o.mesh->vao());
-      glDrawArrays(GL_TRIANGLES, 0, 3 * o.mesh->triangleCount());
-    }
+    drawObjectTriangles(map_program_, objects);
   }
-  glBindVertexArray(0);
   glNamedBufferData(shadow_buffer_, static_cast<GLsizeiptr>(maps.size() * sizeof(GpuShadowMap)),
                     maps.data(), GL_DYNAMIC_DRAW);
 
@@ -1049,14 +1056,7 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
   drawRoomDepth();
   glUseProgram(coverage_program_);
   glProgramUniformMatrix4fv(coverage_program_, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
-  for (const AugmentObject& o : objects) {
-    if (o.mesh == nullptr) continue;
-    glProgramUniformMatrix4fv(coverage_program_, kWorldFromModel, 1, GL_FALSE,
-                              &o.world_from_object[0][0]);
-    glBindVertexArray(o.mesh->vao());
-    glDrawArrays(GL_TRIANGLES, 0, 3 * o.mesh->triangleCount());
-  }
-  glBindVertexArray(0);
+  drawObjectTriangles(coverage_program_, objects);
   // The surfaces.
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.surface_fbo);
   for (int k = 0; k < 4; ++k) glClearNamedFramebufferfv(t.surface_fbo, GL_COLOR, k, clear);
@@ -1087,7 +1087,7 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
                          box.z, box.w, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   // The colour.
   const int light_count = settings.mode == ShadingMode::kAccurate ? scene.lightCount() : 0;
-  bindCommon(scene, object_program_, light_count, shadow_count);
+  bindCommon(scene, object_program_, light_count, shadow_count, settings.soft_shadows);
   glUseProgram(object_program_);
   glProgramUniform1i(object_program_, kAccurate, settings.mode == ShadingMode::kAccurate ? 1 : 0);
   glProgramUniform3fv(object_program_, kEye, 1, &eye[0]);
@@ -1107,23 +1107,16 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
   const auto drawObjectsDepth = [&] {
     glUseProgram(depth_program_);
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    for (const AugmentObject& o : objects) {
-      if (o.mesh == nullptr) continue;
-      glProgramUniformMatrix4fv(depth_program_, kWorldFromModel, 1, GL_FALSE,
-                                &o.world_from_object[0][0]);
-      glBindVertexArray(o.mesh->vao());
-      glDrawArrays(GL_TRIANGLES, 0, 3 * o.mesh->triangleCount());
-    }
+    drawObjectTriangles(depth_program_, objects);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    glBindVertexArray(0);
   };
   const glm::ivec2 tile_grid = lightTiles(clip_from_world, face.width, face.height, shadow_count);
   // view_pixels_per_pixel: the size of the pass's pixel in the view's (the coarse layer's is
   // larger).
   const auto drawRoomWith = [&](GLuint program, glm::vec2 view_pixels_per_pixel) {
-    bindCommon(scene, program, light_count, shadow_count);
+    bindCommon(scene, program, light_count, shadow_count, settings.soft_shadows);
     glUseProgram(program);
-    const glm::vec2 tile_from_pixel = view_pixels_per_pixel / 16.0f;
+    const glm::vec2 tile_from_pixel = view_pixels_per_pixel / static_cast<float>(kLightTile);
     glProgramUniform2fv(program, kTileFromPixel, 1, &tile_from_pixel[0]);
     glProgramUniform2iv(program, kTileGrid, 1, &tile_grid[0]);
     glProgramUniformMatrix4fv(program, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
@@ -1186,7 +1179,6 @@ AugmentLayers AugmentRenderer::renderLayers(const RenderScene& scene,
     view_targets_ = std::make_unique<Targets>(width, height, samples, scale);
   }
   const int shadow_count = shadowedLights(settings, scene);
-  soft_shadows_ = settings.soft_shadows;
   beginTimers();
   renderShadowMaps(scene, objects, shadow_count, std::clamp(settings.shadow_resolution, 16, 4096));
   stamp(1);
@@ -1245,7 +1237,6 @@ void AugmentRenderer::drawPanorama(const RenderScene& scene,
       face_size_ = size;
     }
     const int shadow_count = shadowedLights(settings, scene);
-    soft_shadows_ = settings.soft_shadows;
     beginTimers();
     renderShadowMaps(scene, objects, shadow_count,
                      std::clamp(settings.shadow_resolution, 16, 4096));

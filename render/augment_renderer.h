@@ -113,8 +113,8 @@ class AugmentRenderer {
   void renderFace(const RenderScene& scene, const std::vector<AugmentObject>& objects,
                   const AugmentSettings& settings, int shadow_count, const Face& face,
                   const Targets& targets);
-  void bindCommon(const RenderScene& scene, uint32_t program, int light_count,
-                  int shadow_count) const;
+  void bindCommon(const RenderScene& scene, uint32_t program, int light_count, int shadow_count,
+                  bool soft_shadows) const;
   /// Which of the first `shadow_count` lights' frusta reach each 16x16 tile of a view: a bit per
   /// light into the tile buffer; returns the grid (tiles a row, words a tile).
   glm::ivec2 lightTiles(const glm::mat4& clip_from_world, int width, int height, int shadow_count);
@@ -130,7 +130,6 @@ class AugmentRenderer {
   uint32_t light_tile_buffer_ = 0;
   std::vector<LightFrustum> light_frusta_;  // of the last shadow maps
   int occluding_count_ = 0, object_views_layers_ = 0;
-  bool soft_shadows_ = true;
   int shadow_map_resolution_ = 0, shadow_map_layers_ = 0;
   std::unique_ptr<Targets> view_targets_, face_targets_;
   uint32_t face_overlay_ = 0, face_shadow_ = 0;

@@ -13,6 +13,10 @@ glm::dmat4 PlacedObject::worldFromObject() const {
          glm::scale(identity, glm::dvec3(scale));
 }
 
+std::string shadowScaleName(int shadow_scale) {
+  return shadow_scale == 1 ? std::string("full resolution") : "1/" + std::to_string(shadow_scale);
+}
+
 Expected<ObjectMesh> loadObjectMesh(const ObjectSource& source, ObjectImportReport* report) {
   if (report) *report = ObjectImportReport{};
   if (source.kind == ObjectSource::Kind::kFile) {

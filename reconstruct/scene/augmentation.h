@@ -58,6 +58,10 @@ struct RenderSettings {
   bool operator==(const RenderSettings&) const = default;
 };
 
+/// A shadow scale as the window, the command line and the benchmark say it: "full resolution",
+/// or "1/N".
+std::string shadowScaleName(int shadow_scale);
+
 struct Augmentation {
   std::vector<PlacedObject> objects;
   RenderSettings settings;

@@ -98,12 +98,16 @@ class AugmentRendererTest : public ::testing::Test {
     ASSERT_TRUE(context.ok()) << context.error().message;
     context_ = std::move(context).value();
     room_ = std::make_unique<RoomMesh>(testRoom());
+    ASSERT_NO_FATAL_FAILURE(useLights(1));
+    renderer_ = std::make_unique<AugmentRenderer>();
+  }
+  // The scene rebuilt with `lights` copies of the one light (testRadiometry).
+  void useLights(int lights) {
     ProbePose pose;
     pose.centre_in_world = glm::dvec3(kProbe);
-    auto scene = RenderScene::build(*room_, testRadiometry(), uniformMap(), pose);
+    auto scene = RenderScene::build(*room_, testRadiometry(lights), uniformMap(), pose);
     ASSERT_TRUE(scene.ok()) << scene.error().message;
     scene_ = std::move(scene).value();
-    renderer_ = std::make_unique<AugmentRenderer>();
   }
   void TearDown() override {
     meshes_.clear();
@@ -355,11 +359,7 @@ TEST_F(AugmentRendererTest, DegenerateObjectsDrawWithoutNonFiniteValues) {
 }
 
 TEST_F(AugmentRendererTest, ZeroImportantLightsLeaveOnlyTheObject) {
-  ProbePose pose;
-  pose.centre_in_world = glm::dvec3(kProbe);
-  auto scene = RenderScene::build(*room_, testRadiometry(0), uniformMap(), pose);
-  ASSERT_TRUE(scene.ok()) << scene.error().message;
-  scene_ = std::move(scene).value();
+  ASSERT_NO_FATAL_FAILURE(useLights(0));
   EXPECT_EQ(scene_->lightCount(), 0);
   const Image photo = panorama({});
   const AugmentObject grey = place(box({0.3f, 0.3f, 0.3f}, glm::vec3(0.6f)), {0.5f, -0.5f, 0.0f});
@@ -473,11 +473,7 @@ TEST_F(AugmentRendererTest, FortyLightsTakeFortyTimesOneLightsShare) {
   };
   const float one = centreLost();
   ASSERT_GT(one, 0.0f);
-  ProbePose pose;
-  pose.centre_in_world = glm::dvec3(kProbe);
-  auto scene = RenderScene::build(*room_, testRadiometry(40), uniformMap(), pose);
-  ASSERT_TRUE(scene.ok()) << scene.error().message;
-  scene_ = std::move(scene).value();
+  ASSERT_NO_FATAL_FAILURE(useLights(40));
   ASSERT_EQ(scene_->lightCount(), 40);
   EXPECT_NEAR(centreLost(), 40.0f * one, 0.01f * 40.0f * one);
 }

@@ -407,9 +407,7 @@ void RenderMode::update(Frame& frame) {
                        (shading.mode == ShadingMode::kFast ? "fast" : "accurate") + ", " +
                        (shading.lights < 0 ? std::string("every important light")
                                            : std::to_string(shading.lights) + " important lights") +
-                       ", shadows at " +
-                       (shading.shadow_scale == 1 ? std::string("full resolution")
-                                                  : "1/" + std::to_string(shading.shadow_scale)));
+                       ", shadows at " + shadowScaleName(shading.shadow_scale));
     announced_settings_ = shading;
   }
   frame.layers = ViewLayers{};
