@@ -26,8 +26,11 @@ echo "== optimised build and tests =="
 run_suite build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG"
 echo "== sanitizer build and tests (ASan + UBSan), at ${SECONDS} s =="
+# -O1, as ASan's own documentation advises: its tests ran in 5.4 minutes instead of 8.7 at -O0,
+# for 1.3 minutes more compiling; assertions stay on (Debug, no NDEBUG).
 run_suite build-asan -DCMAKE_BUILD_TYPE=Debug -DRELUME_SANITIZE=ON -DRELUME_BUILD_BENCH=OFF \
-  -DRELUME_BUILD_TOOLS=OFF -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
+  -DRELUME_BUILD_TOOLS=OFF -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+  -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DCMAKE_C_FLAGS_DEBUG=-O1
 echo "== fuzzing: every reader for a bounded time (scripts/fuzz.sh), at ${SECONDS} s =="
 # 8 s a target keeps CI under its 30 minutes on 2 cores; the regressions replay in both suites,
 # and longer runs are RELUME_FUZZ_SECONDS=300 bash scripts/test.sh (or scripts/fuzz.sh alone).
