@@ -117,14 +117,20 @@ float realVisibility(int i, vec3 p, vec3 n) {
 
 // The fraction of light i the virtual objects block at p: percentage-closer soft shadows in the
 // light's object map. `bias` in metres along the light's view axis.
-float objectOcclusion(int i, vec3 p, float bias) {
-  if (i >= shadow_count) return 0.0;
+// Where p lies in light i's object map: uv, the depth along the light's axis, and 1 when inside
+// the map (else 0).
+vec4 objectMapCoordinate(int i, vec3 p) {
   vec4 clip = shadow_maps[i].clip_from_world * vec4(p, 1.0);
-  if (clip.w <= 1e-6) return 0.0;
-  vec2 ndc = clip.xy / clip.w;
-  if (any(greaterThan(abs(ndc), vec2(1.0)))) return 0.0;
-  vec2 uv = ndc * 0.5 + 0.5;
-  float z_r = clip.w;  // depth along the light's axis
+  vec2 ndc = clip.xy / max(clip.w, 1e-6);
+  bool inside = i < shadow_count && clip.w > 1e-6 && all(lessThanEqual(abs(ndc), vec2(1.0)));
+  return vec4(ndc * 0.5 + 0.5, clip.w, inside ? 1.0 : 0.0);
+}
+
+float objectOcclusion(int i, vec3 p, float bias) {
+  vec4 map = objectMapCoordinate(i, p);
+  if (map.w == 0.0) return 0.0;
+  vec2 uv = map.xy;
+  float z_r = map.z;  // depth along the light's axis
   float near = shadow_maps[i].params.x;
   float tan_half = shadow_maps[i].params.y;
   // The light's disk as the receiver sees it: foreshortened by the angle between the light's
@@ -348,71 +354,123 @@ float sphereWeight(vec4 sphere, vec3 p, vec3 n) {
   return cos_r > 0.0 && sin2 >= 1e-3 ? sin2 * cos_r : 0.0;
 }
 
-// The light the objects take away at a real surface point of reflectance rho, normal n.
-vec3 lostLight(vec3 at, vec3 n, vec3 rho) {
+// The irradiance the objects take away from the important lights at a real surface point,
+// normal n (p: the point lifted off its surface).
+vec3 lostDirect(vec3 at, vec3 p, vec3 n) {
   vec3 lost = vec3(0.0);
-  if (rho != vec3(0.0) && (shadow_count > 0 || occluding_count > 0)) {
-    vec3 p = at + 0.005 * n;
-    // Only the lights whose map's frustum reaches this pixel's tile: most of the pixels of a
-    // view lie in the shadow cone of a few of them.
-    ivec2 tile = ivec2(gl_FragCoord.xy * tile_from_pixel);
-    int first_word = (tile.y * tile_grid.x + tile.x) * tile_grid.y;
-    for (int word = 0; word < tile_grid.y; ++word) {
-      uint mask = light_tiles[first_word + word];
-      while (mask != 0u) {
-        int i = 32 * word + findLSB(mask);
-        mask &= mask - 1u;
-        vec3 ei = lightIrradiance(i, at, n);
-        if (ei == vec3(0.0)) continue;
-        float blocked = objectOcclusion(i, p, 0.01);
-        if (blocked == 0.0) continue;
-        lost += ei * blocked * realVisibility(i, p, n);
-      }
-    }
-    // The indirect light the objects hide, as spheres (uniform radiance over each: E = L pi
-    // sin^2(alpha) cos), less the indirect light they send back; only from objects that see the
-    // receiver. Beyond about 30 radii a sphere hides under 0.1 % of the sky: left out. Beyond
-    // three of its bounding radii an object's spheres are summed as one (their sum's error there
-    // is second order in the object's size over the distance).
-    for (int o = 0; o < occluding_count; ++o) {
-      vec3 db = occluding[o].bound.xyz - at;
-      bool near = dot(db, db) < 9.0 * occluding[o].bound.w * occluding[o].bound.w;
-      float weight = 0.0;  // sum of sin^2 cos over what the object hides
-      // Near: every sphere, in a loop the far pixels do not enter.
-      int first = occluding[o].spheres.x;
-      int last = near ? first + occluding[o].spheres.y : first;
-      for (int j = first; j < last; ++j) weight += sphereWeight(occluders[j], at, n);
-      if (!near) weight = sphereWeight(occluding[o].far_sphere, at, n);
-      // Whether the object sees the receiver, and what it hides there: once, where it hides
-      // something (a loop the other pixels do not enter).
-      for (int k = 0; k < (weight > 0.0 ? 1 : 0); ++k) {
-        vec3 from_object = p - occluding[o].eye.xyz;
-        float dist = length(from_object);
-        if (!(dist > 0.0 &&
-              dist <= texture(object_views, vec4(from_object, float(o))).r + 0.03 + 0.02 * dist)) {
-          continue;
-        }
-        // The radiance arriving at p from the object's middle is, along that ray, the radiance
-        // arriving at the middle from the same direction: the volume read there, once a frame.
-        vec3 w = -from_object / dist;
-        vec3 l = occluding[o].radiance[0].rgb * 0.282095 +
-                 0.488603 * (occluding[o].radiance[1].rgb * w.y +
-                             occluding[o].radiance[2].rgb * w.z +
-                             occluding[o].radiance[3].rgb * w.x);
-        // What the object sends back of the same (indirect) light; its bounce of the important
-        // lights is left out, as the paper leaves it out.
-        vec3 hidden = max(l, vec3(0.0)) - max(irradianceSH(occluding[o].own, -w), vec3(0.0));
-        lost += hidden * kPi * weight;
-      }
+  // Only the lights whose map's frustum reaches this pixel's tile: most of the pixels of a
+  // view lie in the shadow cone of a few of them.
+  ivec2 tile = ivec2(gl_FragCoord.xy * tile_from_pixel);
+  int first_word = (tile.y * tile_grid.x + tile.x) * tile_grid.y;
+  for (int word = 0; word < tile_grid.y; ++word) {
+    uint mask = light_tiles[first_word + word];
+    while (mask != 0u) {
+      int i = 32 * word + findLSB(mask);
+      mask &= mask - 1u;
+      vec3 ei = lightIrradiance(i, at, n);
+      if (ei == vec3(0.0)) continue;
+      float blocked = objectOcclusion(i, p, 0.01);
+      if (blocked == 0.0) continue;
+      lost += ei * blocked * realVisibility(i, p, n);
     }
   }
-  return rho / kPi * lost;
+  return lost;
+}
+
+// The indirect irradiance the objects take away at a real surface point, normal n (p lifted).
+vec3 lostIndirect(vec3 at, vec3 p, vec3 n) {
+  vec3 lost = vec3(0.0);
+  // The indirect light the objects hide, as spheres (uniform radiance over each: E = L pi
+  // sin^2(alpha) cos), less the indirect light they send back; only from objects that see the
+  // receiver. Beyond about 30 radii a sphere hides under 0.1 % of the sky: left out. Beyond
+  // three of its bounding radii an object's spheres are summed as one (their sum's error there
+  // is second order in the object's size over the distance).
+  for (int o = 0; o < occluding_count; ++o) {
+    vec3 db = occluding[o].bound.xyz - at;
+    bool near = dot(db, db) < 9.0 * occluding[o].bound.w * occluding[o].bound.w;
+    float weight = 0.0;  // sum of sin^2 cos over what the object hides
+    // Near: every sphere, in a loop the far pixels do not enter.
+    int first = occluding[o].spheres.x;
+    int last = near ? first + occluding[o].spheres.y : first;
+    for (int j = first; j < last; ++j) weight += sphereWeight(occluders[j], at, n);
+    if (!near) weight = sphereWeight(occluding[o].far_sphere, at, n);
+    // Whether the object sees the receiver, and what it hides there: once, where it hides
+    // something (a loop the other pixels do not enter).
+    for (int k = 0; k < (weight > 0.0 ? 1 : 0); ++k) {
+      vec3 from_object = p - occluding[o].eye.xyz;
+      float dist = length(from_object);
+      if (!(dist > 0.0 &&
+            dist <= texture(object_views, vec4(from_object, float(o))).r + 0.03 + 0.02 * dist)) {
+        continue;
+      }
+      // The radiance arriving at p from the object's middle is, along that ray, the radiance
+      // arriving at the middle from the same direction: the volume read there, once a frame.
+      vec3 w = -from_object / dist;
+      vec3 l = occluding[o].radiance[0].rgb * 0.282095 +
+               0.488603 * (occluding[o].radiance[1].rgb * w.y +
+                           occluding[o].radiance[2].rgb * w.z +
+                           occluding[o].radiance[3].rgb * w.x);
+      // What the object sends back of the same (indirect) light; its bounce of the important
+      // lights is left out, as the paper leaves it out.
+      vec3 hidden = max(l, vec3(0.0)) - max(irradianceSH(occluding[o].own, -w), vec3(0.0));
+      lost += hidden * kPi * weight;
+    }
+  }
+  return lost;
+}
+
+// The light the objects take away at a real surface point of reflectance rho, normal n.
+vec3 lostLight(vec3 at, vec3 n, vec3 rho) {
+  vec3 p = at + 0.005 * n;
+  bool any_loss = rho != vec3(0.0) && (shadow_count > 0 || occluding_count > 0);
+  return any_loss ? rho / kPi * (lostDirect(at, p, n) + lostIndirect(at, p, n)) : vec3(0.0);
 }
 )glsl";
 
+// The shadow layer's surfaces: the room's position, normal and reflectance at its pixels (for the
+// lights' passes, kLightLossFragmentMain), and the indirect light lost there with the distance
+// from the eye (the lights' passes add theirs to it).
 constexpr const char* kShadowFragmentMain = R"glsl(
+layout(location = 1) out vec4 surface_position;  // xyz world, w 1 where the room is
+layout(location = 2) out vec4 surface_normal;
+layout(location = 3) out vec4 surface_albedo;
 void main() {
-  colour = vec4(lostLight(world, normalize(world_normal), extra), max(distance(world, eye), 1e-6));
+  vec3 n = normalize(world_normal);
+  bool any_loss = extra != vec3(0.0) && occluding_count > 0;
+  vec3 lost = any_loss ? extra / kPi * lostIndirect(world, world + 0.005 * n, n) : vec3(0.0);
+  colour = vec4(lost, max(distance(world, eye), 1e-6));
+  surface_position = vec4(world, 1.0);
+  surface_normal = vec4(n, 0.0);
+  surface_albedo = vec4(extra, 0.0);
+}
+)glsl";
+
+// One important light's lost light, added to the shadow layer's (a pass per light, over the room
+// pixels inside its map's frustum): rho / pi E_i V_real,i B_virt,i at each of them.
+// Each test that leaves nothing to add discards: llvmpipe leaves a block of pixels once every
+// one of them is discarded, where an if or an early return runs the rest for all of them.
+constexpr const char* kLightLossFragmentHead = R"glsl(#version 450 core
+layout(location = 29) uniform int light;
+layout(binding = 14) uniform sampler2D surface_position;
+layout(binding = 15) uniform sampler2D surface_normal;
+layout(binding = 16) uniform sampler2D surface_albedo;
+layout(location = 0) out vec4 colour;
+)glsl";
+
+constexpr const char* kLightLossFragmentMain = R"glsl(
+void main() {
+  ivec2 q = ivec2(gl_FragCoord.xy);
+  vec4 at = texelFetch(surface_position, q, 0);
+  vec3 rho = texelFetch(surface_albedo, q, 0).rgb;
+  if (at.w == 0.0 || rho == vec3(0.0)) discard;
+  vec3 n = texelFetch(surface_normal, q, 0).xyz;
+  vec3 ei = lightIrradiance(light, at.xyz, n);
+  if (ei == vec3(0.0)) discard;
+  vec3 p = at.xyz + 0.005 * n;
+  if (objectMapCoordinate(light, p).w == 0.0) discard;
+  float blocked = objectOcclusion(light, p, 0.01);
+  if (blocked == 0.0) discard;
+  colour = vec4(rho / kPi * ei * blocked * realVisibility(light, p, n), 0.0);
 }
 )glsl";
 
@@ -447,6 +505,13 @@ void main() {
   for (int k = 0; k < (best < 0.3 ? 1 : 0); ++k) lost = lostLight(world, normalize(world_normal), extra);
   colour = vec4(lost, z);
 }
+)glsl";
+
+// A light's map frustum, as faces in world metres: what the lights' passes draw.
+constexpr const char* kVolumeVertex = R"glsl(#version 450 core
+layout(location = 0) in vec3 position;
+layout(location = 0) uniform mat4 clip_from_world;
+void main() { gl_Position = clip_from_world * vec4(position, 1.0); }
 )glsl";
 
 // Depth only (the room in the overlay, the objects in the shadow layer).
@@ -599,6 +664,40 @@ glm::vec4 ndcRectangle(const std::array<glm::vec3, 8>& corners, const glm::mat4&
   return glm::vec4(lo, hi);
 }
 
+/// A frustum's faces (corners as ndcRectangle's), those facing the eye and then the others,
+/// appended to `triangles` (two a face); returns how many vertices face the eye. A room point
+/// lies in the frustum where a facing face is in front of it and a face turned away behind it
+/// (it is convex). 0, with nothing appended, when the eye lies in the frustum or a corner lies
+/// behind or within the view's near distance, where the faces would be clipped.
+int appendFrustumFaces(const std::array<glm::vec3, 8>& corners, const glm::vec3& eye,
+                       const glm::mat4& clip_from_world, std::vector<glm::vec3>* triangles) {
+  constexpr float kNearClip = 0.05f;  // clip w: beyond the view's near plane (0.01 m)
+  for (const glm::vec3& c : corners) {
+    if ((clip_from_world * glm::vec4(c, 1.0f)).w < kNearClip) return 0;
+  }
+  // The six quads (near, far, four sides), each as its corners in turn.
+  constexpr int kQuads[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                                {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  glm::vec3 middle(0.0f);
+  for (const glm::vec3& c : corners) middle += c / 8.0f;
+  std::vector<glm::vec3> facing, away;
+  for (const auto& quad : kQuads) {
+    glm::vec3 q[4];
+    for (int k = 0; k < 4; ++k) q[k] = corners[static_cast<size_t>(quad[k])];
+    glm::vec3 normal = glm::cross(q[1] - q[0], q[2] - q[0]);
+    const glm::vec3 centre = 0.25f * (q[0] + q[1] + q[2] + q[3]);
+    if (glm::dot(normal, centre - middle) < 0.0f) normal = -normal;  // outwards
+    const float side = glm::dot(normal, eye - centre);
+    if (side == 0.0f) return 0;  // edge-on: too near to tell
+    for (int k : {0, 1, 2, 0, 2, 3}) (side > 0.0f ? facing : away).push_back(q[k]);
+  }
+  // The eye outside a convex body sees at least one of its faces.
+  if (facing.empty()) return 0;
+  triangles->insert(triangles->end(), facing.begin(), facing.end());
+  triangles->insert(triangles->end(), away.begin(), away.end());
+  return static_cast<int>(facing.size());
+}
+
 /// std430 layout of kCommonGlsl's ShadowMap.
 struct GpuShadowMap {
   glm::mat4 clip_from_world{1.0f};
@@ -616,7 +715,7 @@ constexpr GLint kClipFromWorld = 0, kWorldFromModel = 1, kDiffuse = 2, kSpecular
                 kRoughness = 4, kTextured = 5, kAccurate = 6, kEye = 7, kProbeFromWorld = 8,
                 kSelfBias = 9, kToCoarse = 10, kLightCount = 20, kShadowCount = 21,
                 kVolumeSize = 22, kVolumeOrigin = 23, kVolumeSpacing = 24, kOccludingCount = 25,
-                kHardShadows = 26, kTileFromPixel = 27, kTileGrid = 28;
+                kHardShadows = 26, kTileFromPixel = 27, kTileGrid = 28, kLight = 29;
 
 /// The light tiles' size, view pixels (AugmentRenderer::lightTiles, kCommonGlsl's light_tiles).
 constexpr int kLightTile = 16;
@@ -657,9 +756,11 @@ struct AugmentRenderer::Targets {
   GLuint coverage_fbo = 0, coverage = 0;
   GLuint surface_fbo = 0, surfaces[4] = {0, 0, 0, 0}, surface_depth = 0;
   GLuint shadow_fbo = 0, shadow = 0, shadow_depth = 0;
-  // The shadow layer at 1 / scale of the view's resolution (none when scale is 1).
+  // The shadow layer at 1 / scale of the view's resolution, with the room's surfaces there
+  // (position, normal, reflectance) for the lights' passes, which draw into it alone.
   int scale = 1, coarse_width = 0, coarse_height = 0;
-  GLuint coarse_fbo = 0, coarse = 0, coarse_depth = 0;
+  GLuint coarse_fbo = 0, coarse = 0, coarse_depth = 0, coarse_surfaces[3] = {0, 0, 0};
+  GLuint coarse_light_fbo = 0;
 
   Targets(int w, int h, int s, int shadow_scale)
       : width(w), height(h), samples(s), scale(shadow_scale) {
@@ -693,13 +794,21 @@ struct AugmentRenderer::Targets {
     shadow = texture(w, h);
     withDepth(shadow, w, h, &shadow_fbo, &shadow_depth);
     std::vector<GLuint> fbos = {msaa_fbo, overlay_fbo, coverage_fbo, surface_fbo, shadow_fbo};
-    if (scale > 1) {
-      coarse_width = (w + scale - 1) / scale;
-      coarse_height = (h + scale - 1) / scale;
-      coarse = texture(coarse_width, coarse_height, GL_RGBA32F);
-      withDepth(coarse, coarse_width, coarse_height, &coarse_fbo, &coarse_depth);
-      fbos.push_back(coarse_fbo);
+    coarse_width = (w + scale - 1) / scale;
+    coarse_height = (h + scale - 1) / scale;
+    coarse = texture(coarse_width, coarse_height, GL_RGBA32F);
+    withDepth(coarse, coarse_width, coarse_height, &coarse_fbo, &coarse_depth);
+    for (int k = 0; k < 3; ++k) {
+      coarse_surfaces[k] = texture(coarse_width, coarse_height, k == 0 ? GL_RGBA32F : GL_RGBA16F);
+      glNamedFramebufferTexture(coarse_fbo, draw[k + 1], coarse_surfaces[k], 0);
     }
+    glNamedFramebufferDrawBuffers(coarse_fbo, 4, draw);
+    glCreateFramebuffers(1, &coarse_light_fbo);
+    glNamedFramebufferTexture(coarse_light_fbo, GL_COLOR_ATTACHMENT0, coarse, 0);
+    glNamedFramebufferRenderbuffer(coarse_light_fbo, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                                   coarse_depth);
+    fbos.push_back(coarse_fbo);
+    fbos.push_back(coarse_light_fbo);
     for (GLuint fbo : fbos) {
       const GLenum status = glCheckNamedFramebufferStatus(fbo, GL_DRAW_FRAMEBUFFER);
       RELUME_REQUIRE(status == GL_FRAMEBUFFER_COMPLETE,
@@ -740,8 +849,10 @@ struct AugmentRenderer::Targets {
     glDeleteTextures(4, surfaces);
     glDeleteTextures(1, &shadow);
     glDeleteFramebuffers(1, &coarse_fbo);
+    glDeleteFramebuffers(1, &coarse_light_fbo);
     glDeleteRenderbuffers(1, &coarse_depth);
     glDeleteTextures(1, &coarse);
+    glDeleteTextures(3, coarse_surfaces);
   }
 };
 
@@ -754,6 +865,16 @@ AugmentRenderer::AugmentRenderer() {
   shadow_program_ = gl::linkProgram(
       "AugmentShadows", kSceneVertex,
       join(kShadowFragmentHead, kCommonGlsl, kLostLightGlsl, kShadowFragmentMain).c_str());
+  const std::string light_loss = join(kLightLossFragmentHead, kCommonGlsl, kLightLossFragmentMain);
+  light_loss_program_ = gl::linkProgram("AugmentLightLoss", kVolumeVertex, light_loss.c_str());
+  light_loss_screen_program_ =
+      gl::linkProgram("AugmentLightLossScreen", gl::kFullScreenTriangleVertex, light_loss.c_str());
+  glCreateBuffers(1, &volume_buffer_);
+  glCreateVertexArrays(1, &volume_vao_);
+  glVertexArrayVertexBuffer(volume_vao_, 0, volume_buffer_, 0, sizeof(glm::vec3));
+  glEnableVertexArrayAttrib(volume_vao_, 0);
+  glVertexArrayAttribFormat(volume_vao_, 0, 3, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(volume_vao_, 0, 0);
   upsample_program_ = gl::linkProgram(
       "AugmentShadowUpsample", kSceneVertex,
       join(kShadowFragmentHead, kCommonGlsl, kLostLightGlsl, kUpsampleFragmentMain).c_str());
@@ -771,10 +892,13 @@ AugmentRenderer::AugmentRenderer() {
 
 AugmentRenderer::~AugmentRenderer() {
   for (GLuint p : {surface_program_, coverage_program_, object_program_, shadow_program_,
-                   upsample_program_, depth_program_, map_program_, panorama_program_}) {
+                   light_loss_program_, light_loss_screen_program_, upsample_program_,
+                   depth_program_, map_program_, panorama_program_}) {
     glDeleteProgram(p);
   }
   glDeleteVertexArrays(1, &empty_vao_);
+  glDeleteVertexArrays(1, &volume_vao_);
+  glDeleteBuffers(1, &volume_buffer_);
   glDeleteBuffers(1, &shadow_buffer_);
   glDeleteBuffers(1, &occluder_buffer_);
   glDeleteBuffers(1, &occluding_buffer_);
@@ -1128,30 +1252,112 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
     glDisable(GL_POLYGON_OFFSET_FILL);
   };
   const bool lost_light = shadow_count > 0 || occluding_count_ > 0;
-  const bool coarse = t.scale > 1 && lost_light;
-  if (coarse) {
+  const glm::vec2 coarse_size(static_cast<float>(t.coarse_width),
+                              static_cast<float>(t.coarse_height));
+  if (lost_light) {
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.coarse_fbo);
     glViewport(0, 0, t.coarse_width, t.coarse_height);
-    glClearNamedFramebufferfv(t.coarse_fbo, GL_COLOR, 0, clear);
-    glClearNamedFramebufferfv(t.coarse_fbo, GL_DEPTH, 0, &one);
+    for (int k = 0; k < 4; ++k) glClearNamedFramebufferfv(t.coarse_fbo, GL_COLOR, k, clear);
+    glClearNamedFramebufferfi(t.coarse_fbo, GL_DEPTH_STENCIL, 0, 1.0f, 0);
     drawObjectsDepth();
-    drawRoomWith(shadow_program_,
-                 glm::vec2(static_cast<float>(face.width) / static_cast<float>(t.coarse_width),
-                           static_cast<float>(face.height) / static_cast<float>(t.coarse_height)));
+    drawRoomWith(
+        shadow_program_,
+        glm::vec2(static_cast<float>(face.width), static_cast<float>(face.height)) / coarse_size);
+    // Each light's loss, added at the room's pixels inside its map's frustum, and only there: the
+    // frustum's faces turned away from the eye that lie behind the room's surface mark its
+    // pixels in the stencil, then its faces toward the eye in front of the surface shade the
+    // marked ones. Where the eye lies in or next to a frustum, that light's pass covers the
+    // frustum's rectangle of the view instead. (A pass over the whole view per light, or one
+    // pass looping over the lights of each tile, paid for every pixel near any light's frustum:
+    // llvmpipe skips no work inside a shader for pixels that skip it, only pixels not drawn.)
+    std::vector<glm::vec3> volumes;
+    std::vector<glm::ivec3> volume_range(static_cast<size_t>(shadow_count), glm::ivec3(-1, 0, 0));
+    for (int i = 0; i < shadow_count && i < static_cast<int>(light_frusta_.size()); ++i) {
+      const int first = static_cast<int>(volumes.size());
+      const int facing = appendFrustumFaces(light_frusta_[static_cast<size_t>(i)].corners, eye,
+                                            clip_from_world, &volumes);
+      if (facing > 0) {
+        volume_range[static_cast<size_t>(i)] =
+            glm::ivec3(first, facing, static_cast<int>(volumes.size()) - first - facing);
+      }
+    }
+    glNamedBufferData(volume_buffer_, static_cast<GLsizeiptr>(volumes.size() * sizeof(glm::vec3)),
+                      volumes.data(), GL_STREAM_DRAW);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.coarse_light_fbo);
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_FALSE);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_ONE, GL_ONE);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE);  // alpha: the distance from the eye
+    bindCommon(scene, light_loss_program_, light_count, shadow_count, settings.soft_shadows);
+    bindCommon(scene, light_loss_screen_program_, light_count, shadow_count, settings.soft_shadows);
+    for (GLuint program : {light_loss_program_, depth_program_}) {
+      glProgramUniformMatrix4fv(program, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
+    }
+    glProgramUniformMatrix4fv(depth_program_, kWorldFromModel, 1, GL_FALSE, &identity[0][0]);
+    glEnable(GL_STENCIL_TEST);
+    for (int k = 0; k < 3; ++k) glBindTextureUnit(14 + k, t.coarse_surfaces[k]);
+    for (int i = 0; i < shadow_count && i < static_cast<int>(light_frusta_.size()); ++i) {
+      const glm::ivec3 range = volume_range[static_cast<size_t>(i)];
+      if (range.x >= 0) {
+        glBindVertexArray(volume_vao_);
+        // The faces turned away that lie behind the room's surface mark its pixels (stencil)...
+        glUseProgram(depth_program_);
+        glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        glDepthFunc(GL_GREATER);
+        glStencilFunc(GL_ALWAYS, 1, 0xff);
+        glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+        glDrawArrays(GL_TRIANGLES, range.x + range.y, range.z);
+        // ... and the facing ones in front of it, there, shade them (clearing the marks).
+        glUseProgram(light_loss_program_);
+        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE);
+        glDepthFunc(GL_LEQUAL);
+        glStencilFunc(GL_EQUAL, 1, 0xff);
+        glStencilOp(GL_ZERO, GL_ZERO, GL_ZERO);
+        glProgramUniform1i(light_loss_program_, kLight, i);
+        glDrawArrays(GL_TRIANGLES, range.x, range.y);
+        glStencilFunc(GL_ALWAYS, 0, 0xff);
+        glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+        continue;
+      }
+      const glm::vec4 r =
+          ndcRectangle(light_frusta_[static_cast<size_t>(i)].corners, clip_from_world);
+      if (r.x > r.z || r.y > r.w) continue;
+      const glm::ivec2 lo =
+          glm::max(glm::ivec2(glm::floor((glm::vec2(r.x, r.y) * 0.5f + 0.5f) * coarse_size)) - 1,
+                   glm::ivec2(0));
+      const glm::ivec2 hi =
+          glm::ivec2(glm::ceil((glm::vec2(r.z, r.w) * 0.5f + 0.5f) * coarse_size)) + 1;
+      glEnable(GL_SCISSOR_TEST);
+      glScissor(lo.x, lo.y, std::max(hi.x - lo.x, 0), std::max(hi.y - lo.y, 0));
+      glDisable(GL_DEPTH_TEST);
+      glDisable(GL_STENCIL_TEST);
+      glUseProgram(light_loss_screen_program_);
+      glProgramUniform1i(light_loss_screen_program_, kLight, i);
+      glBindVertexArray(empty_vao_);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+      glEnable(GL_DEPTH_TEST);
+      glEnable(GL_STENCIL_TEST);
+      glDisable(GL_SCISSOR_TEST);
+    }
+    glDisable(GL_STENCIL_TEST);
+    glBindVertexArray(0);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LESS);
   }
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_fbo);
   glViewport(0, 0, face.width, face.height);
   glClearNamedFramebufferfv(shadow_fbo, GL_COLOR, 0, clear);
   glClearNamedFramebufferfv(shadow_fbo, GL_DEPTH, 0, &one);
   drawObjectsDepth();
-  if (coarse) {
+  if (lost_light) {
     glBindTextureUnit(8, t.coarse);
     glProgramUniform2f(upsample_program_, kToCoarse,
                        static_cast<float>(t.coarse_width) / static_cast<float>(face.width),
                        static_cast<float>(t.coarse_height) / static_cast<float>(face.height));
     drawRoomWith(upsample_program_, glm::vec2(1.0f));
-  } else if (lost_light) {
-    drawRoomWith(shadow_program_, glm::vec2(1.0f));
   }
   glDisable(GL_DEPTH_TEST);
   stamp(3);

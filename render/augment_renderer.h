@@ -17,9 +17,11 @@
 //      reaches through a wall) and B_virt the fraction of light i the objects block, from its
 //      shadow map with percentage-closer soft shadows (blocker search, then a filter as wide as
 //      the penumbra the light's disk, foreshortened as the receiver sees it, gives at the
-//      farthest blocker found); computed at 1 / shadow_scale of the view's pixels and upsampled
-//      along the room's surfaces, each pixel evaluating only the lights whose map frustum
-//      reaches its 16x16 tile;
+//      farthest blocker found); computed at 1 / shadow_scale of the view's pixels (the room's
+//      surfaces there and its lost indirect light, then a pass per light over the room pixels
+//      inside its map's frustum, found with the stencil) and upsampled along the room's
+//      surfaces (the pixels where that fails evaluate the lights whose map frustum reaches their
+//      16x16 tile);
 //   4. composite: out = (1 - alpha) (photo - min(dL, photo)) + overlay, where photo is the
 //      probe's radiance in the pixel's direction. Where nothing changed (alpha = 0, dL = 0) out
 //      is the photograph bit for bit.
@@ -123,11 +125,11 @@ class AugmentRenderer {
   void endTimers(int lights);
 
   uint32_t surface_program_ = 0, coverage_program_ = 0, object_program_ = 0, shadow_program_ = 0,
-           upsample_program_ = 0, depth_program_ = 0, map_program_ = 0, panorama_program_ = 0,
-           empty_vao_ = 0;
+           light_loss_program_ = 0, light_loss_screen_program_ = 0, upsample_program_ = 0,
+           depth_program_ = 0, map_program_ = 0, panorama_program_ = 0, empty_vao_ = 0;
   uint32_t shadow_maps_ = 0, shadow_depth_ = 0, shadow_fbo_ = 0, shadow_buffer_ = 0;
   uint32_t occluder_buffer_ = 0, occluding_buffer_ = 0, object_views_ = 0;
-  uint32_t light_tile_buffer_ = 0;
+  uint32_t light_tile_buffer_ = 0, volume_buffer_ = 0, volume_vao_ = 0;
   std::vector<LightFrustum> light_frusta_;  // of the last shadow maps
   int occluding_count_ = 0, object_views_layers_ = 0;
   int shadow_map_resolution_ = 0, shadow_map_layers_ = 0;
