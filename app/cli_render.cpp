@@ -308,7 +308,9 @@ int runRender(const RenderProjectArgs& a) {
         std::cerr << "relume render: warning: " << issue.message << "\n";
       }
     }
-    std::cout << "object " << describeObject(o) << ": " << mesh->triangleCount() << " triangles\n";
+    std::cout << "object " << describeObject(o) << ": " << mesh->triangleCount()
+              << " triangles (its shadows from " << mesh->shadow_proxy.triangles.size()
+              << ", within " << fixed(1e3 * mesh->shadow_proxy.error_m, 1) << " mm)\n";
     meshes.push_back(std::move(mesh).value());
   }
 

@@ -34,6 +34,7 @@ relume_reconstruct_domain(probe PUBLIC relume_io PRIVATE ${OpenCV_LIBS} TBB::tbb
 target_include_directories(relume_probe SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # Calibration, primitives, the room solve, the room mesh and its import.
 relume_reconstruct_domain(model PUBLIC relume_probe OpenMeshCore
+  PRIVATE OpenMeshTools
   PRIVATE Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
           tinyobjloader::tinyobjloader_double)
 # Ray scene, patches, form factors, reflectance, lights, irradiance volume, the estimate and its

@@ -118,19 +118,24 @@ float realVisibility(int i, vec3 p, vec3 n) {
 // The fraction of light i the virtual objects block at p: percentage-closer soft shadows in the
 // light's object map. `bias` in metres along the light's view axis.
 // Where p lies in light i's object map: uv, the depth along the light's axis, and 1 when inside
-// the map (else 0).
+// the map (else 0). A light without a map returns first: the test is the same for every pixel,
+// so llvmpipe skips the rest (it runs both sides of a test that differs between the pixels).
 vec4 objectMapCoordinate(int i, vec3 p) {
+  if (i >= shadow_count) return vec4(0.0);
   vec4 clip = shadow_maps[i].clip_from_world * vec4(p, 1.0);
   vec2 ndc = clip.xy / max(clip.w, 1e-6);
-  bool inside = i < shadow_count && clip.w > 1e-6 && all(lessThanEqual(abs(ndc), vec2(1.0)));
+  bool inside = clip.w > 1e-6 && all(lessThanEqual(abs(ndc), vec2(1.0)));
   return vec4(ndc * 0.5 + 0.5, clip.w, inside ? 1.0 : 0.0);
 }
 
 float objectOcclusion(int i, vec3 p, float bias) {
-  vec4 map = objectMapCoordinate(i, p);
-  if (map.w == 0.0) return 0.0;
-  vec2 uv = map.xy;
-  float z_r = map.z;  // depth along the light's axis
+  if (i >= shadow_count) return 0.0;  // (as in objectMapCoordinate)
+  vec4 clip = shadow_maps[i].clip_from_world * vec4(p, 1.0);
+  if (clip.w <= 1e-6) return 0.0;
+  vec2 ndc = clip.xy / clip.w;
+  if (any(greaterThan(abs(ndc), vec2(1.0)))) return 0.0;
+  vec2 uv = ndc * 0.5 + 0.5;
+  float z_r = clip.w;  // depth along the light's axis
   float near = shadow_maps[i].params.x;
   float tan_half = shadow_maps[i].params.y;
   // The light's disk as the receiver sees it: foreshortened by the angle between the light's
@@ -731,6 +736,18 @@ void drawObjectTriangles(GLuint program, const std::vector<AugmentObject>& objec
   glBindVertexArray(0);
 }
 
+/// Every object's shadow proxy (ObjectGpuMesh::shadowVao) with `program`, in use, as
+/// drawObjectTriangles: what the shadow maps draw.
+void drawObjectShadowProxies(GLuint program, const std::vector<AugmentObject>& objects) {
+  for (const AugmentObject& o : objects) {
+    if (o.mesh == nullptr) continue;
+    glProgramUniformMatrix4fv(program, kWorldFromModel, 1, GL_FALSE, &o.world_from_object[0][0]);
+    glBindVertexArray(o.mesh->shadowVao());
+    glDrawElements(GL_TRIANGLES, o.mesh->shadowIndexCount(), GL_UNSIGNED_INT, nullptr);
+  }
+  glBindVertexArray(0);
+}
+
 /// std430 layout of kCommonGlsl's Occluder.
 /// std430 layout of kCommonGlsl's OccludingObject.
 struct GpuOccludingObject {
@@ -1063,7 +1080,7 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     glClearNamedFramebufferfv(shadow_fbo_, GL_COLOR, 0, &cleared);
     glClearNamedFramebufferfv(shadow_fbo_, GL_DEPTH, 0, &one);
     glProgramUniformMatrix4fv(map_program_, kClipFromWorld, 1, GL_FALSE, &m.clip_from_world[0][0]);
-    drawObjectTriangles(map_program_, objects);
+    drawObjectShadowProxies(map_program_, objects);
   }
   glNamedBufferData(shadow_buffer_, static_cast<GLsizeiptr>(maps.size() * sizeof(GpuShadowMap)),
                     maps.data(), GL_DYNAMIC_DRAW);

@@ -385,6 +385,26 @@ Expected<std::unique_ptr<ObjectGpuMesh>> ObjectGpuMesh::upload(const ObjectMesh&
                               offsets[a]);
     glVertexArrayAttribBinding(gpu->vao_, a, 0);
   }
+  // The shadow proxy, made here when the mesh came without one.
+  const ShadowProxy made = mesh.shadow_proxy.empty() ? makeShadowProxy(mesh) : ShadowProxy{};
+  const ShadowProxy& proxy = mesh.shadow_proxy.empty() ? made : mesh.shadow_proxy;
+  if (proxy.empty()) return Error{"object: its shadow proxy has no triangles"};
+  gpu->shadow_index_count_ = static_cast<int>(3 * proxy.triangles.size());
+  gpu->shadow_proxy_error_m_ = proxy.error_m;
+  glCreateBuffers(1, &gpu->shadow_vbo_);
+  glNamedBufferStorage(gpu->shadow_vbo_,
+                       static_cast<GLsizeiptr>(proxy.positions.size() * sizeof(glm::vec3)),
+                       proxy.positions.data(), 0);
+  glCreateBuffers(1, &gpu->shadow_ebo_);
+  glNamedBufferStorage(gpu->shadow_ebo_,
+                       static_cast<GLsizeiptr>(proxy.triangles.size() * sizeof(glm::uvec3)),
+                       proxy.triangles.data(), 0);
+  glCreateVertexArrays(1, &gpu->shadow_vao_);
+  glVertexArrayVertexBuffer(gpu->shadow_vao_, 0, gpu->shadow_vbo_, 0, sizeof(glm::vec3));
+  glVertexArrayElementBuffer(gpu->shadow_vao_, gpu->shadow_ebo_);
+  glEnableVertexArrayAttrib(gpu->shadow_vao_, 0);
+  glVertexArrayAttribFormat(gpu->shadow_vao_, 0, 3, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(gpu->shadow_vao_, 0, 0);
   gpu->bounds_min_ = mesh.positions.front();
   gpu->bounds_max_ = mesh.positions.front();
   for (const glm::vec3& p : mesh.positions) {
@@ -488,6 +508,9 @@ ObjectGpuMesh::~ObjectGpuMesh() {
   }
   glDeleteBuffers(1, &vbo_);
   glDeleteVertexArrays(1, &vao_);
+  glDeleteBuffers(1, &shadow_vbo_);
+  glDeleteBuffers(1, &shadow_ebo_);
+  glDeleteVertexArrays(1, &shadow_vao_);
 }
 
 }  // namespace relume

@@ -131,6 +131,10 @@ class ObjectGpuMesh {
   const std::vector<Range>& ranges() const { return ranges_; }
   uint32_t vao() const { return vao_; }
   int triangleCount() const { return vertex_count_ / 3; }
+  /// The shadow proxy (object_mesh.h ShadowProxy): attribute 0 its positions, indexed.
+  uint32_t shadowVao() const { return shadow_vao_; }
+  int shadowIndexCount() const { return shadow_index_count_; }
+  double shadowProxyError() const { return shadow_proxy_error_m_; }
   /// Bounds in the object frame, and the bounding sphere's centre and radius.
   glm::vec3 boundsMin() const { return bounds_min_; }
   glm::vec3 boundsMax() const { return bounds_max_; }
@@ -146,6 +150,9 @@ class ObjectGpuMesh {
   ObjectGpuMesh() = default;
   uint32_t vao_ = 0, vbo_ = 0;
   int vertex_count_ = 0;
+  uint32_t shadow_vao_ = 0, shadow_vbo_ = 0, shadow_ebo_ = 0;
+  int shadow_index_count_ = 0;
+  double shadow_proxy_error_m_ = 0.0;
   std::vector<Range> ranges_;
   std::vector<uint32_t> textures_;
   glm::vec3 bounds_min_{0.0f}, bounds_max_{0.0f};

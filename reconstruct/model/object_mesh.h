@@ -46,6 +46,24 @@ struct ObjectMaterial {
   std::filesystem::path texture_path;
 };
 
+/// A coarser copy of an object's surface (makeShadowProxy below) for what only needs its shape
+/// from afar: render mode draws it into the lights' shadow maps, once per light and frame, where
+/// the object's own triangles would cost their count times the lights'. Corners are welded by
+/// position, then edges collapsed in the order of their quadric error (OpenMesh's decimater)
+/// while every removed point stays within a tolerance of the faces left (its Hausdorff module),
+/// no face turns over and an open mesh's boundary vertices stay; then, beyond the tolerance,
+/// until at most a number of triangles remain. Faces the decimater cannot hold (on non-manifold
+/// edges) are kept as they are.
+struct ShadowProxy {
+  std::vector<glm::vec3> positions;  // object frame, metres
+  std::vector<glm::uvec3> triangles;
+  /// Its distance from the original surface, metres: the tolerance, a bound on the original's
+  /// points' distance to it; beyond the tolerance, an estimate (makeShadowProxy).
+  double error_m = 0.0;
+
+  bool empty() const { return triangles.empty(); }
+};
+
 struct ObjectMesh {
   std::vector<glm::vec3> positions;  // object frame, metres
   std::vector<glm::vec3> normals;    // unit, one per position (the file's, else smoothed)
@@ -56,6 +74,9 @@ struct ObjectMesh {
   std::vector<int> triangle_material;            // per triangle, index into materials
   std::vector<ObjectMaterial> materials;         // at least one
   glm::vec3 bounds_min{0.0f}, bounds_max{0.0f};  // of the positions (bottom centre at origin)
+  /// For the shadow maps; empty until made (loadObjectMesh makes it, in the background reader;
+  /// the GPU upload makes it when it is empty).
+  ShadowProxy shadow_proxy;
 
   int triangleCount() const { return static_cast<int>(triangles.size()); }
 };
@@ -99,5 +120,12 @@ ObjectMesh makeBoxObject(glm::dvec3 size_m, glm::vec3 albedo);
 
 /// Recomputes bounds_min/max from the positions.
 void updateObjectBounds(ObjectMesh& mesh);
+
+struct ShadowProxyOptions {
+  double tolerance_fraction = 0.002;  // of the bounding box's diagonal
+  int max_triangles = 20000;          // beyond the tolerance, when more remain within it
+};
+
+ShadowProxy makeShadowProxy(const ObjectMesh& mesh, const ShadowProxyOptions& options = {});
 
 }  // namespace relume

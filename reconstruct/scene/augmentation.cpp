@@ -24,7 +24,9 @@ Expected<ObjectMesh> loadObjectMesh(const ObjectSource& source, ObjectImportRepo
       return Error{source.path.string() +
                    ": the import's metres per unit must be finite and > 0, and its up axis Y or Z"};
     }
-    return importObjectMesh(source.path, source.import, report);
+    Expected<ObjectMesh> mesh = importObjectMesh(source.path, source.import, report);
+    if (mesh) mesh->shadow_proxy = makeShadowProxy(*mesh);
+    return mesh;
   }
   // A source read from a project may hold any numbers: the shapes' own checks (one copy of the
   // rules, in object_mesh.cpp) become an error here.
@@ -33,6 +35,7 @@ Expected<ObjectMesh> loadObjectMesh(const ObjectSource& source, ObjectImportRepo
                           ? makeBoxObject(source.size_m, source.albedo)
                           : makeSphereObject(source.radius_m, source.albedo);
     if (report) report->triangles = mesh.triangleCount();
+    mesh.shadow_proxy = makeShadowProxy(mesh);
     return mesh;
   } catch (const PreconditionError& e) {
     return Error{std::string(source.kind == ObjectSource::Kind::kBox ? "a box: " : "a sphere: ") +

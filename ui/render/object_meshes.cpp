@@ -77,8 +77,10 @@ std::optional<ObjectMeshes::Loaded> ObjectMeshes::poll() {
   if (entry.ready) {
     char text[256];
     std::snprintf(
-        text, sizeof text, "loaded %s (%d triangles; uploaded in %.0f ms)", file.c_str(),
-        entry.triangles,
+        text, sizeof text,
+        "loaded %s (%d triangles, its shadows from %d within %.1f mm; uploaded in %.0f ms)",
+        file.c_str(), entry.triangles, entry.gpu->shadowIndexCount() / 3,
+        1e3 * entry.gpu->shadowProxyError(),
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
             .count());
     loaded.message = text;

@@ -1,0 +1,201 @@
+// An object's shadow proxy (object_mesh.h, makeShadowProxy): its welded surface decimated by
+// quadric error with OpenMesh.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <tuple>
+
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
+#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
+#include <OpenMesh/Tools/Decimater/ModHausdorffT.hh>
+#include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
+#include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
+#include <glm/geometric.hpp>
+
+#include "reconstruct/model/object_mesh.h"
+
+namespace relume {
+namespace {
+
+struct ProxyTraits : public OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+};
+using ProxyMesh = OpenMesh::TriMesh_ArrayKernelT<ProxyTraits>;
+using Decimater = OpenMesh::Decimater::DecimaterT<ProxyMesh>;
+using Quadric = OpenMesh::Decimater::ModQuadricT<ProxyMesh>::Handle;
+using Hausdorff = OpenMesh::Decimater::ModHausdorffT<ProxyMesh>::Handle;
+using NormalFlipping = OpenMesh::Decimater::ModNormalFlippingT<ProxyMesh>::Handle;
+
+/// One vertex per cell of a grid of `cell` metres (0: per distinct position), at the mean of its
+/// points: `out` the vertices, `index` each point's.
+void clusterCorners(const std::vector<glm::vec3>& points, float cell, std::vector<glm::vec3>* out,
+                    std::vector<uint32_t>* index) {
+  using Key = std::tuple<float, float, float>;
+  const auto key = [&](uint32_t v) {
+    const glm::vec3 p = cell > 0.0f ? glm::floor(points[v] / cell) : points[v];
+    return Key(p.x, p.y, p.z);
+  };
+  std::vector<uint32_t> order(points.size());
+  for (size_t v = 0; v < order.size(); ++v) order[v] = static_cast<uint32_t>(v);
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return key(a) < key(b); });
+  out->clear();
+  index->assign(points.size(), 0);
+  std::vector<int> counts;
+  for (size_t k = 0; k < order.size(); ++k) {
+    if (k == 0 || key(order[k]) != key(order[k - 1])) {
+      out->emplace_back(0.0f);
+      counts.push_back(0);
+    }
+    out->back() += points[order[k]];
+    ++counts.back();
+    (*index)[order[k]] = static_cast<uint32_t>(out->size() - 1);
+  }
+  for (size_t c = 0; c < out->size(); ++c) (*out)[c] /= static_cast<float>(counts[c]);
+}
+
+/// Collapses edges of `surface`, the least quadric error first, with no face turned over: while
+/// every removed point stays within `tolerance` of the faces left (0: no bound), down to
+/// `faces` (0: as far as the bound allows). Collects the garbage: n_faces() counts the faces
+/// left.
+void decimate(ProxyMesh& surface, double tolerance, int faces) {
+  Decimater decimater(surface);
+  Quadric quadric;
+  Hausdorff hausdorff;
+  NormalFlipping flipping;
+  decimater.add(quadric);
+  decimater.module(quadric).unset_max_err();
+  if (tolerance > 0.0) {
+    decimater.add(hausdorff);
+    decimater.module(hausdorff).set_tolerance(tolerance);
+  }
+  decimater.add(flipping);
+  decimater.initialize();
+  decimater.decimate_to_faces(0, static_cast<size_t>(faces));
+  surface.garbage_collection();
+}
+
+}  // namespace
+
+ShadowProxy makeShadowProxy(const ObjectMesh& mesh, const ShadowProxyOptions& options) {
+  ShadowProxy proxy;
+  // Welded corners: one vertex per distinct position.
+  std::vector<uint32_t> welded;
+  clusterCorners(mesh.positions, 0.0f, &proxy.positions, &welded);
+  // Far more triangles than the cap (a scanned or subdivided mesh): first one vertex per cell of
+  // a grid that leaves about twice the cap, so that the decimater starts from that many.
+  double clustered_m = 0.0;
+  if (mesh.triangles.size() > 4 * static_cast<size_t>(std::max(options.max_triangles, 1))) {
+    double area = 0.0;
+    for (const glm::uvec3& t : mesh.triangles) {
+      if (t.x >= welded.size() || t.y >= welded.size() || t.z >= welded.size()) continue;
+      const double a = 0.5 * glm::length(glm::cross(mesh.positions[t.y] - mesh.positions[t.x],
+                                                    mesh.positions[t.z] - mesh.positions[t.x]));
+      if (std::isfinite(a)) area += a;
+    }
+    const float cell = static_cast<float>(std::sqrt(area / std::max(options.max_triangles, 1)));
+    if (cell > 0.0f) {
+      std::vector<glm::vec3> coarse;
+      std::vector<uint32_t> to_coarse;
+      clusterCorners(proxy.positions, cell, &coarse, &to_coarse);
+      for (uint32_t& w : welded) w = to_coarse[w];
+      proxy.positions = std::move(coarse);
+      clustered_m = std::sqrt(3.0) * cell;  // a corner and its cell's mean
+    }
+  }
+  ProxyMesh surface;
+  std::vector<ProxyMesh::VertexHandle> handles;
+  handles.reserve(proxy.positions.size());
+  for (const glm::vec3& p : proxy.positions) {
+    handles.push_back(surface.add_vertex(ProxyMesh::Point(p.x, p.y, p.z)));
+  }
+  std::vector<glm::uvec3> kept;  // faces the halfedge mesh refuses, as they are
+  omerr().disable();             // its "complex edge" for each: they are kept, not an error
+  std::vector<std::array<uint32_t, 3>> seen;  // each face's corners sorted, once
+  seen.reserve(mesh.triangles.size());
+  for (const glm::uvec3& t : mesh.triangles) {
+    if (t.x >= welded.size() || t.y >= welded.size() || t.z >= welded.size()) continue;
+    const glm::uvec3 w(welded[t.x], welded[t.y], welded[t.z]);
+    if (w.x == w.y || w.y == w.z || w.z == w.x) continue;  // collapsed by the welding
+    std::array<uint32_t, 3> sorted = {w.x, w.y, w.z};
+    std::sort(sorted.begin(), sorted.end());
+    seen.push_back(sorted);
+  }
+  std::sort(seen.begin(), seen.end());
+  seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+  std::vector<char> taken(seen.size(), 0);
+  for (const glm::uvec3& t : mesh.triangles) {
+    if (t.x >= welded.size() || t.y >= welded.size() || t.z >= welded.size()) continue;
+    const glm::uvec3 w(welded[t.x], welded[t.y], welded[t.z]);
+    if (w.x == w.y || w.y == w.z || w.z == w.x) continue;
+    // A face the clustering made twice (or the file had twice), once.
+    std::array<uint32_t, 3> sorted = {w.x, w.y, w.z};
+    std::sort(sorted.begin(), sorted.end());
+    const size_t at =
+        static_cast<size_t>(std::lower_bound(seen.begin(), seen.end(), sorted) - seen.begin());
+    if (taken[at] != 0) continue;
+    taken[at] = 1;
+    if (!surface.add_face(handles[w.x], handles[w.y], handles[w.z]).is_valid()) kept.push_back(w);
+  }
+  omerr().enable();
+  const int faces = static_cast<int>(surface.n_faces());
+  const glm::vec3 extent = mesh.bounds_max - mesh.bounds_min;
+  const double tolerance = options.tolerance_fraction * glm::length(glm::dvec3(extent));
+  if (faces > 0 && tolerance > 0.0) {
+    // The boundaries of an open mesh stay where they are: a flat panel's outline, a seat's rim.
+    surface.request_vertex_status();
+    for (const ProxyMesh::VertexHandle v : surface.vertices()) {
+      if (surface.is_boundary(v)) surface.status(v).set_locked(true);
+    }
+    surface.request_face_normals();
+    surface.update_face_normals();
+    decimate(surface, tolerance, 0);
+    proxy.error_m = std::max(tolerance, clustered_m);
+    const int kept_count = static_cast<int>(kept.size());
+    if (static_cast<int>(surface.n_faces()) + kept_count > options.max_triangles) {
+      decimate(surface, 0.0, std::max(options.max_triangles - kept_count, 1));
+      proxy.error_m = -1.0;  // set below from the surface that is left
+    }
+  }
+  // Read the decimated surface back: its vertices (renumbered) and faces, then the kept faces.
+  std::vector<glm::vec3> positions;
+  positions.reserve(surface.n_vertices());
+  for (const ProxyMesh::VertexHandle v : surface.vertices()) {
+    const ProxyMesh::Point& p = surface.point(v);
+    positions.emplace_back(static_cast<float>(p[0]), static_cast<float>(p[1]),
+                           static_cast<float>(p[2]));
+  }
+  for (const ProxyMesh::FaceHandle f : surface.faces()) {
+    glm::uvec3 t(0);
+    int k = 0;
+    for (const ProxyMesh::VertexHandle v : surface.fv_range(f)) {
+      if (k < 3) t[k++] = static_cast<uint32_t>(v.idx());
+    }
+    if (k == 3) proxy.triangles.push_back(t);
+  }
+  // The kept faces index the welded positions, which garbage collection renumbered: append
+  // their corners as vertices of their own.
+  for (const glm::uvec3& t : kept) {
+    const uint32_t first = static_cast<uint32_t>(positions.size());
+    for (int k = 0; k < 3; ++k) positions.push_back(proxy.positions[t[k]]);
+    proxy.triangles.emplace_back(first, first + 1, first + 2);
+  }
+  proxy.positions = std::move(positions);
+  if (proxy.error_m < 0.0) {
+    // Beyond the tolerance: an estimate, the largest distance from a sample of the original's
+    // corners to the proxy's nearest vertex (at least their distance to its surface).
+    double worst = 0.0;
+    const size_t step = std::max<size_t>(mesh.positions.size() / 2000, 1);
+    for (size_t v = 0; v < mesh.positions.size(); v += step) {
+      double nearest = 1e30;
+      for (const glm::vec3& q : proxy.positions) {
+        nearest = std::min(nearest, static_cast<double>(glm::distance(q, mesh.positions[v])));
+      }
+      worst = std::max(worst, nearest);
+    }
+    proxy.error_m = worst;
+  }
+  return proxy;
+}
+
+}  // namespace relume
