@@ -483,8 +483,9 @@ void main() {
 // shadows varies slowly over a surface): the 2x2 nearest of its pixels, bilinearly weighted and
 // each by how near its surface's distance from the eye is to this pixel's (a pixel of the desk's
 // top takes nothing from the floor beyond its edge). Where none of them lies on this pixel's
-// surface (an edge in the room, or beside an object that hides the surface there), the pixel's
-// own lost light, in a loop the other pixels do not enter.
+// surface (an edge in the room, or beside an object that hides the surface there) it discards,
+// and a second pass computes the pixel's own lost light (kExactFragmentMain), only there: in
+// this pass, the rarely taken path cost every pixel of a block that took it.
 constexpr const char* kUpsampleFragmentMain = R"glsl(
 layout(location = 10) uniform vec2 to_coarse;  // the coarse layer's size over the view's
 layout(binding = 8) uniform sampler2D coarse;
@@ -506,9 +507,15 @@ void main() {
     weights += w;
     best = max(best, same);
   }
-  vec3 lost = weights > 0.0 ? sum / weights : vec3(0.0);
-  for (int k = 0; k < (best < 0.3 ? 1 : 0); ++k) lost = lostLight(world, normalize(world_normal), extra);
-  colour = vec4(lost, z);
+  if (best < 0.3) discard;  // for the exact pass
+  colour = vec4(weights > 0.0 ? sum / weights : vec3(0.0), z);
+}
+)glsl";
+
+// The shadow layer's pixels the upsampling left (marked 0 in the stencil): their own lost light.
+constexpr const char* kExactFragmentMain = R"glsl(
+void main() {
+  colour = vec4(lostLight(world, normalize(world_normal), extra), max(distance(world, eye), 1e-6));
 }
 )glsl";
 
@@ -892,6 +899,9 @@ AugmentRenderer::AugmentRenderer() {
   glEnableVertexArrayAttrib(volume_vao_, 0);
   glVertexArrayAttribFormat(volume_vao_, 0, 3, GL_FLOAT, GL_FALSE, 0);
   glVertexArrayAttribBinding(volume_vao_, 0, 0);
+  exact_program_ = gl::linkProgram(
+      "AugmentShadowExact", kSceneVertex,
+      join(kShadowFragmentHead, kCommonGlsl, kLostLightGlsl, kExactFragmentMain).c_str());
   upsample_program_ = gl::linkProgram(
       "AugmentShadowUpsample", kSceneVertex,
       join(kShadowFragmentHead, kCommonGlsl, kLostLightGlsl, kUpsampleFragmentMain).c_str());
@@ -909,7 +919,7 @@ AugmentRenderer::AugmentRenderer() {
 
 AugmentRenderer::~AugmentRenderer() {
   for (GLuint p : {surface_program_, coverage_program_, object_program_, shadow_program_,
-                   light_loss_program_, light_loss_screen_program_, upsample_program_,
+                   light_loss_program_, light_loss_screen_program_, exact_program_, upsample_program_,
                    depth_program_, map_program_, panorama_program_}) {
     glDeleteProgram(p);
   }
@@ -1367,14 +1377,29 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_fbo);
   glViewport(0, 0, face.width, face.height);
   glClearNamedFramebufferfv(shadow_fbo, GL_COLOR, 0, clear);
-  glClearNamedFramebufferfv(shadow_fbo, GL_DEPTH, 0, &one);
+  glClearNamedFramebufferfi(shadow_fbo, GL_DEPTH_STENCIL, 0, 1.0f, 0);
   drawObjectsDepth();
   if (lost_light) {
+    // The room's depth first, so that each pass below shades only its nearest surface (a
+    // discarded fragment writes no depth).
+    drawRoomDepth();
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_FALSE);
+    glEnable(GL_STENCIL_TEST);
     glBindTextureUnit(8, t.coarse);
     glProgramUniform2f(upsample_program_, kToCoarse,
                        static_cast<float>(t.coarse_width) / static_cast<float>(face.width),
                        static_cast<float>(t.coarse_height) / static_cast<float>(face.height));
+    glStencilFunc(GL_ALWAYS, 1, 0xff);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
     drawRoomWith(upsample_program_, glm::vec2(1.0f));
+    glStencilFunc(GL_EQUAL, 0, 0xff);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+    drawRoomWith(exact_program_, glm::vec2(1.0f));
+    glStencilFunc(GL_ALWAYS, 0, 0xff);
+    glDisable(GL_STENCIL_TEST);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LESS);
   }
   glDisable(GL_DEPTH_TEST);
   stamp(3);

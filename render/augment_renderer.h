@@ -125,7 +125,7 @@ class AugmentRenderer {
   void endTimers(int lights);
 
   uint32_t surface_program_ = 0, coverage_program_ = 0, object_program_ = 0, shadow_program_ = 0,
-           light_loss_program_ = 0, light_loss_screen_program_ = 0, upsample_program_ = 0,
+           light_loss_program_ = 0, light_loss_screen_program_ = 0, exact_program_ = 0, upsample_program_ = 0,
            depth_program_ = 0, map_program_ = 0, panorama_program_ = 0, empty_vao_ = 0;
   uint32_t shadow_maps_ = 0, shadow_depth_ = 0, shadow_fbo_ = 0, shadow_buffer_ = 0;
   uint32_t occluder_buffer_ = 0, occluding_buffer_ = 0, object_views_ = 0;

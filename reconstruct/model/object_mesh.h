@@ -123,7 +123,7 @@ void updateObjectBounds(ObjectMesh& mesh);
 
 struct ShadowProxyOptions {
   double tolerance_fraction = 0.002;  // of the bounding box's diagonal
-  int max_triangles = 20000;          // beyond the tolerance, when more remain within it
+  int max_triangles = 10000;          // beyond the tolerance, when more remain within it
 };
 
 ShadowProxy makeShadowProxy(const ObjectMesh& mesh, const ShadowProxyOptions& options = {});

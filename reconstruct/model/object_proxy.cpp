@@ -83,7 +83,7 @@ ShadowProxy makeShadowProxy(const ObjectMesh& mesh, const ShadowProxyOptions& op
   std::vector<uint32_t> welded;
   clusterCorners(mesh.positions, 0.0f, &proxy.positions, &welded);
   // Far more triangles than the cap (a scanned or subdivided mesh): first one vertex per cell of
-  // a grid that leaves about twice the cap, so that the decimater starts from that many.
+  // a grid that leaves about the cap, so that the decimater starts from that many.
   double clustered_m = 0.0;
   if (mesh.triangles.size() > 4 * static_cast<size_t>(std::max(options.max_triangles, 1))) {
     double area = 0.0;
@@ -93,7 +93,8 @@ ShadowProxy makeShadowProxy(const ObjectMesh& mesh, const ShadowProxyOptions& op
                                                     mesh.positions[t.z] - mesh.positions[t.x]));
       if (std::isfinite(a)) area += a;
     }
-    const float cell = static_cast<float>(std::sqrt(area / std::max(options.max_triangles, 1)));
+    const float cell =
+        static_cast<float>(std::sqrt(2.0 * area / std::max(options.max_triangles, 1)));
     if (cell > 0.0f) {
       std::vector<glm::vec3> coarse;
       std::vector<uint32_t> to_coarse;
@@ -185,7 +186,7 @@ ShadowProxy makeShadowProxy(const ObjectMesh& mesh, const ShadowProxyOptions& op
     // Beyond the tolerance: an estimate, the largest distance from a sample of the original's
     // corners to the proxy's nearest vertex (at least their distance to its surface).
     double worst = 0.0;
-    const size_t step = std::max<size_t>(mesh.positions.size() / 2000, 1);
+    const size_t step = std::max<size_t>(mesh.positions.size() / 500, 1);
     for (size_t v = 0; v < mesh.positions.size(); v += step) {
       double nearest = 1e30;
       for (const glm::vec3& q : proxy.positions) {

@@ -215,6 +215,9 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   ASSERT_TRUE(estimateAndRender(window, 1));
   EXPECT_NE(log().find("(from the cache)"), std::string::npos) << log();
   ASSERT_TRUE(waitLog("first object row at"));
+  // The armchair is read in the background (with its shadow proxy: seconds under the
+  // sanitizers); its arrival lays the panel out again, so the rows are clicked after it.
+  ASSERT_TRUE(waitLog("render: loaded armchair2.obj", 120s));
   screenshot(window, "render-reopened.png", false, kViewPointer);
   // Delete the sphere (selected in the list) with the Delete key; undo brings it back.
   std::this_thread::sleep_for(1s);  // the docked panel has its place
