@@ -112,30 +112,32 @@ ShadowProxy makeShadowProxy(const ObjectMesh& mesh, const ShadowProxyOptions& op
   }
   std::vector<glm::uvec3> kept;  // faces the halfedge mesh refuses, as they are
   omerr().disable();             // its "complex edge" for each: they are kept, not an error
-  std::vector<std::array<uint32_t, 3>> seen;  // each face's corners sorted, once
-  seen.reserve(mesh.triangles.size());
-  for (const glm::uvec3& t : mesh.triangles) {
-    if (t.x >= welded.size() || t.y >= welded.size() || t.z >= welded.size()) continue;
-    const glm::uvec3 w(welded[t.x], welded[t.y], welded[t.z]);
-    if (w.x == w.y || w.y == w.z || w.z == w.x) continue;  // collapsed by the welding
-    std::array<uint32_t, 3> sorted = {w.x, w.y, w.z};
-    std::sort(sorted.begin(), sorted.end());
-    seen.push_back(sorted);
-  }
-  std::sort(seen.begin(), seen.end());
-  seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
-  std::vector<char> taken(seen.size(), 0);
+  // The welded faces, once each: a face the welding collapsed left out, a face the clustering
+  // made twice (or the file had twice) kept where it first comes.
+  std::vector<glm::uvec3> faces_welded;
+  std::vector<std::array<uint32_t, 3>> corners;  // each face's, sorted
+  faces_welded.reserve(mesh.triangles.size());
+  corners.reserve(mesh.triangles.size());
   for (const glm::uvec3& t : mesh.triangles) {
     if (t.x >= welded.size() || t.y >= welded.size() || t.z >= welded.size()) continue;
     const glm::uvec3 w(welded[t.x], welded[t.y], welded[t.z]);
     if (w.x == w.y || w.y == w.z || w.z == w.x) continue;
-    // A face the clustering made twice (or the file had twice), once.
     std::array<uint32_t, 3> sorted = {w.x, w.y, w.z};
     std::sort(sorted.begin(), sorted.end());
-    const size_t at =
-        static_cast<size_t>(std::lower_bound(seen.begin(), seen.end(), sorted) - seen.begin());
-    if (taken[at] != 0) continue;
-    taken[at] = 1;
+    faces_welded.push_back(w);
+    corners.push_back(sorted);
+  }
+  std::vector<uint32_t> by_corners(faces_welded.size());
+  for (size_t f = 0; f < by_corners.size(); ++f) by_corners[f] = static_cast<uint32_t>(f);
+  std::stable_sort(by_corners.begin(), by_corners.end(),
+                   [&](uint32_t a, uint32_t b) { return corners[a] < corners[b]; });
+  std::vector<char> keep(faces_welded.size(), 0);
+  for (size_t k = 0; k < by_corners.size(); ++k) {
+    if (k == 0 || corners[by_corners[k]] != corners[by_corners[k - 1]]) keep[by_corners[k]] = 1;
+  }
+  for (size_t f = 0; f < faces_welded.size(); ++f) {
+    if (keep[f] == 0) continue;
+    const glm::uvec3 w = faces_welded[f];
     if (!surface.add_face(handles[w.x], handles[w.y], handles[w.z]).is_valid()) kept.push_back(w);
   }
   omerr().enable();
