@@ -220,8 +220,9 @@ Objects stand on their origin, the bottom centre of their bounding box.
        {"Augmentation",
         {
             number("--lights", "N",
-                   "important lights with shadows, -1 all (the project's; default {default} in a "
-                   "new project)",
+                   "important lights with shadow maps (the objects hide the others as they hide "
+                   "the indirect light), -1 all (the project's; default {default} in a new "
+                   "project)",
                    &A::lights, RenderSettings{}.lights, inRange(-1, 1024), "8"),
             choice<A, ShadingMode>(
                 "--mode", "fast|accurate", "object shading (default {default}: the project's)",

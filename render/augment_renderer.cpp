@@ -17,6 +17,9 @@ namespace relume {
 namespace {
 
 constexpr float kPiF = 3.14159265358979f;
+// The shadow layer's stencil bits: a light's pass marks its pixels with kLightStencil; the
+// coarse pass marks the objects' pixels with kObjectStencil, which the lights' passes skip.
+constexpr GLuint kLightStencil = 0x01, kObjectStencil = 0x80;
 
 // What the object and shadow shaders share: the lights, their real (room) and virtual (object)
 // visibility, and the irradiance volume. Binding points and uniform locations 20.. are fixed.
@@ -415,8 +418,8 @@ vec3 lostIndirect(vec3 at, vec3 p, vec3 n) {
                0.488603 * (occluding[o].radiance[1].rgb * w.y +
                            occluding[o].radiance[2].rgb * w.z +
                            occluding[o].radiance[3].rgb * w.x);
-      // What the object sends back of the same (indirect) light; its bounce of the important
-      // lights is left out, as the paper leaves it out.
+      // What the object sends back of the same light (the indirect and the lights without
+      // shadow maps); its bounce of the lights with maps is left out, as the paper leaves it out.
       vec3 hidden = max(l, vec3(0.0)) - max(irradianceSH(occluding[o].own, -w), vec3(0.0));
       lost += hidden * kPi * weight;
     }
@@ -586,6 +589,38 @@ void main() {
 
 std::string join(const char* a, const char* b, const char* c, const char* d = "") {
   return std::string(a) + b + c + d;
+}
+
+// The irradiance coefficients (order 2) of the important lights from `first` on, the ones without
+// shadow maps, at `at`: each a small disk of its radiance, the solid angle it subtends there
+// (as diskLightIrradiance), added to `sh`. The objects then hide those lights, and send them
+// back, as they hide the volume's light.
+void addUnshadowedLights(const RenderScene& scene, int first, const glm::vec3& at,
+                         IrradianceSH* sh) {
+  constexpr float kBand[3] = {kPiF, 2.0f * kPiF / 3.0f, kPiF / 4.0f};
+  for (int i = std::max(first, 0); i < scene.lightCount(); ++i) {
+    const RenderLight& light = scene.lights()[static_cast<size_t>(i)];
+    const glm::vec3 to_light = light.centre - at;
+    const float d2 = glm::dot(to_light, to_light);
+    if (!(d2 > 0.0f)) continue;
+    const glm::vec3 w = to_light / std::sqrt(d2);
+    const float cos_l = -glm::dot(light.normal, w);
+    if (!(cos_l > 0.0f)) continue;
+    const float solid_angle = light.area_m2 * cos_l / (d2 + light.area_m2 / kPiF);
+    const float y[9] = {0.282095f,
+                        0.488603f * w.y,
+                        0.488603f * w.z,
+                        0.488603f * w.x,
+                        1.092548f * w.x * w.y,
+                        1.092548f * w.y * w.z,
+                        0.315392f * (3.0f * w.z * w.z - 1.0f),
+                        1.092548f * w.x * w.z,
+                        0.546274f * (w.x * w.x - w.y * w.y)};
+    for (size_t k = 0; k < 9; ++k) {
+      const float band = kBand[k == 0 ? 0 : k < 4 ? 1 : 2];
+      (*sh)[k] += band * y[k] * solid_angle * light.radiance;
+    }
+  }
 }
 
 /// The lights that get shadow maps: the first `settings.lights` of the scene's (-1: all).
@@ -919,8 +954,8 @@ AugmentRenderer::AugmentRenderer() {
 
 AugmentRenderer::~AugmentRenderer() {
   for (GLuint p : {surface_program_, coverage_program_, object_program_, shadow_program_,
-                   light_loss_program_, light_loss_screen_program_, exact_program_, upsample_program_,
-                   depth_program_, map_program_, panorama_program_}) {
+                   light_loss_program_, light_loss_screen_program_, exact_program_,
+                   upsample_program_, depth_program_, map_program_, panorama_program_}) {
     glDeleteProgram(p);
   }
   glDeleteVertexArrays(1, &empty_vao_);
@@ -1126,9 +1161,11 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
       bound = std::max(bound, glm::distance(glm::vec3(occluders[k]), eye) + occluders[k].w);
     }
     g.bound = glm::vec4(eye, bound);
-    // The shaders' lookup of the volume without the important lights, done once: the radiance
+    // The shaders' lookup of the volume without the important lights, done once, with the
+    // important lights that have no shadow maps (else nothing would hide them): the radiance
     // (E_lm / A_l: A_0 = pi, A_1 = 2 pi / 3) and the object's own bounce of it.
-    const IrradianceSH sh = scene.volumeCoefficients(eye, /*unimportant_only=*/true);
+    IrradianceSH sh = scene.volumeCoefficients(eye, /*unimportant_only=*/true);
+    addUnshadowedLights(scene, count, eye, &sh);
     for (size_t k = 0; k < 4; ++k) {
       g.radiance[k] = glm::vec4(sh[k] * (k == 0 ? 1.0f / kPiF : 1.5f / kPiF), 0.0f);
     }
@@ -1286,10 +1323,17 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
     glViewport(0, 0, t.coarse_width, t.coarse_height);
     for (int k = 0; k < 4; ++k) glClearNamedFramebufferfv(t.coarse_fbo, GL_COLOR, k, clear);
     glClearNamedFramebufferfi(t.coarse_fbo, GL_DEPTH_STENCIL, 0, 1.0f, 0);
+    // The objects' pixels are marked in the stencil (the room's nearer pixels unmark them): the
+    // lights' passes below leave them out (every light's frustum holds the whole objects).
+    glEnable(GL_STENCIL_TEST);
+    glStencilFunc(GL_ALWAYS, kObjectStencil, 0xff);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
     drawObjectsDepth();
+    glStencilFunc(GL_ALWAYS, 0, 0xff);
     drawRoomWith(
         shadow_program_,
         glm::vec2(static_cast<float>(face.width), static_cast<float>(face.height)) / coarse_size);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
     // Each light's loss, added at the room's pixels inside its map's frustum, and only there: the
     // frustum's faces turned away from the eye that lie behind the room's surface mark its
     // pixels in the stencil, then its faces toward the eye in front of the surface shade the
@@ -1332,19 +1376,21 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
         glUseProgram(depth_program_);
         glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
         glDepthFunc(GL_GREATER);
-        glStencilFunc(GL_ALWAYS, 1, 0xff);
+        glStencilFunc(GL_EQUAL, kLightStencil, kObjectStencil);
         glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+        glStencilMask(kLightStencil);
         glDrawArrays(GL_TRIANGLES, range.x + range.y, range.z);
         // ... and the facing ones in front of it, there, shade them (clearing the marks).
         glUseProgram(light_loss_program_);
         glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE);
         glDepthFunc(GL_LEQUAL);
-        glStencilFunc(GL_EQUAL, 1, 0xff);
+        glStencilFunc(GL_EQUAL, kLightStencil, kLightStencil);
         glStencilOp(GL_ZERO, GL_ZERO, GL_ZERO);
         glProgramUniform1i(light_loss_program_, kLight, i);
         glDrawArrays(GL_TRIANGLES, range.x, range.y);
         glStencilFunc(GL_ALWAYS, 0, 0xff);
         glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+        glStencilMask(0xff);
         continue;
       }
       const glm::vec4 r =

@@ -21,7 +21,10 @@
 //      surfaces there and its lost indirect light, then a pass per light over the room pixels
 //      inside its map's frustum, found with the stencil) and upsampled along the room's
 //      surfaces (the pixels where that fails evaluate the lights whose map frustum reaches their
-//      16x16 tile);
+//      16x16 tile). The objects hide the indirect light as spheres seen from the receiver, with
+//      the radiance (order-2 harmonics) arriving at each object's middle; the important lights
+//      beyond the first N, which have no maps, are added to that radiance, so they are hidden
+//      too, only more blurred;
 //   4. composite: out = (1 - alpha) (photo - min(dL, photo)) + overlay, where photo is the
 //      probe's radiance in the pixel's direction. Where nothing changed (alpha = 0, dL = 0) out
 //      is the photograph bit for bit.
@@ -50,7 +53,8 @@ struct AugmentObject {
 };
 
 struct AugmentSettings {
-  /// Lights with shadows: -1 all of the scene's, else at most this many (>= 0).
+  /// Lights with shadow maps: -1 all of the scene's, else at most this many (>= 0); the others are
+  /// hidden by the objects as the indirect light is (see 3. above).
   int lights = -1;
   ShadingMode mode = ShadingMode::kAccurate;
   /// The photograph alone (objects and their shadows left out): the window's before/after.
@@ -125,8 +129,9 @@ class AugmentRenderer {
   void endTimers(int lights);
 
   uint32_t surface_program_ = 0, coverage_program_ = 0, object_program_ = 0, shadow_program_ = 0,
-           light_loss_program_ = 0, light_loss_screen_program_ = 0, exact_program_ = 0, upsample_program_ = 0,
-           depth_program_ = 0, map_program_ = 0, panorama_program_ = 0, empty_vao_ = 0;
+           light_loss_program_ = 0, light_loss_screen_program_ = 0, exact_program_ = 0,
+           upsample_program_ = 0, depth_program_ = 0, map_program_ = 0, panorama_program_ = 0,
+           empty_vao_ = 0;
   uint32_t shadow_maps_ = 0, shadow_depth_ = 0, shadow_fbo_ = 0, shadow_buffer_ = 0;
   uint32_t occluder_buffer_ = 0, occluding_buffer_ = 0, object_views_ = 0;
   uint32_t light_tile_buffer_ = 0, volume_buffer_ = 0, volume_vao_ = 0;

@@ -478,6 +478,39 @@ TEST_F(AugmentRendererTest, FortyLightsTakeFortyTimesOneLightsShare) {
   EXPECT_NEAR(centreLost(), 40.0f * one, 0.01f * 40.0f * one);
 }
 
+// An important light left without a shadow map (settings.lights below the scene's) is still
+// hidden by the object, as the volume's light is (its spheres, order-2 harmonics): the floor
+// beyond the box from the light loses part of that light's share there, no more than all of it,
+// and more than the floor on the box's other side; the photograph far away is untouched.
+TEST_F(AugmentRendererTest, ALightWithoutAShadowMapIsHiddenAsTheVolumesLightIs) {
+  const glm::vec3 at(0.3f, -0.6f, 0.0f);
+  const float h = 0.5f;
+  const AugmentObject o = place(box({h, h, h}, glm::vec3(0.6f)), at);
+  AugmentSettings unshadowed;
+  unshadowed.lights = 0;
+  const Image image = panorama({o}, unshadowed);
+  const glm::vec3 umbra = shadowPoint(at, h);
+  const glm::vec3 n(0, 0, 1);
+  ASSERT_EQ(scene_->lightCount(), 1);
+  const float full = kRho / float(M_PI) * diskLightIrradiance(scene_->lights()[0], umbra, n).x;
+  const auto lostAt = [&](glm::vec3 p) {
+    const glm::ivec2 px = pixelOf(image, p);
+    return kPhoto - image.at(px.x, px.y).x;
+  };
+  const float behind = lostAt(umbra);
+  EXPECT_GT(behind, 0.01f * full);
+  EXPECT_LT(behind, full);
+  // Twice as far from the box (seen from the probe there), beyond it from the light and on its
+  // side towards the light: the second loses much less (the light is not behind the box there;
+  // the box's own bounce of the light can even add a little).
+  const glm::vec3 beyond = at + 2.0f * (umbra - at), towards = at - 2.0f * (umbra - at);
+  EXPECT_GT(lostAt(beyond), 0.0f);
+  EXPECT_LT(lostAt(towards), 0.25f * lostAt(beyond)) << "lost beyond " << lostAt(beyond);
+  // A far corner of the floor: a small fraction of the light's share.
+  EXPECT_LT(std::abs(lostAt(glm::vec3(-1.9f, 1.9f, 0.0f))), 0.01f * full);
+  if (HasFailure()) (void)writeExr(test::outputDir() / "unshadowed.exr", image);
+}
+
 // A million triangles still draw (one perspective frame), at a reported frame time.
 TEST_F(AugmentRendererTest, AMillionTriangleObjectStillDraws) {
   const ObjectMesh sphere = makeSphereObject(0.3, glm::vec3(0.6f), 1000);

@@ -166,6 +166,10 @@ void settings(Augmentation& edited, RenderPanelState& state, const RenderPanelIn
     s.lights = lights;
   }
   noteActive("render lights", result);
+  ItemTooltip(
+      "How many of the important lights (largest share first) get shadow maps. The objects "
+      "hide the others as they hide the room's indirect light: a broad darkening on their far "
+      "side, no shaped shadow.");
   ImGui::PopItemWidth();
   int mode = s.mode == ShadingMode::kFast ? 0 : 1;
   ImGui::RadioButton("fast", &mode, 0);
