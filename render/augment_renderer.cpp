@@ -597,7 +597,6 @@ std::string join(const char* a, const char* b, const char* c, const char* d = ""
 // back, as they hide the volume's light.
 void addUnshadowedLights(const RenderScene& scene, int first, const glm::vec3& at,
                          IrradianceSH* sh) {
-  constexpr float kBand[3] = {kPiF, 2.0f * kPiF / 3.0f, kPiF / 4.0f};
   for (int i = std::max(first, 0); i < scene.lightCount(); ++i) {
     const RenderLight& light = scene.lights()[static_cast<size_t>(i)];
     const glm::vec3 to_light = light.centre - at;
@@ -607,19 +606,7 @@ void addUnshadowedLights(const RenderScene& scene, int first, const glm::vec3& a
     const float cos_l = -glm::dot(light.normal, w);
     if (!(cos_l > 0.0f)) continue;
     const float solid_angle = light.area_m2 * cos_l / (d2 + light.area_m2 / kPiF);
-    const float y[9] = {0.282095f,
-                        0.488603f * w.y,
-                        0.488603f * w.z,
-                        0.488603f * w.x,
-                        1.092548f * w.x * w.y,
-                        1.092548f * w.y * w.z,
-                        0.315392f * (3.0f * w.z * w.z - 1.0f),
-                        1.092548f * w.x * w.z,
-                        0.546274f * (w.x * w.x - w.y * w.y)};
-    for (size_t k = 0; k < 9; ++k) {
-      const float band = kBand[k == 0 ? 0 : k < 4 ? 1 : 2];
-      (*sh)[k] += band * y[k] * solid_angle * light.radiance;
-    }
+    addSmallSourceSH(glm::dvec3(w), glm::dvec3(light.radiance * solid_angle), sh);
   }
 }
 

@@ -276,6 +276,14 @@ glm::vec3 evaluateIrradianceSH(const IrradianceSH& sh, const glm::dvec3& normal)
   return glm::vec3(e);
 }
 
+void addSmallSourceSH(const glm::dvec3& direction, const glm::dvec3& radiance_solid_angle,
+                      IrradianceSH* sh) {
+  const std::array<double, 9> y = shBasis(direction);
+  for (size_t k = 0; k < 9; ++k) {
+    (*sh)[k] += glm::vec3(radiance_solid_angle * (y[k] * kCosineBand[k]));
+  }
+}
+
 bool IrradianceVolumeOptions::check() const {
   const auto resolution_ok = [](int n) { return n >= 2 && n <= kMaxResolution; };
   return resolution_ok(resolution_x) && resolution_ok(resolution_y) &&

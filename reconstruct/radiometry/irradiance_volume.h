@@ -38,6 +38,11 @@ using IrradianceSH = std::array<glm::vec3, 9>;
 /// The irradiance for a unit normal from SH coefficients (already convolved with the cosine).
 glm::vec3 evaluateIrradianceSH(const IrradianceSH& sh, const glm::dvec3& normal);
 
+/// Adds to `sh` a small source seen in unit `direction`: its radiance times the solid angle it
+/// subtends (E_lm += A_l L omega Y_lm(direction)).
+void addSmallSourceSH(const glm::dvec3& direction, const glm::dvec3& radiance_solid_angle,
+                      IrradianceSH* sh);
+
 struct IrradianceVolumeOptions {
   /// Grid points per axis (>= 2 each).
   int resolution_x = 16, resolution_y = 16, resolution_z = 16;

@@ -200,6 +200,23 @@ TEST(IrradianceSH, BasisIsOrthonormalAndConstantRadianceGivesPiL) {
   }
 }
 
+// A small source of radiance L and solid angle w: its irradiance max(cos, 0) L w projected on
+// order 2 is L w (1/4 + 1/2 cos + 5/16 P2(cos)), P2(c) = (3 c^2 - 1) / 2: 17/16 L w facing it,
+// 1/16 facing away, 1/4 - 5/32 sideways; two sources add.
+TEST(IrradianceSH, ASmallSourceGivesItsOrderTwoCosine) {
+  IrradianceSH sh{};
+  for (auto& c : sh) c = glm::vec3(0.0f);
+  const glm::dvec3 w = glm::normalize(glm::dvec3(0.3, -0.4, 0.8));
+  const double lw = 0.05;
+  addSmallSourceSH(w, glm::dvec3(lw), &sh);
+  EXPECT_NEAR(evaluateIrradianceSH(sh, w).x, 17.0 / 16.0 * lw, 1e-6);
+  EXPECT_NEAR(evaluateIrradianceSH(sh, -w).x, 1.0 / 16.0 * lw, 1e-6);
+  const glm::dvec3 side = glm::normalize(glm::cross(w, glm::dvec3(1, 0, 0)));
+  EXPECT_NEAR(evaluateIrradianceSH(sh, side).x, (0.25 - 5.0 / 32.0) * lw, 1e-6);
+  addSmallSourceSH(-w, glm::dvec3(lw), &sh);
+  EXPECT_NEAR(evaluateIrradianceSH(sh, w).x, 18.0 / 16.0 * lw, 1e-6);
+}
+
 TEST(IrradianceVolume, FurnaceGivesTheRadiosityForEveryNormal) {
   Mesh room;
   room.box(kRoomMin, kRoomMax, true, 0);
