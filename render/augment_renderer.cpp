@@ -80,30 +80,31 @@ mat2 diskRotation() {
 }
 
 // render_scene.h diskLightIrradiance.
-vec3 lightIrradiance(int i, vec3 p, vec3 n) {
-  vec3 to_light = lights[i].centre_area.xyz - p;
+vec3 diskIrradiance(Light light, vec3 p, vec3 n) {
+  vec3 to_light = light.centre_area.xyz - p;
   float d2 = dot(to_light, to_light);
   if (!(d2 > 0.0)) return vec3(0.0);
   float d = sqrt(d2);
-  float area = lights[i].centre_area.w;
+  float area = light.centre_area.w;
   float cos_r = max(dot(n, to_light) / d, 0.0);
-  float cos_l = max(-dot(lights[i].normal.xyz, to_light) / d, 0.0);
-  return lights[i].radiance.rgb * (area * cos_r * cos_l / (d2 + area / kPi));
+  float cos_l = max(-dot(light.normal.xyz, to_light) / d, 0.0);
+  return light.radiance.rgb * (area * cos_r * cos_l / (d2 + area / kPi));
 }
+vec3 lightIrradiance(int i, vec3 p, vec3 n) { return diskIrradiance(lights[i], p, n); }
 
 // How much of light i reaches p (normal n) past the real room: the distance cube map, 5 taps
 // across a small cone (about the light's angular radius, at least 0.5 degrees). The bias grows
 // with the receiver's slope to the light: off its centre, a tap meets the receiver's own plane
 // nearer the light by about the tap's angle times the distance times tan(slope).
-float realVisibility(int i, vec3 p, vec3 n) {
-  vec3 eye = lights[i].centre_area.xyz + kLightLift * lights[i].normal.xyz;
+float roomVisibility(Light light, float layer, vec3 p, vec3 n) {
+  vec3 eye = light.centre_area.xyz + kLightLift * light.normal.xyz;
   vec3 d = p - eye;
   float dist = length(d);
   if (!(dist > 0.0)) return 1.0;
   vec3 w = d / dist;
   vec3 a = normalize(abs(w.x) < 0.9 ? cross(w, vec3(1, 0, 0)) : cross(w, vec3(0, 1, 0)));
   vec3 b = cross(w, a);
-  float radius = sqrt(lights[i].centre_area.w / kPi);
+  float radius = sqrt(light.centre_area.w / kPi);
   float spread = clamp(radius / dist, 0.009, 0.2);
   float texel = 2.0 / float(textureSize(real_shadows, 0).x);
   float c = clamp(-dot(n, w), 0.1, 1.0);
@@ -112,41 +113,39 @@ float realVisibility(int i, vec3 p, vec3 n) {
   vec2 taps[5] = vec2[](vec2(0.0), vec2(1, 0), vec2(-1, 0), vec2(0, 1), vec2(0, -1));
   for (int k = 0; k < 5; ++k) {
     vec3 dir = w + spread * 0.5 * (taps[k].x * a + taps[k].y * b);
-    float stored = texture(real_shadows, vec4(dir, float(i))).r;
+    float stored = texture(real_shadows, vec4(dir, layer)).r;
     lit += dist < stored + bias ? 1.0 : 0.0;
   }
   return lit / 5.0;
 }
+float realVisibility(int i, vec3 p, vec3 n) { return roomVisibility(lights[i], float(i), p, n); }
 
-// The fraction of light i the virtual objects block at p: percentage-closer soft shadows in the
-// light's object map. `bias` in metres along the light's view axis.
-// Where p lies in light i's object map: uv, the depth along the light's axis, and 1 when inside
-// the map (else 0). A light without a map returns first: the test is the same for every pixel,
-// so llvmpipe skips the rest (it runs both sides of a test that differs between the pixels).
-vec4 objectMapCoordinate(int i, vec3 p) {
-  if (i >= shadow_count) return vec4(0.0);
-  vec4 clip = shadow_maps[i].clip_from_world * vec4(p, 1.0);
+// Where p lies in a light's object map: uv, the depth along the light's axis, and 1 when inside
+// the map (else 0).
+vec4 mapCoordinate(ShadowMap map, vec3 p) {
+  vec4 clip = map.clip_from_world * vec4(p, 1.0);
   vec2 ndc = clip.xy / max(clip.w, 1e-6);
   bool inside = clip.w > 1e-6 && all(lessThanEqual(abs(ndc), vec2(1.0)));
   return vec4(ndc * 0.5 + 0.5, clip.w, inside ? 1.0 : 0.0);
 }
 
-float objectOcclusion(int i, vec3 p, float bias) {
-  if (i >= shadow_count) return 0.0;  // (as in objectMapCoordinate)
-  vec4 clip = shadow_maps[i].clip_from_world * vec4(p, 1.0);
+// The fraction of a light (normal light_normal, its map in layer `layer`) the virtual objects
+// block at p: percentage-closer soft shadows in the light's object map. `bias` in metres along
+// the light's view axis.
+float mapOcclusion(ShadowMap map, vec3 light_normal, float layer, vec3 p, float bias) {
+  vec4 clip = map.clip_from_world * vec4(p, 1.0);
   if (clip.w <= 1e-6) return 0.0;
   vec2 ndc = clip.xy / clip.w;
   if (any(greaterThan(abs(ndc), vec2(1.0)))) return 0.0;
   vec2 uv = ndc * 0.5 + 0.5;
   float z_r = clip.w;  // depth along the light's axis
-  float near = shadow_maps[i].params.x;
-  float tan_half = shadow_maps[i].params.y;
+  float near = map.params.x;
+  float tan_half = map.params.y;
   // The light's disk as the receiver sees it: foreshortened by the angle between the light's
   // normal and the receiver (the circle of its projected area).
-  vec3 from_light = p - shadow_maps[i].eye.xyz;
-  float cos_l = dot(lights[i].normal.xyz, from_light) * inversesqrt(max(dot(from_light, from_light), 1e-12));
-  float radius = shadow_maps[i].params.z * sqrt(clamp(cos_l, 0.05, 1.0));
-  float layer = float(i);
+  vec3 from_light = p - map.eye.xyz;
+  float cos_l = dot(light_normal, from_light) * inversesqrt(max(dot(from_light, from_light), 1e-12));
+  float radius = map.params.z * sqrt(clamp(cos_l, 0.05, 1.0));
   // Hard: the light a point at its centre, one tap (the straightforward method's shadows).
   for (int k = 0; k < hard_shadows; ++k) {
     return textureLod(object_shadows, vec3(uv, layer), 0.0).r < z_r - bias ? 1.0 : 0.0;
@@ -158,24 +157,42 @@ float objectOcclusion(int i, vec3 p, float bias) {
   search = max(search, 2.0 * texel.x);
   // The farthest blocker sizes the penumbra: the mean of a curved blocker's depths (a sphere's
   // front cap) lies nearer the light than its silhouette and made penumbrae too wide (Cycles).
+  // First 4 taps spread over the disk: where all are blocked the receiver is taken as in the
+  // umbra, the others search on with 12 more. (A loop whose count differs per pixel ends where
+  // every pixel of a block has ended it, so llvmpipe skips the taps there. Taking the receivers
+  // no first tap finds blocked as lit, too, made the armchair's shadow error 6 % worse.)
   float blockers = 0.0, blocker_depth = 0.0;
-  for (int k = 0; k < 16; ++k) {
+  for (int k = 0; k < 4; ++k) {
+    float z = textureLod(object_shadows, vec3(uv + search * (rot * kDisk[k]), layer), 0.0).r;
+    if (z < z_r - bias) { blockers += 1.0; blocker_depth = max(blocker_depth, z); }
+  }
+  int searched = blockers == 4.0 ? 4 : 16;
+  for (int k = 4; k < searched; ++k) {
     float z = textureLod(object_shadows, vec3(uv + search * (rot * kDisk[k]), layer), 0.0).r;
     if (z < z_r - bias) { blockers += 1.0; blocker_depth = max(blocker_depth, z); }
   }
   if (blockers == 0.0) return 0.0;
   // Every tap of the (wider) search blocked: the umbra, without the filter's taps.
-  if (blockers == 16.0) return 1.0;
+  if (blockers == float(searched)) return 1.0;
   // The penumbra the disk gives at that blocker depth, in the map's uv at the blockers.
   float filter_radius = radius * (z_r - blocker_depth) /
                         (z_r * max(blocker_depth, 1e-4) * 2.0 * tan_half);
   filter_radius = clamp(filter_radius, 1.5 * texel.x, 0.25);
   float blocked = 0.0;
-  for (int k = 0; k < 16; ++k) {
+  int filter_taps = blockers > 0.0 && blockers < float(searched) ? 16 : 0;  // (as above)
+  for (int k = 0; k < filter_taps; ++k) {
     float z = textureLod(object_shadows, vec3(uv + filter_radius * (rot * kDisk[k]), layer), 0.0).r;
     blocked += z < z_r - bias ? 1.0 : 0.0;
   }
   return blocked / 16.0;
+}
+
+// The same for light i of the scene's. A light without a map returns first: the test is the
+// same for every pixel, so llvmpipe skips the rest (it runs both sides of a test that differs
+// between the pixels).
+float objectOcclusion(int i, vec3 p, float bias) {
+  if (i >= shadow_count) return 0.0;
+  return mapOcclusion(shadow_maps[i], lights[i].normal.xyz, float(i), p, bias);
 }
 
 // Where p falls in the volume texture's first slab (clamped to the grid's box, so trilinear
@@ -466,19 +483,24 @@ layout(location = 0) out vec4 colour;
 )glsl";
 
 constexpr const char* kLightLossFragmentMain = R"glsl(
+// The pass's light and its map, as plain uniforms: llvmpipe reads a buffer's element per pixel
+// even when its index is the same for all of them (the light's data from the buffers had cost
+// as much as its shadow's taps).
+uniform Light pass_light;
+uniform ShadowMap pass_map;
 void main() {
   ivec2 q = ivec2(gl_FragCoord.xy);
   vec4 at = texelFetch(surface_position, q, 0);
   vec3 rho = texelFetch(surface_albedo, q, 0).rgb;
   if (at.w == 0.0 || rho == vec3(0.0)) discard;
   vec3 n = texelFetch(surface_normal, q, 0).xyz;
-  vec3 ei = lightIrradiance(light, at.xyz, n);
+  vec3 ei = diskIrradiance(pass_light, at.xyz, n);
   if (ei == vec3(0.0)) discard;
   vec3 p = at.xyz + 0.005 * n;
-  if (objectMapCoordinate(light, p).w == 0.0) discard;
-  float blocked = objectOcclusion(light, p, 0.01);
+  if (mapCoordinate(pass_map, p).w == 0.0) discard;
+  float blocked = mapOcclusion(pass_map, pass_light.normal.xyz, float(light), p, 0.01);
   if (blocked == 0.0) discard;
-  colour = vec4(rho / kPi * ei * blocked * realVisibility(light, p, n), 0.0);
+  colour = vec4(rho / kPi * ei * blocked * roomVisibility(pass_light, float(light), p, n), 0.0);
 }
 )glsl";
 
@@ -542,6 +564,23 @@ layout(location = 1) uniform mat4 world_from_model;
 out float depth;
 void main() {
   gl_Position = clip_from_world * (world_from_model * vec4(position, 1.0));
+  depth = gl_Position.w;
+}
+)glsl";
+
+// The same for every light at once, into the layers of one layered framebuffer: instance i is
+// light i, drawn into layer i (ARB_shader_viewport_layer_array: where a driver lacks it, a draw
+// per layer with kMapVertex instead).
+constexpr const char* kLayeredMapVertex = R"glsl(#version 450 core
+#extension GL_ARB_shader_viewport_layer_array : require
+layout(location = 0) in vec3 position;
+layout(location = 1) uniform mat4 world_from_model;
+struct ShadowMap { mat4 clip_from_world; vec4 params; vec4 eye; };
+layout(std430, binding = 1) readonly buffer ShadowMaps { ShadowMap shadow_maps[]; };
+out float depth;
+void main() {
+  gl_Position = shadow_maps[gl_InstanceID].clip_from_world * (world_from_model * vec4(position, 1.0));
+  gl_Layer = gl_InstanceID;
   depth = gl_Position.w;
 }
 )glsl";
@@ -767,12 +806,14 @@ void drawObjectTriangles(GLuint program, const std::vector<AugmentObject>& objec
 
 /// Every object's shadow proxy (ObjectGpuMesh::shadowVao) with `program`, in use, as
 /// drawObjectTriangles: what the shadow maps draw.
-void drawObjectShadowProxies(GLuint program, const std::vector<AugmentObject>& objects) {
+void drawObjectShadowProxies(GLuint program, const std::vector<AugmentObject>& objects,
+                             int instances) {
   for (const AugmentObject& o : objects) {
     if (o.mesh == nullptr) continue;
     glProgramUniformMatrix4fv(program, kWorldFromModel, 1, GL_FALSE, &o.world_from_object[0][0]);
     glBindVertexArray(o.mesh->shadowVao());
-    glDrawElements(GL_TRIANGLES, o.mesh->shadowIndexCount(), GL_UNSIGNED_INT, nullptr);
+    glDrawElementsInstanced(GL_TRIANGLES, o.mesh->shadowIndexCount(), GL_UNSIGNED_INT, nullptr,
+                            instances);
   }
   glBindVertexArray(0);
 }
@@ -915,6 +956,18 @@ AugmentRenderer::AugmentRenderer() {
   light_loss_program_ = gl::linkProgram("AugmentLightLoss", kVolumeVertex, light_loss.c_str());
   light_loss_screen_program_ =
       gl::linkProgram("AugmentLightLossScreen", gl::kFullScreenTriangleVertex, light_loss.c_str());
+  const auto passLightLocations = [](GLuint program) {
+    std::array<int, 6> at{};
+    const char* names[6] = {"pass_light.centre_area",   "pass_light.normal", "pass_light.radiance",
+                            "pass_map.clip_from_world", "pass_map.params",   "pass_map.eye"};
+    for (size_t k = 0; k < at.size(); ++k) {
+      at[k] = glGetUniformLocation(program, names[k]);
+      RELUME_ASSERT(at[k] >= 0);
+    }
+    return at;
+  };
+  light_loss_locations_ = passLightLocations(light_loss_program_);
+  light_loss_screen_locations_ = passLightLocations(light_loss_screen_program_);
   glCreateBuffers(1, &volume_buffer_);
   glCreateVertexArrays(1, &volume_vao_);
   glVertexArrayVertexBuffer(volume_vao_, 0, volume_buffer_, 0, sizeof(glm::vec3));
@@ -929,6 +982,10 @@ AugmentRenderer::AugmentRenderer() {
       join(kShadowFragmentHead, kCommonGlsl, kLostLightGlsl, kUpsampleFragmentMain).c_str());
   depth_program_ = gl::linkProgram("AugmentDepth", kSceneVertex, kDepthFragment);
   map_program_ = gl::linkProgram("AugmentShadowMaps", kMapVertex, kMapFragment);
+  if (epoxy_has_gl_extension("GL_ARB_shader_viewport_layer_array")) {
+    layered_map_program_ =
+        gl::linkProgram("AugmentLayeredShadowMaps", kLayeredMapVertex, kMapFragment);
+  }
   panorama_program_ =
       gl::linkProgram("AugmentPanorama", gl::kFullScreenTriangleVertex, kPanoramaFragment);
   glCreateVertexArrays(1, &empty_vao_);
@@ -940,9 +997,10 @@ AugmentRenderer::AugmentRenderer() {
 }
 
 AugmentRenderer::~AugmentRenderer() {
-  for (GLuint p : {surface_program_, coverage_program_, object_program_, shadow_program_,
-                   light_loss_program_, light_loss_screen_program_, exact_program_,
-                   upsample_program_, depth_program_, map_program_, panorama_program_}) {
+  for (GLuint p :
+       {surface_program_, coverage_program_, object_program_, shadow_program_, light_loss_program_,
+        light_loss_screen_program_, exact_program_, upsample_program_, depth_program_, map_program_,
+        layered_map_program_, panorama_program_}) {
     glDeleteProgram(p);
   }
   glDeleteVertexArrays(1, &empty_vao_);
@@ -954,11 +1012,23 @@ AugmentRenderer::~AugmentRenderer() {
   glDeleteBuffers(1, &light_tile_buffer_);
   glDeleteTextures(1, &object_views_);
   glDeleteTextures(1, &shadow_maps_);
-  glDeleteRenderbuffers(1, &shadow_depth_);
+  glDeleteTextures(1, &shadow_depth_);
   glDeleteFramebuffers(1, &shadow_fbo_);
   glDeleteTextures(1, &face_overlay_);
   glDeleteTextures(1, &face_shadow_);
   glDeleteQueries(5, queries_);
+}
+
+void AugmentRenderer::setPassLight(GLuint program, const std::array<int, 6>& locations,
+                                   const RenderScene& scene, int light) const {
+  const RenderLight& l = scene.lights()[static_cast<size_t>(light)];
+  const LightFrustum& map = light_frusta_[static_cast<size_t>(light)];
+  glProgramUniform4f(program, locations[0], l.centre.x, l.centre.y, l.centre.z, l.area_m2);
+  glProgramUniform4f(program, locations[1], l.normal.x, l.normal.y, l.normal.z, 0.0f);
+  glProgramUniform4f(program, locations[2], l.radiance.x, l.radiance.y, l.radiance.z, 0.0f);
+  glProgramUniformMatrix4fv(program, locations[3], 1, GL_FALSE, &map.clip_from_world[0][0]);
+  glProgramUniform4fv(program, locations[4], 1, &map.params[0]);
+  glProgramUniform4fv(program, locations[5], 1, &map.eye[0]);
 }
 
 void AugmentRenderer::beginTimers() { glQueryCounter(queries_[0], GL_TIMESTAMP); }
@@ -1034,7 +1104,7 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
   const int layers = std::max(count, 1);
   if (shadow_map_resolution_ != resolution || shadow_map_layers_ < layers) {
     glDeleteTextures(1, &shadow_maps_);
-    glDeleteRenderbuffers(1, &shadow_depth_);
+    glDeleteTextures(1, &shadow_depth_);
     glDeleteFramebuffers(1, &shadow_fbo_);
     glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &shadow_maps_);
     glTextureStorage3D(shadow_maps_, 1, GL_R32F, resolution, resolution, layers);
@@ -1042,11 +1112,9 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     glTextureParameteri(shadow_maps_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTextureParameteri(shadow_maps_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTextureParameteri(shadow_maps_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glCreateRenderbuffers(1, &shadow_depth_);
-    glNamedRenderbufferStorage(shadow_depth_, GL_DEPTH24_STENCIL8, resolution, resolution);
+    glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &shadow_depth_);
+    glTextureStorage3D(shadow_depth_, 1, GL_DEPTH_COMPONENT24, resolution, resolution, layers);
     glCreateFramebuffers(1, &shadow_fbo_);
-    glNamedFramebufferRenderbuffer(shadow_fbo_, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
-                                   shadow_depth_);
     shadow_map_resolution_ = resolution;
     shadow_map_layers_ = layers;
   }
@@ -1107,15 +1175,36 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     m.clip_from_world = projection * view;
     m.params = glm::vec4(near, tan_half, std::sqrt(light.area_m2 / kPiF), 1.0f);
     m.eye = glm::vec4(eye, 1.0f);
-    glNamedFramebufferTextureLayer(shadow_fbo_, GL_COLOR_ATTACHMENT0, shadow_maps_, 0, i);
-    const float cleared = 1e30f, one = 1.0f;
-    glClearNamedFramebufferfv(shadow_fbo_, GL_COLOR, 0, &cleared);
-    glClearNamedFramebufferfv(shadow_fbo_, GL_DEPTH, 0, &one);
-    glProgramUniformMatrix4fv(map_program_, kClipFromWorld, 1, GL_FALSE, &m.clip_from_world[0][0]);
-    drawObjectShadowProxies(map_program_, objects);
+    frustum.clip_from_world = m.clip_from_world;
+    frustum.params = m.params;
+    frustum.eye = m.eye;
   }
   glNamedBufferData(shadow_buffer_, static_cast<GLsizeiptr>(maps.size() * sizeof(GpuShadowMap)),
                     maps.data(), GL_DYNAMIC_DRAW);
+  // The maps: every layer cleared and drawn at once where the driver can pick the layer in the
+  // vertex shader (on llvmpipe a framebuffer per layer had cost a third of the maps' time),
+  // else a layer at a time.
+  const float cleared = 1e30f, one = 1.0f;
+  if (any && count > 0 && layered_map_program_ != 0 && layered_maps_) {
+    glNamedFramebufferTexture(shadow_fbo_, GL_COLOR_ATTACHMENT0, shadow_maps_, 0);
+    glNamedFramebufferTexture(shadow_fbo_, GL_DEPTH_ATTACHMENT, shadow_depth_, 0);
+    glClearNamedFramebufferfv(shadow_fbo_, GL_COLOR, 0, &cleared);
+    glClearNamedFramebufferfv(shadow_fbo_, GL_DEPTH, 0, &one);
+    glUseProgram(layered_map_program_);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, shadow_buffer_);
+    drawObjectShadowProxies(layered_map_program_, objects, count);
+  } else {
+    glUseProgram(map_program_);
+    for (int i = 0; i < count && any; ++i) {
+      glNamedFramebufferTextureLayer(shadow_fbo_, GL_COLOR_ATTACHMENT0, shadow_maps_, 0, i);
+      glNamedFramebufferTextureLayer(shadow_fbo_, GL_DEPTH_ATTACHMENT, shadow_depth_, 0, i);
+      glClearNamedFramebufferfv(shadow_fbo_, GL_COLOR, 0, &cleared);
+      glClearNamedFramebufferfv(shadow_fbo_, GL_DEPTH, 0, &one);
+      const glm::mat4& clip_from_world = maps[static_cast<size_t>(i)].clip_from_world;
+      glProgramUniformMatrix4fv(map_program_, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
+      drawObjectShadowProxies(map_program_, objects, 1);
+    }
+  }
 
   // The objects as occluders of the indirect light, and the room each one sees.
   std::vector<glm::vec4> occluders;
@@ -1374,6 +1463,7 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
         glStencilFunc(GL_EQUAL, kLightStencil, kLightStencil);
         glStencilOp(GL_ZERO, GL_ZERO, GL_ZERO);
         glProgramUniform1i(light_loss_program_, kLight, i);
+        setPassLight(light_loss_program_, light_loss_locations_, scene, i);
         glDrawArrays(GL_TRIANGLES, range.x, range.y);
         glStencilFunc(GL_ALWAYS, 0, 0xff);
         glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
@@ -1394,6 +1484,7 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
       glDisable(GL_STENCIL_TEST);
       glUseProgram(light_loss_screen_program_);
       glProgramUniform1i(light_loss_screen_program_, kLight, i);
+      setPassLight(light_loss_screen_program_, light_loss_screen_locations_, scene, i);
       glBindVertexArray(empty_vao_);
       glDrawArrays(GL_TRIANGLES, 0, 3);
       glEnable(GL_DEPTH_TEST);

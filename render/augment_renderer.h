@@ -103,11 +103,20 @@ class AugmentRenderer {
 
   const AugmentTimings& timings() const { return timings_; }
 
+  /// Whether the shadow maps are drawn all at once (one layered framebuffer, each vertex picking
+  /// its light's layer) where the driver can; false: a layer at a time, as on drivers without
+  /// ARB_shader_viewport_layer_array (the two give the same maps).
+  void setLayeredShadowMaps(bool on) { layered_maps_ = on; }
+  bool layeredShadowMaps() const { return layered_maps_ && layered_map_program_ != 0; }
+
  private:
   struct Targets;
-  /// The corners of a light's shadow-map frustum within the room (0-3 near, 4-7 far).
+  /// A light's shadow map: the corners of its frustum within the room (0-3 near, 4-7 far), and
+  /// its projection as the shaders take it (kCommonGlsl's ShadowMap).
   struct LightFrustum {
     std::array<glm::vec3, 8> corners{};
+    glm::mat4 clip_from_world{1.0f};
+    glm::vec4 params{0.0f}, eye{0.0f};
   };
   struct Face {
     glm::mat3 probe_from_view{1.0f};
@@ -124,6 +133,10 @@ class AugmentRenderer {
   /// Which of the first `shadow_count` lights' frusta reach each 16x16 tile of a view: a bit per
   /// light into the tile buffer; returns the grid (tiles a row, words a tile).
   glm::ivec2 lightTiles(const glm::mat4& clip_from_world, int width, int height, int shadow_count);
+  /// Sets a light pass's light and map uniforms (kLightLossFragmentHead) in `program`, whose
+  /// locations are `locations`.
+  void setPassLight(uint32_t program, const std::array<int, 6>& locations, const RenderScene& scene,
+                    int light) const;
   void beginTimers();
   void stamp(int index);
   void endTimers(int lights);
@@ -132,9 +145,12 @@ class AugmentRenderer {
            light_loss_program_ = 0, light_loss_screen_program_ = 0, exact_program_ = 0,
            upsample_program_ = 0, depth_program_ = 0, map_program_ = 0, panorama_program_ = 0,
            empty_vao_ = 0;
+  uint32_t layered_map_program_ = 0;  // 0 where the driver cannot pick a layer per vertex
+  bool layered_maps_ = true;
   uint32_t shadow_maps_ = 0, shadow_depth_ = 0, shadow_fbo_ = 0, shadow_buffer_ = 0;
   uint32_t occluder_buffer_ = 0, occluding_buffer_ = 0, object_views_ = 0;
   uint32_t light_tile_buffer_ = 0, volume_buffer_ = 0, volume_vao_ = 0;
+  std::array<int, 6> light_loss_locations_{}, light_loss_screen_locations_{};
   std::vector<LightFrustum> light_frusta_;  // of the last shadow maps
   int occluding_count_ = 0, object_views_layers_ = 0;
   int shadow_map_resolution_ = 0, shadow_map_layers_ = 0;
