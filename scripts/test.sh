@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds Relume twice (optimised with gcc, and with clang's
-# AddressSanitizer + UndefinedBehaviorSanitizer and libFuzzer) and runs every test in both, then
+# AddressSanitizer + UndefinedBehaviorSanitizer and libFuzzer) and runs every test in both (two
+# slow comparisons with Cycles in the optimised build only), then
 # every fuzz target for a bounded time (scripts/fuzz.sh). Used verbatim by .ci/run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 jobs=$(nproc)
 
+# run_suite DIR [cmake options...]; ctest's own extra arguments in CTEST_ARGS.
 run_suite() {
   local dir=$1; shift
   cmake -S . -B "$dir" -G Ninja "$@" > "$dir.configure.log" 2>&1 || { cat "$dir.configure.log"; exit 1; }
@@ -16,7 +18,7 @@ run_suite() {
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
       LSAN_OPTIONS=suppressions="$PWD/../tests/lsan.supp":print_suppressions=0 \
       UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      ctest --output-on-failure -j "$jobs" --timeout 600)
+      ctest --output-on-failure -j "$jobs" --timeout 600 ${CTEST_ARGS:-})
 }
 
 mkdir -p build
@@ -27,8 +29,11 @@ run_suite build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBIN
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG"
 echo "== sanitizer build and tests (ASan + UBSan), at ${SECONDS} s =="
 # -O1, as ASan's own documentation advises: its tests ran in 5.4 minutes instead of 8.7 at -O0,
-# for 1.3 minutes more compiling; assertions stay on (Debug, no NDEBUG).
-run_suite build-asan -DCMAKE_BUILD_TYPE=Debug -DRELUME_SANITIZE=ON -DRELUME_BUILD_BENCH=OFF \
+# for 1.3 minutes more compiling; assertions stay on (Debug, no NDEBUG). The two sphere tests
+# against Cycles (AugmentBlender) run in the optimised build only: under the sanitizers they took
+# 85 s of CI's 30 minutes, mostly the radiometry estimate, while their render passes run there
+# in AugmentRendererTest, CliRender and the armchair's test against Cycles.
+CTEST_ARGS="-E ^AugmentBlender\.(ADiffuseSphere|TheSphereInTheModelledRoom)" run_suite build-asan -DCMAKE_BUILD_TYPE=Debug -DRELUME_SANITIZE=ON -DRELUME_BUILD_BENCH=OFF \
   -DRELUME_BUILD_TOOLS=OFF -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DCMAKE_C_FLAGS_DEBUG=-O1
 echo "== fuzzing: every reader for a bounded time (scripts/fuzz.sh), at ${SECONDS} s =="
