@@ -215,9 +215,9 @@ std::string benchAugment(const BenchContext& context) {
       context.quick ? std::vector<int>{1, 8, 32} : std::vector<int>{1, 2, 4, 8, 16, 32, 64};
   const int lights_found = (*scene)->lightCount();
   // What is measured: the default (soft shadows, the shadow layer at half the view's resolution)
-  // for every light count; at 32 lights also the shadow layer at full resolution, and hard
-  // shadows (each light a point at its centre, one shadow-map tap: the straightforward method's
-  // shadows, without its stencil volumes) as the baseline of the error.
+  // for every light count; at 32 lights also the shadow layer at full and quarter resolution, and
+  // hard shadows (each light a point at its centre, one shadow-map tap: the straightforward
+  // method's shadows, without its stencil volumes) as the baseline of the error.
   struct Config {
     ShadingMode mode;
     int lights;
@@ -231,6 +231,7 @@ std::string benchAugment(const BenchContext& context) {
       configs.push_back({mode, n, 2, true});
       if (n == std::min(32, lights_found)) {
         configs.push_back({mode, n, 1, true});
+        configs.push_back({mode, n, 4, true});
         configs.push_back({mode, n, 2, false});
       }
     }
@@ -352,7 +353,7 @@ std::string benchAugment(const BenchContext& context) {
         "error. Shadows: soft from each light's disk, or hard (each light a point at its centre, "
         "one shadow-map tap: the shadows of the straightforward method, stencil shadow volumes "
         "from point lights, though its frame time is not that method's); the shadow layer at "
-        "full resolution or at 1/2 of the view's, upsampled along the room's surfaces. "
+        "full resolution or at 1/2 or 1/4 of the view's, upsampled along the room's surfaces. "
         "Frame: the sphere moves every frame, object shadow maps, overlay, shadow layer and the "
         "viewer's composite, median of 3 runs of "
      << frames << " frames, on " << device << ".\n\n"

@@ -59,8 +59,11 @@ struct AugmentSettings {
   ShadingMode mode = ShadingMode::kAccurate;
   /// The photograph alone (objects and their shadows left out): the window's before/after.
   bool before = false;
-  int shadow_resolution = 256;  // per light, for the objects' shadow maps
-  int samples = 4;              // multisampling of the overlay (1: off)
+  /// Per light, the objects' shadow maps' size (each fitted around the objects): 256 gave the
+  /// armchair against Cycles -4.2 % on the object, 192 -4.5 %, 128 -6.0 % (its own shadows), at
+  /// about the same shadow error; 128 drew the 32-light maps in 10 ms instead of 22.
+  int shadow_resolution = 192;
+  int samples = 4;  // multisampling of the overlay (1: off)
   /// The shadow layer's pixel in the view's pixels (1 to 8): the light lost in shadows is
   /// computed at 1 / scale of the view's resolution and upsampled along the room's surfaces,
   /// exactly where that fails (edges in the room, beside the objects).
