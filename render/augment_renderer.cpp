@@ -17,6 +17,9 @@ namespace relume {
 namespace {
 
 constexpr float kPiF = 3.14159265358979f;
+// A light frustum's corners (AugmentRenderer::LightFrustum): its near and far octagons.
+constexpr size_t kFrustumCorners = 16;
+using FrustumCorners = std::array<glm::vec3, kFrustumCorners>;
 // The shadow layer's stencil bits: a light's pass marks its pixels with kLightStencil; the
 // coarse pass marks the objects' pixels with kObjectStencil, which the lights' passes skip.
 constexpr GLuint kLightStencil = 0x01, kObjectStencil = 0x80;
@@ -122,10 +125,17 @@ float realVisibility(int i, vec3 p, vec3 n) { return roomVisibility(lights[i], f
 
 // Where p lies in a light's object map: uv, the depth along the light's axis, and 1 when inside
 // the map (else 0).
+// The map's square is cut to the octagon around its inscribed circle (the objects' cone), the
+// region the lights' passes cover (AugmentRenderer::LightFrustum).
+bool inMapOctagon(vec2 ndc) {
+  vec2 a = abs(ndc);
+  return all(lessThanEqual(a, vec2(1.0))) && a.x + a.y <= 1.41421356;
+}
+
 vec4 mapCoordinate(ShadowMap map, vec3 p) {
   vec4 clip = map.clip_from_world * vec4(p, 1.0);
   vec2 ndc = clip.xy / max(clip.w, 1e-6);
-  bool inside = clip.w > 1e-6 && all(lessThanEqual(abs(ndc), vec2(1.0)));
+  bool inside = clip.w > 1e-6 && inMapOctagon(ndc);
   return vec4(ndc * 0.5 + 0.5, clip.w, inside ? 1.0 : 0.0);
 }
 
@@ -136,7 +146,7 @@ float mapOcclusion(ShadowMap map, vec3 light_normal, float layer, vec3 p, float 
   vec4 clip = map.clip_from_world * vec4(p, 1.0);
   if (clip.w <= 1e-6) return 0.0;
   vec2 ndc = clip.xy / clip.w;
-  if (any(greaterThan(abs(ndc), vec2(1.0)))) return 0.0;
+  if (!inMapOctagon(ndc)) return 0.0;
   vec2 uv = ndc * 0.5 + 0.5;
   float z_r = clip.w;  // depth along the light's axis
   float near = map.params.x;
@@ -708,11 +718,11 @@ glm::ivec4 objectsPixels(const std::vector<AugmentObject>& objects,
                     std::min(pixel(hi.y, height) + 2, height));
 }
 
-/// The NDC rectangle (x0, y0, x1, y1) a convex polytope covers in a view, given its 8 corners
-/// (a frustum: 0-3 its near square, 4-7 its far square in the same order): the corners in front
-/// of the eye and the points where its 12 edges cross the eye's plane. Empty (x0 > x1) when all
-/// of it lies behind the eye.
-glm::vec4 ndcRectangle(const std::array<glm::vec3, 8>& corners, const glm::mat4& clip_from_world) {
+/// The NDC rectangle (x0, y0, x1, y1) a light's frustum covers in a view, given its corners
+/// (LightFrustum: 0-7 its near octagon, 8-15 its far octagon in the same order): the corners in
+/// front of the eye and the points where its 24 edges cross the eye's plane. Empty (x0 > x1)
+/// when all of it lies behind the eye.
+glm::vec4 ndcRectangle(const FrustumCorners& corners, const glm::mat4& clip_from_world) {
   constexpr float kInFront = 1e-4f;  // clip w
   glm::vec2 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
   const auto add = [&](const glm::vec4& c) {
@@ -720,16 +730,18 @@ glm::vec4 ndcRectangle(const std::array<glm::vec3, 8>& corners, const glm::mat4&
     lo = glm::min(lo, ndc);
     hi = glm::max(hi, ndc);
   };
-  std::array<glm::vec4, 8> clip;
-  for (size_t k = 0; k < 8; ++k) {
+  std::array<glm::vec4, kFrustumCorners> clip;
+  for (size_t k = 0; k < clip.size(); ++k) {
     clip[k] = clip_from_world * glm::vec4(corners[k], 1.0f);
     if (clip[k].w >= kInFront) add(clip[k]);
   }
-  // The 12 edges: the near square's, the far square's, and the four between them.
-  constexpr size_t kFrom[12] = {0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3};
-  constexpr size_t kTo[12] = {1, 2, 3, 0, 5, 6, 7, 4, 4, 5, 6, 7};
-  for (size_t e = 0; e < 12; ++e) {
-    const glm::vec4 ca = clip[kFrom[e]], cb = clip[kTo[e]];
+  // The edges: around the near octagon, around the far one, and the eight between them.
+  constexpr size_t kSides = kFrustumCorners / 2;
+  for (size_t e = 0; e < 3 * kSides; ++e) {
+    const size_t ring = e / kSides, k = e % kSides;
+    const size_t from = ring == 2 ? k : ring * kSides + k;
+    const size_t to = ring == 2 ? k + kSides : ring * kSides + (k + 1) % kSides;
+    const glm::vec4 ca = clip[from], cb = clip[to];
     if ((ca.w >= kInFront) == (cb.w >= kInFront)) continue;
     const float t = (kInFront - ca.w) / (cb.w - ca.w);  // the signs differ: cb.w != ca.w
     add(ca + t * (cb - ca));
@@ -737,32 +749,44 @@ glm::vec4 ndcRectangle(const std::array<glm::vec3, 8>& corners, const glm::mat4&
   return glm::vec4(lo, hi);
 }
 
-/// A frustum's faces (corners as ndcRectangle's), those facing the eye and then the others,
-/// appended to `triangles` (two a face); returns how many vertices face the eye. A room point
-/// lies in the frustum where a facing face is in front of it and a face turned away behind it
-/// (it is convex). 0, with nothing appended, when the eye lies in the frustum or a corner lies
-/// behind or within the view's near distance, where the faces would be clipped.
-int appendFrustumFaces(const std::array<glm::vec3, 8>& corners, const glm::vec3& eye,
+/// A frustum's faces (corners as ndcRectangle's) as triangles, those facing the eye and then the
+/// others, appended to `triangles`; returns how many vertices face the eye. A room point lies in
+/// the frustum where a facing face is in front of it and a face turned away behind it (it is
+/// convex). 0, with nothing appended, when the eye lies in the frustum or a corner lies behind or
+/// within the view's near distance, where the faces would be clipped.
+int appendFrustumFaces(const FrustumCorners& corners, const glm::vec3& eye,
                        const glm::mat4& clip_from_world, std::vector<glm::vec3>* triangles) {
   constexpr float kNearClip = 0.05f;  // clip w: beyond the view's near plane (0.01 m)
   for (const glm::vec3& c : corners) {
     if ((clip_from_world * glm::vec4(c, 1.0f)).w < kNearClip) return 0;
   }
-  // The six quads (near, far, four sides), each as its corners in turn.
-  constexpr int kQuads[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4},
-                                {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  constexpr size_t kSides = kFrustumCorners / 2;
   glm::vec3 middle(0.0f);
-  for (const glm::vec3& c : corners) middle += c / 8.0f;
+  for (const glm::vec3& c : corners) middle += c / static_cast<float>(kFrustumCorners);
   std::vector<glm::vec3> facing, away;
-  for (const auto& quad : kQuads) {
-    glm::vec3 q[4];
-    for (int k = 0; k < 4; ++k) q[k] = corners[static_cast<size_t>(quad[k])];
+  // Each face as a convex polygon (its corners in turn): the near and far octagons, then the
+  // eight sides.
+  const auto addFace = [&](const std::vector<glm::vec3>& q) {
     glm::vec3 normal = glm::cross(q[1] - q[0], q[2] - q[0]);
-    const glm::vec3 centre = 0.25f * (q[0] + q[1] + q[2] + q[3]);
+    glm::vec3 centre(0.0f);
+    for (const glm::vec3& c : q) centre += c / static_cast<float>(q.size());
     if (glm::dot(normal, centre - middle) < 0.0f) normal = -normal;  // outwards
     const float side = glm::dot(normal, eye - centre);
-    if (side == 0.0f) return 0;  // edge-on: too near to tell
-    for (int k : {0, 1, 2, 0, 2, 3}) (side > 0.0f ? facing : away).push_back(q[k]);
+    if (side == 0.0f) return false;  // edge-on: too near to tell
+    std::vector<glm::vec3>& out = side > 0.0f ? facing : away;
+    for (size_t k = 1; k + 1 < q.size(); ++k) out.insert(out.end(), {q[0], q[k], q[k + 1]});
+    return true;
+  };
+  for (size_t ring = 0; ring < 2; ++ring) {
+    std::vector<glm::vec3> q(kSides);
+    for (size_t k = 0; k < kSides; ++k) q[k] = corners[ring * kSides + k];
+    if (!addFace(q)) return 0;
+  }
+  for (size_t k = 0; k < kSides; ++k) {
+    const size_t next = (k + 1) % kSides;
+    if (!addFace({corners[k], corners[next], corners[next + kSides], corners[k + kSides]})) {
+      return 0;
+    }
   }
   // The eye outside a convex body sees at least one of its faces.
   if (facing.empty()) return 0;
@@ -1164,12 +1188,16 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     }
     const glm::vec3 other = glm::cross(forward, side);
     LightFrustum& frustum = light_frusta_[static_cast<size_t>(i)];
-    for (int k = 0; k < 8; ++k) {
-      const float depth = k < 4 ? near : deepest;
-      const float u = (k == 0 || k == 3 || k == 4 || k == 7) ? -1.0f : 1.0f;
-      const float v = (k % 4) < 2 ? -1.0f : 1.0f;
-      frustum.corners[static_cast<size_t>(k)] =
-          eye + depth * (forward + tan_half * (u * side + v * other));
+    // The octagon inside the map's square around its inscribed circle (kCommonGlsl's
+    // mapCoordinate: |u|, |v| <= 1 and |u| + |v| <= sqrt 2), the objects' cone: a fifth fewer
+    // pixels for the lights' passes than the square.
+    constexpr float kCut = 0.41421356f;  // tan(22.5 degrees)
+    constexpr float kOctagon[8][2] = {{1, kCut},   {kCut, 1},   {-kCut, 1}, {-1, kCut},
+                                      {-1, -kCut}, {-kCut, -1}, {kCut, -1}, {1, -kCut}};
+    for (size_t k = 0; k < kFrustumCorners; ++k) {
+      const float depth = k < 8 ? near : deepest;
+      const float u = kOctagon[k % 8][0], v = kOctagon[k % 8][1];
+      frustum.corners[k] = eye + depth * (forward + tan_half * (u * side + v * other));
     }
     GpuShadowMap& m = maps[static_cast<size_t>(i)];
     m.clip_from_world = projection * view;

@@ -114,10 +114,11 @@ class AugmentRenderer {
 
  private:
   struct Targets;
-  /// A light's shadow map: the corners of its frustum within the room (0-3 near, 4-7 far), and
-  /// its projection as the shaders take it (kCommonGlsl's ShadowMap).
+  /// A light's shadow map: the corners of its frustum within the room, an octagonal pyramid cut
+  /// at the map's near plane and the room's far side (0-7 near, 8-15 far, in the same order),
+  /// and its projection as the shaders take it (kCommonGlsl's ShadowMap).
   struct LightFrustum {
-    std::array<glm::vec3, 8> corners{};
+    std::array<glm::vec3, 16> corners{};
     glm::mat4 clip_from_world{1.0f};
     glm::vec4 params{0.0f}, eye{0.0f};
   };
