@@ -123,14 +123,15 @@ float roomVisibility(Light light, float layer, vec3 p, vec3 n) {
 }
 float realVisibility(int i, vec3 p, vec3 n) { return roomVisibility(lights[i], float(i), p, n); }
 
-// Where p lies in a light's object map: uv, the depth along the light's axis, and 1 when inside
-// the map (else 0).
 // The map's square is cut to the octagon around its inscribed circle (the objects' cone), the
 // region the lights' passes cover (AugmentRenderer::LightFrustum).
 bool inMapOctagon(vec2 ndc) {
   vec2 a = abs(ndc);
   return all(lessThanEqual(a, vec2(1.0))) && a.x + a.y <= 1.41421356;
 }
+
+// Where p lies in a light's object map: uv, the depth along the light's axis, and 1 when inside
+// the map's octagon (else 0).
 
 vec4 mapCoordinate(ShadowMap map, vec3 p) {
   vec4 clip = map.clip_from_world * vec4(p, 1.0);
