@@ -28,6 +28,23 @@ function(relume_add_tests folder)
   target_link_libraries(${name} PRIVATE ${ARGN} relume_test_support GTest::gtest
                         GTest::gtest_main relume_policy)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # GoogleTest and the standard headers most tests include, parsed once for all the test
+  # executables (they share their flags) instead of once a file: about 2 s of each of the ~70
+  # files, in each of CI's two builds.
+  get_property(pch_owner GLOBAL PROPERTY relume_tests_pch_owner)
+  if(pch_owner)
+    target_precompile_headers(${name} REUSE_FROM ${pch_owner})
+  else()
+    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <algorithm> <cmath> <filesystem>
+                              <string> <vector> <glm/geometric.hpp>)
+    set_property(GLOBAL PROPERTY relume_tests_pch_owner ${name})
+  endif()
+  # Through the precompiled header, gcc 12 reports its middle-end warnings inside the standard
+  # library's inlined std::string code too (outside it they are silenced as system headers'):
+  # a memcpy past a string's small buffer that never happens (GCC bug 105651 and its kin).
+  # ASan checks the tests' accesses at run time in CI.
+  target_compile_options(${name} PRIVATE
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds -Wno-stringop-overflow -Wno-stringop-overread>)
   target_compile_definitions(${name} PRIVATE
     RELUME_FIXTURES="${RELUME_FIXTURES}" RELUME_SAMPLES="${RELUME_SAMPLES}"
     RELUME_TEST_OUTPUT="${CMAKE_BINARY_DIR}/test-output"
