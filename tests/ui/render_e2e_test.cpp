@@ -120,10 +120,19 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
 
   // Turn: Q (15 degrees), then the ring's knob a quarter round.
   x_->xdotool({"mousemove", "--window", window, "700", "200", "sleep", "0.3"});
-  const int knobs = count("render: turn handle at");
   keys({"q"});
   ASSERT_TRUE(waitLog("render: turned 'sphere 1' to 15.0 deg"));
-  ASSERT_TRUE(waitCount("render: turn handle at", knobs + 1));  // the knob turned with it
+  // The knob turned with it: its position printed after the turn (a count of the lines would
+  // take a late line of the move's, under the sanitizers).
+  ASSERT_TRUE(waitUntil(
+      [&] {
+        const std::string now = log();
+        const size_t turned = now.rfind("render: turned 'sphere 1' to 15.0 deg");
+        const size_t knob_line = now.rfind("render: turn handle at");
+        return knob_line != std::string::npos && knob_line > turned;
+      },
+      60s))
+      << log();
   const glm::ivec2 knob = *anchor("render: turn handle");
   const glm::ivec2 object = *anchor("render: selected object");
   dragObject(window, knob, object + glm::ivec2(0, 40));
