@@ -29,11 +29,11 @@ constexpr GLuint kLightStencil = 0x01, kObjectStencil = 0x80;
 constexpr const char* kCommonGlsl = R"glsl(
 struct Light { vec4 centre_area; vec4 normal; vec4 radiance; };
 layout(std430, binding = 0) readonly buffer Lights { Light lights[]; };
-// Per shadowed light: the objects' map. params: x near, y tan(half fov), z disk radius, w 1.
+// Per shadowed light: the objects' map. params: x near, y tan(half fov), z disk radius, w far.
 struct ShadowMap { mat4 clip_from_world; vec4 params; vec4 eye; };
 layout(std430, binding = 1) readonly buffer ShadowMaps { ShadowMap shadow_maps[]; };
 layout(binding = 1) uniform samplerCubeArray real_shadows;
-layout(binding = 2) uniform sampler2DArray object_shadows;
+layout(binding = 2) uniform sampler2DArray object_shadows;  // depth: 0 at near, 1 at far
 layout(binding = 3) uniform sampler3D volume;
 layout(location = 20) uniform int light_count;   // lights evaluated
 layout(location = 21) uniform int shadow_count;  // the first lights, with the objects' maps
@@ -45,16 +45,12 @@ layout(location = 24) uniform vec3 volume_spacing;
 layout(std430, binding = 2) readonly buffer Occluders { vec4 occluders[]; };
 // Per occluding object (its layer in object_views): its middle, where object_views sees the room
 // from; its bounding sphere; the one sphere that stands for all of its spheres from afar (their
-// r^2-weighted centre, the radius of their summed r^2); its spheres' first index and count; the
-// radiance arriving at the middle from the volume without the important lights (bands 0 and 1 of
-// E_lm / A_l: band 2 rings once divided by pi / 4); what the object sends back of that light (its
-// mean albedo / pi times the irradiance's 9 coefficients). Constant over a frame: read once on
-// the CPU.
-struct OccludingObject {
-  vec4 eye; vec4 bound; vec4 far_sphere; ivec4 spheres; vec4 radiance[4]; vec4 own[9];
-};
+// r^2-weighted centre, the radius of their summed r^2); its spheres' first index and count.
+struct OccludingObject { vec4 eye; vec4 bound; vec4 far_sphere; ivec4 spheres; };
 layout(std430, binding = 3) readonly buffer OccludingObjects { OccludingObject occluding[]; };
-layout(binding = 7) uniform samplerCubeArray object_views;  // the room's distance from each object
+// Seen from each object's middle, by direction: r the room's distance, gba the indirect radiance
+// the object hides from the room that way (kHiddenFragment).
+layout(binding = 7) uniform samplerCubeArray object_views;
 layout(location = 25) uniform int occluding_count;
 layout(location = 26) uniform int hard_shadows;  // each light a point at its centre
 // Which shadowed lights can shadow each 16x16 tile of the view (AugmentRenderer::lightTiles): a
@@ -132,12 +128,22 @@ bool inMapOctagon(vec2 ndc) {
 
 // Where p lies in a light's object map: uv, the depth along the light's axis, and 1 when inside
 // the map's octagon (else 0).
-
 vec4 mapCoordinate(ShadowMap map, vec3 p) {
   vec4 clip = map.clip_from_world * vec4(p, 1.0);
   vec2 ndc = clip.xy / max(clip.w, 1e-6);
   bool inside = clip.w > 1e-6 && inMapOctagon(ndc);
   return vec4(ndc * 0.5 + 0.5, clip.w, inside ? 1.0 : 0.0);
+}
+
+// A map's stored depth (its perspective's window depth: 0 at the near plane, 1 at the far) as
+// the distance along the light's axis, and that distance as the stored depth.
+float axisFromMapDepth(ShadowMap map, float d) {
+  float n = map.params.x, f = map.params.w;
+  return n * f / (f - d * (f - n));
+}
+float mapDepthFromAxis(ShadowMap map, float z) {
+  float n = map.params.x, f = map.params.w;
+  return f * (z - n) / (z * (f - n));
 }
 
 // The fraction of a light (normal light_normal, its map in layer `layer`) the virtual objects
@@ -151,6 +157,11 @@ float mapOcclusion(ShadowMap map, vec3 light_normal, float layer, vec3 p, float 
   vec2 uv = ndc * 0.5 + 0.5;
   float z_r = clip.w;  // depth along the light's axis
   float near = map.params.x;
+  // A tap blocks where the map's depth is below the receiver's less the bias (in the map's
+  // depth, compared directly): nothing blocks a receiver that near to the near plane, and the
+  // cleared texels (1) never block one beyond the far plane.
+  float lifted = z_r - bias;
+  float limit = lifted > near ? min(mapDepthFromAxis(map, lifted), 1.0) : 0.0;
   float tan_half = map.params.y;
   // The light's disk as the receiver sees it: foreshortened by the angle between the light's
   // normal and the receiver (the circle of its projected area).
@@ -159,7 +170,7 @@ float mapOcclusion(ShadowMap map, vec3 light_normal, float layer, vec3 p, float 
   float radius = map.params.z * sqrt(clamp(cos_l, 0.05, 1.0));
   // Hard: the light a point at its centre, one tap (the straightforward method's shadows).
   for (int k = 0; k < hard_shadows; ++k) {
-    return textureLod(object_shadows, vec3(uv, layer), 0.0).r < z_r - bias ? 1.0 : 0.0;
+    return textureLod(object_shadows, vec3(uv, layer), 0.0).r < limit ? 1.0 : 0.0;
   }
   mat2 rot = diskRotation();
   // Blocker search: the receiver's cone to the light's disk, as wide as it is at the near plane.
@@ -175,17 +186,18 @@ float mapOcclusion(ShadowMap map, vec3 light_normal, float layer, vec3 p, float 
   float blockers = 0.0, blocker_depth = 0.0;
   for (int k = 0; k < 4; ++k) {
     float z = textureLod(object_shadows, vec3(uv + search * (rot * kDisk[k]), layer), 0.0).r;
-    if (z < z_r - bias) { blockers += 1.0; blocker_depth = max(blocker_depth, z); }
+    if (z < limit) { blockers += 1.0; blocker_depth = max(blocker_depth, z); }
   }
   int searched = blockers == 4.0 ? 4 : 16;
   for (int k = 4; k < searched; ++k) {
     float z = textureLod(object_shadows, vec3(uv + search * (rot * kDisk[k]), layer), 0.0).r;
-    if (z < z_r - bias) { blockers += 1.0; blocker_depth = max(blocker_depth, z); }
+    if (z < limit) { blockers += 1.0; blocker_depth = max(blocker_depth, z); }
   }
   if (blockers == 0.0) return 0.0;
   // Every tap of the (wider) search blocked: the umbra, without the filter's taps.
   if (blockers == float(searched)) return 1.0;
   // The penumbra the disk gives at that blocker depth, in the map's uv at the blockers.
+  blocker_depth = axisFromMapDepth(map, blocker_depth);
   float filter_radius = radius * (z_r - blocker_depth) /
                         (z_r * max(blocker_depth, 1e-4) * 2.0 * tan_half);
   filter_radius = clamp(filter_radius, 1.5 * texel.x, 0.25);
@@ -193,7 +205,7 @@ float mapOcclusion(ShadowMap map, vec3 light_normal, float layer, vec3 p, float 
   int filter_taps = blockers > 0.0 && blockers < float(searched) ? 16 : 0;  // (as above)
   for (int k = 0; k < filter_taps; ++k) {
     float z = textureLod(object_shadows, vec3(uv + filter_radius * (rot * kDisk[k]), layer), 0.0).r;
-    blocked += z < z_r - bias ? 1.0 : 0.0;
+    blocked += z < limit ? 1.0 : 0.0;
   }
   return blocked / 16.0;
 }
@@ -435,21 +447,9 @@ vec3 lostIndirect(vec3 at, vec3 p, vec3 n) {
     for (int k = 0; k < (weight > 0.0 ? 1 : 0); ++k) {
       vec3 from_object = p - occluding[o].eye.xyz;
       float dist = length(from_object);
-      if (!(dist > 0.0 &&
-            dist <= texture(object_views, vec4(from_object, float(o))).r + 0.03 + 0.02 * dist)) {
-        continue;
-      }
-      // The radiance arriving at p from the object's middle is, along that ray, the radiance
-      // arriving at the middle from the same direction: the volume read there, once a frame.
-      vec3 w = -from_object / dist;
-      vec3 l = occluding[o].radiance[0].rgb * 0.282095 +
-               0.488603 * (occluding[o].radiance[1].rgb * w.y +
-                           occluding[o].radiance[2].rgb * w.z +
-                           occluding[o].radiance[3].rgb * w.x);
-      // What the object sends back of the same light (the indirect and the lights without
-      // shadow maps); its bounce of the lights with maps is left out, as the paper leaves it out.
-      vec3 hidden = max(l, vec3(0.0)) - max(irradianceSH(occluding[o].own, -w), vec3(0.0));
-      lost += hidden * kPi * weight;
+      vec4 seen = texture(object_views, vec4(from_object, float(o)));
+      if (!(dist > 0.0 && dist <= seen.r + 0.03 + 0.02 * dist)) continue;
+      lost += seen.gba * kPi * weight;
     }
   }
   return lost;
@@ -562,21 +562,17 @@ layout(location = 0) uniform mat4 clip_from_world;
 void main() { gl_Position = clip_from_world * vec4(position, 1.0); }
 )glsl";
 
-// Depth only (the room in the overlay, the objects in the shadow layer).
+// Depth only (the room in the overlay, the objects in the shadow layer and in their maps).
 constexpr const char* kDepthFragment = R"glsl(#version 450 core
 void main() {}
 )glsl";
 
-// The objects' shadow maps: depth along the light's axis.
+// The objects' shadow maps: depth only, read back as kCommonGlsl's axisFromMapDepth says.
 constexpr const char* kMapVertex = R"glsl(#version 450 core
 layout(location = 0) in vec3 position;
 layout(location = 0) uniform mat4 clip_from_world;
 layout(location = 1) uniform mat4 world_from_model;
-out float depth;
-void main() {
-  gl_Position = clip_from_world * (world_from_model * vec4(position, 1.0));
-  depth = gl_Position.w;
-}
+void main() { gl_Position = clip_from_world * (world_from_model * vec4(position, 1.0)); }
 )glsl";
 
 // The same for every light at once, into the layers of one layered framebuffer: instance i is
@@ -588,18 +584,35 @@ layout(location = 0) in vec3 position;
 layout(location = 1) uniform mat4 world_from_model;
 struct ShadowMap { mat4 clip_from_world; vec4 params; vec4 eye; };
 layout(std430, binding = 1) readonly buffer ShadowMaps { ShadowMap shadow_maps[]; };
-out float depth;
 void main() {
   gl_Position = shadow_maps[gl_InstanceID].clip_from_world * (world_from_model * vec4(position, 1.0));
   gl_Layer = gl_InstanceID;
-  depth = gl_Position.w;
 }
 )glsl";
 
-constexpr const char* kMapFragment = R"glsl(#version 450 core
-in float depth;
-layout(location = 0) out float depth_out;
-void main() { depth_out = depth; }
+// What an object hides of the indirect light, by direction from its middle, into the gba of its
+// room-distance cube (one face a draw, face_* its camera as RenderScene::renderRoomDistances
+// draws it). The radiance arriving at a room point p from the object's middle is, along that ray,
+// the radiance arriving at the middle from the same direction: the volume without the important
+// lights read there once a frame (bands 0 and 1 of E_lm / A_l: band 2 rings once divided by
+// pi / 4), less what the object sends back of it (its mean albedo / pi times the irradiance's 9
+// coefficients; its bounce of the lights with maps is left out, as the paper leaves it out). On
+// llvmpipe these 13 coefficients read per pixel of the shadow layer had cost half of it.
+constexpr const char* kHiddenFragment = R"glsl(
+layout(location = 0) uniform vec3 face_right;
+layout(location = 1) uniform vec3 face_up;
+layout(location = 2) uniform vec3 face_forward;
+layout(location = 3) uniform float face_size;  // texels
+layout(location = 4) uniform vec4 radiance[4];
+layout(location = 8) uniform vec4 own[9];
+layout(location = 0) out vec4 colour;
+void main() {
+  vec2 ndc = gl_FragCoord.xy / face_size * 2.0 - 1.0;
+  vec3 w = -normalize(face_forward + ndc.x * face_right + ndc.y * face_up);  // towards the middle
+  vec3 l = radiance[0].rgb * 0.282095 +
+           0.488603 * (radiance[1].rgb * w.y + radiance[2].rgb * w.z + radiance[3].rgb * w.x);
+  colour = vec4(0.0, max(l, vec3(0.0)) - max(irradianceSH(own, -w), vec3(0.0)));
+}
 )glsl";
 
 // The lat-long composite: the photograph's pixel (exact when the sizes agree), the layers from
@@ -850,6 +863,10 @@ struct GpuOccludingObject {
   glm::vec4 bound{0.0f};
   glm::vec4 far_sphere{0.0f};
   glm::ivec4 spheres{0};
+};
+
+/// kHiddenFragment's uniforms for one object.
+struct HiddenLight {
   glm::vec4 radiance[4] = {};
   glm::vec4 own[9] = {};
 };
@@ -1006,13 +1023,17 @@ AugmentRenderer::AugmentRenderer() {
       "AugmentShadowUpsample", kSceneVertex,
       join(kShadowFragmentHead, kCommonGlsl, kLostLightGlsl, kUpsampleFragmentMain).c_str());
   depth_program_ = gl::linkProgram("AugmentDepth", kSceneVertex, kDepthFragment);
-  map_program_ = gl::linkProgram("AugmentShadowMaps", kMapVertex, kMapFragment);
+  map_program_ = gl::linkProgram("AugmentShadowMaps", kMapVertex, kDepthFragment);
   if (epoxy_has_gl_extension("GL_ARB_shader_viewport_layer_array")) {
     layered_map_program_ =
-        gl::linkProgram("AugmentLayeredShadowMaps", kLayeredMapVertex, kMapFragment);
+        gl::linkProgram("AugmentLayeredShadowMaps", kLayeredMapVertex, kDepthFragment);
   }
   panorama_program_ =
       gl::linkProgram("AugmentPanorama", gl::kFullScreenTriangleVertex, kPanoramaFragment);
+  hidden_program_ =
+      gl::linkProgram("AugmentHiddenLight", gl::kFullScreenTriangleVertex,
+                      join("#version 450 core\n", kCommonGlsl, kHiddenFragment).c_str());
+  glCreateFramebuffers(1, &hidden_fbo_);
   glCreateVertexArrays(1, &empty_vao_);
   glCreateBuffers(1, &shadow_buffer_);
   glCreateBuffers(1, &occluder_buffer_);
@@ -1025,9 +1046,10 @@ AugmentRenderer::~AugmentRenderer() {
   for (GLuint p :
        {surface_program_, coverage_program_, object_program_, shadow_program_, light_loss_program_,
         light_loss_screen_program_, exact_program_, upsample_program_, depth_program_, map_program_,
-        layered_map_program_, panorama_program_}) {
+        layered_map_program_, panorama_program_, hidden_program_}) {
     glDeleteProgram(p);
   }
+  glDeleteFramebuffers(1, &hidden_fbo_);
   glDeleteVertexArrays(1, &empty_vao_);
   glDeleteVertexArrays(1, &volume_vao_);
   glDeleteBuffers(1, &volume_buffer_);
@@ -1037,7 +1059,6 @@ AugmentRenderer::~AugmentRenderer() {
   glDeleteBuffers(1, &light_tile_buffer_);
   glDeleteTextures(1, &object_views_);
   glDeleteTextures(1, &shadow_maps_);
-  glDeleteTextures(1, &shadow_depth_);
   glDeleteFramebuffers(1, &shadow_fbo_);
   glDeleteTextures(1, &face_overlay_);
   glDeleteTextures(1, &face_shadow_);
@@ -1129,17 +1150,19 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
   const int layers = std::max(count, 1);
   if (shadow_map_resolution_ != resolution || shadow_map_layers_ < layers) {
     glDeleteTextures(1, &shadow_maps_);
-    glDeleteTextures(1, &shadow_depth_);
     glDeleteFramebuffers(1, &shadow_fbo_);
+    // Depth alone, read back as kCommonGlsl's axisFromMapDepth says: no colour copy of the
+    // depth to clear and write (about half the maps' memory), no fragment shader.
     glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &shadow_maps_);
-    glTextureStorage3D(shadow_maps_, 1, GL_R32F, resolution, resolution, layers);
+    glTextureStorage3D(shadow_maps_, 1, GL_DEPTH_COMPONENT32F, resolution, resolution, layers);
     glTextureParameteri(shadow_maps_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTextureParameteri(shadow_maps_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTextureParameteri(shadow_maps_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTextureParameteri(shadow_maps_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &shadow_depth_);
-    glTextureStorage3D(shadow_depth_, 1, GL_DEPTH_COMPONENT24, resolution, resolution, layers);
+    glTextureParameteri(shadow_maps_, GL_TEXTURE_COMPARE_MODE, GL_NONE);
     glCreateFramebuffers(1, &shadow_fbo_);
+    glNamedFramebufferDrawBuffer(shadow_fbo_, GL_NONE);
+    glNamedFramebufferReadBuffer(shadow_fbo_, GL_NONE);
     shadow_map_resolution_ = resolution;
     shadow_map_layers_ = layers;
   }
@@ -1202,7 +1225,7 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     }
     GpuShadowMap& m = maps[static_cast<size_t>(i)];
     m.clip_from_world = projection * view;
-    m.params = glm::vec4(near, tan_half, std::sqrt(light.area_m2 / kPiF), 1.0f);
+    m.params = glm::vec4(near, tan_half, std::sqrt(light.area_m2 / kPiF), far);
     m.eye = glm::vec4(eye, 1.0f);
     frustum.clip_from_world = m.clip_from_world;
     frustum.params = m.params;
@@ -1213,11 +1236,9 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
   // The maps: every layer cleared and drawn at once where the driver can pick the layer in the
   // vertex shader (on llvmpipe a framebuffer per layer had cost a third of the maps' time),
   // else a layer at a time.
-  const float cleared = 1e30f, one = 1.0f;
+  const float one = 1.0f;
   if (any && count > 0 && layered_map_program_ != 0 && layered_maps_) {
-    glNamedFramebufferTexture(shadow_fbo_, GL_COLOR_ATTACHMENT0, shadow_maps_, 0);
-    glNamedFramebufferTexture(shadow_fbo_, GL_DEPTH_ATTACHMENT, shadow_depth_, 0);
-    glClearNamedFramebufferfv(shadow_fbo_, GL_COLOR, 0, &cleared);
+    glNamedFramebufferTexture(shadow_fbo_, GL_DEPTH_ATTACHMENT, shadow_maps_, 0);
     glClearNamedFramebufferfv(shadow_fbo_, GL_DEPTH, 0, &one);
     glUseProgram(layered_map_program_);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, shadow_buffer_);
@@ -1225,9 +1246,7 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
   } else {
     glUseProgram(map_program_);
     for (int i = 0; i < count && any; ++i) {
-      glNamedFramebufferTextureLayer(shadow_fbo_, GL_COLOR_ATTACHMENT0, shadow_maps_, 0, i);
-      glNamedFramebufferTextureLayer(shadow_fbo_, GL_DEPTH_ATTACHMENT, shadow_depth_, 0, i);
-      glClearNamedFramebufferfv(shadow_fbo_, GL_COLOR, 0, &cleared);
+      glNamedFramebufferTextureLayer(shadow_fbo_, GL_DEPTH_ATTACHMENT, shadow_maps_, 0, i);
       glClearNamedFramebufferfv(shadow_fbo_, GL_DEPTH, 0, &one);
       const glm::mat4& clip_from_world = maps[static_cast<size_t>(i)].clip_from_world;
       glProgramUniformMatrix4fv(map_program_, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
@@ -1238,6 +1257,7 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
   // The objects as occluders of the indirect light, and the room each one sees.
   std::vector<glm::vec4> occluders;
   std::vector<GpuOccludingObject> occluding;
+  std::vector<HiddenLight> hidden;
   std::vector<glm::vec3> eyes;
   for (const AugmentObject& o : objects) {
     if (o.mesh == nullptr || static_cast<int>(eyes.size()) >= kMaxOccludingObjects) continue;
@@ -1271,11 +1291,13 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     // (E_lm / A_l: A_0 = pi, A_1 = 2 pi / 3) and the object's own bounce of it.
     IrradianceSH sh = scene.volumeCoefficients(eye, /*unimportant_only=*/true);
     addUnshadowedLights(scene, count, eye, &sh);
+    HiddenLight h;
     for (size_t k = 0; k < 4; ++k) {
-      g.radiance[k] = glm::vec4(sh[k] * (k == 0 ? 1.0f / kPiF : 1.5f / kPiF), 0.0f);
+      h.radiance[k] = glm::vec4(sh[k] * (k == 0 ? 1.0f / kPiF : 1.5f / kPiF), 0.0f);
     }
-    for (size_t k = 0; k < 9; ++k) g.own[k] = glm::vec4(o.mesh->meanAlbedo() / kPiF * sh[k], 0.0f);
+    for (size_t k = 0; k < 9; ++k) h.own[k] = glm::vec4(o.mesh->meanAlbedo() / kPiF * sh[k], 0.0f);
     occluding.push_back(g);
+    hidden.push_back(h);
     eyes.push_back(eye);
   }
   occluding_count_ = static_cast<int>(occluding.size());
@@ -1290,13 +1312,38 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
   if (object_views_layers_ < views) {
     glDeleteTextures(1, &object_views_);
     glCreateTextures(GL_TEXTURE_CUBE_MAP_ARRAY, 1, &object_views_);
-    glTextureStorage3D(object_views_, 1, GL_R32F, kObjectViewResolution, kObjectViewResolution,
+    glTextureStorage3D(object_views_, 1, GL_RGBA32F, kObjectViewResolution, kObjectViewResolution,
                        views * 6);
     glTextureParameteri(object_views_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTextureParameteri(object_views_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     object_views_layers_ = views;
   }
+  // The distances into r alone (the colour mask holds for the draws and their clears), then the
+  // hidden light into gba, a face at a time with the distance pass's cameras.
+  glColorMask(GL_TRUE, GL_FALSE, GL_FALSE, GL_FALSE);
   (void)scene.renderRoomDistances(eyes, object_views_, kObjectViewResolution);
+  glColorMask(GL_FALSE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDisable(GL_DEPTH_TEST);
+  glViewport(0, 0, kObjectViewResolution, kObjectViewResolution);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, hidden_fbo_);
+  glUseProgram(hidden_program_);
+  glBindVertexArray(empty_vao_);
+  glProgramUniform1f(hidden_program_, 3, static_cast<float>(kObjectViewResolution));
+  for (size_t e = 0; e < eyes.size(); ++e) {
+    glProgramUniform4fv(hidden_program_, 4, 4, &hidden[e].radiance[0][0]);
+    glProgramUniform4fv(hidden_program_, 8, 9, &hidden[e].own[0][0]);
+    for (int face = 0; face < 6; ++face) {
+      const RenderScene::CubeFace c = RenderScene::cubeFace(face);
+      glNamedFramebufferTextureLayer(hidden_fbo_, GL_COLOR_ATTACHMENT0, object_views_, 0,
+                                     static_cast<GLint>(e) * 6 + face);
+      glProgramUniform3fv(hidden_program_, 0, 1, &c.right[0]);
+      glProgramUniform3fv(hidden_program_, 1, 1, &c.up[0]);
+      glProgramUniform3fv(hidden_program_, 2, 1, &c.forward[0]);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
+  }
+  glBindVertexArray(0);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
 }
 
 void AugmentRenderer::renderFace(const RenderScene& scene,

@@ -151,8 +151,9 @@ class AugmentRenderer {
            empty_vao_ = 0;
   uint32_t layered_map_program_ = 0;  // 0 where the driver cannot pick a layer per vertex
   bool layered_maps_ = true;
-  uint32_t shadow_maps_ = 0, shadow_depth_ = 0, shadow_fbo_ = 0, shadow_buffer_ = 0;
+  uint32_t shadow_maps_ = 0, shadow_fbo_ = 0, shadow_buffer_ = 0;
   uint32_t occluder_buffer_ = 0, occluding_buffer_ = 0, object_views_ = 0;
+  uint32_t hidden_program_ = 0, hidden_fbo_ = 0;  // object_views_' hidden light (gba)
   uint32_t light_tile_buffer_ = 0, volume_buffer_ = 0, volume_vao_ = 0;
   std::array<int, 6> light_loss_locations_{}, light_loss_screen_locations_{};
   std::vector<LightFrustum> light_frusta_;  // of the last shadow maps

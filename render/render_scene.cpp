@@ -245,11 +245,26 @@ Status RenderScene::renderRealShadows(int resolution) {
   return renderRoomDistances(eyes, real_shadows_, resolution);
 }
 
+RenderScene::CubeFace RenderScene::cubeFace(int face) {
+  // GL's cube-map order with its up axes (glm::lookAt's: right = forward x up).
+  constexpr float kForward[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                    {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+  constexpr float kUp[6][3] = {{0, -1, 0}, {0, -1, 0}, {0, 0, 1},
+                               {0, 0, -1}, {0, -1, 0}, {0, -1, 0}};
+  const int f = std::clamp(face, 0, 5);
+  CubeFace c;
+  c.forward = glm::vec3(kForward[f][0], kForward[f][1], kForward[f][2]);
+  const glm::vec3 up(kUp[f][0], kUp[f][1], kUp[f][2]);
+  c.right = glm::normalize(glm::cross(c.forward, up));
+  c.up = glm::cross(c.right, c.forward);
+  return c;
+}
+
 Status RenderScene::renderRoomDistances(const std::vector<glm::vec3>& eyes, uint32_t cube_array,
                                         int resolution) const {
   // Nothing drawn: every lookup is "visible" (an infinite distance).
-  const float cleared = 1e30f;
-  glClearTexImage(cube_array, 0, GL_RED, GL_FLOAT, &cleared);
+  const float cleared[4] = {1e30f, 0.0f, 0.0f, 0.0f};  // (the framebuffer clear reads four)
+  glClearTexImage(cube_array, 0, GL_RED, GL_FLOAT, cleared);
   if (eyes.empty()) return Status::success();
   const float far_distance = 4.0f * glm::length(bounds_max_ - bounds_min_) + 1.0f;
   GLuint depth = 0, fbo = 0;
@@ -261,10 +276,6 @@ Status RenderScene::renderRoomDistances(const std::vector<glm::vec3>& eyes, uint
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous_framebuffer);
   glGetIntegerv(GL_VIEWPORT, previous_viewport);
 
-  // The cube faces' cameras, in GL's cube-map order (+X, -X, +Y, -Y, +Z, -Z) with its up axes.
-  const glm::vec3 forward[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
-                                {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
-  const glm::vec3 up[6] = {{0, -1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {0, -1, 0}, {0, -1, 0}};
   const glm::mat4 projection = glm::perspective(glm::radians(90.0f), 1.0f, 0.002f, far_distance);
   glUseProgram(distance_program_);
   glEnable(GL_DEPTH_TEST);
@@ -286,10 +297,11 @@ Status RenderScene::renderRoomDistances(const std::vector<glm::vec3>& eyes, uint
         break;
       }
       glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo);
-      glClearNamedFramebufferfv(fbo, GL_COLOR, 0, &cleared);
+      glClearNamedFramebufferfv(fbo, GL_COLOR, 0, cleared);
       const float one = 1.0f;
       glClearNamedFramebufferfv(fbo, GL_DEPTH, 0, &one);
-      const glm::mat4 view = glm::lookAt(eye, eye + forward[face], up[face]);
+      const CubeFace c = cubeFace(face);
+      const glm::mat4 view = glm::lookAt(eye, eye + c.forward, c.up);
       const glm::mat4 clip_from_world = projection * view;
       glProgramUniformMatrix4fv(distance_program_, 0, 1, GL_FALSE, &clip_from_world[0][0]);
       drawRoom();

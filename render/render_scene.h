@@ -80,10 +80,18 @@ class RenderScene {
   uint32_t realShadowTexture() const { return real_shadows_; }
   /// Draws the room's triangles (attributes 0 position, 1 normal, 2 reflectance).
   void drawRoom() const;
-  /// The room's distance from each eye, in layers 6 e .. 6 e + 5 of `cube_array` (R32F cube-map
-  /// array, resolution per face): the real shadow maps, and what each virtual object sees.
+  /// The room's distance from each eye, in layers 6 e .. 6 e + 5 of `cube_array` (a float
+  /// cube-map array, resolution per face; its red channel where other channels are masked off
+  /// with glColorMask): the real shadow maps, and what each virtual object sees.
   Status renderRoomDistances(const std::vector<glm::vec3>& eyes, uint32_t cube_array,
                              int resolution) const;
+  /// The camera of cube face `face` (GL's order +X, -X, +Y, -Y, +Z, -Z) that renderRoomDistances
+  /// draws with: a texel at normalised device x, y of the face looks along
+  /// forward + x right + y up.
+  struct CubeFace {
+    glm::vec3 forward, up, right;
+  };
+  static CubeFace cubeFace(int face);
   glm::ivec3 volumeSize() const { return volume_size_; }
   glm::vec3 volumeOrigin() const { return volume_origin_; }
   glm::vec3 volumeSpacing() const { return volume_spacing_; }

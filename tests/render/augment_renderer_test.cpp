@@ -579,5 +579,21 @@ TEST(DiskLight, IsZeroEdgeOnAndAtItsCentreAndFiniteNearIt) {
   EXPECT_EQ(diskLightIrradiance(light, {0, 0, 3.5f}, {0, 0, -1}), glm::vec3(0.0f));
 }
 
+// The cube faces' cameras are GL's cube-map faces (OpenGL 4.5, table 8.19): what a face draws at
+// its normalised device x, y is what a lookup along forward + x right + y up reads, the texel at
+// s = x, t = y (the object views' distances and their hidden light share this).
+TEST(CubeFace, IsGlsCubeMapFace) {
+  const glm::vec3 x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
+  const glm::vec3 forward[6] = {x, -x, y, -y, z, -z};
+  const glm::vec3 right[6] = {-z, z, x, x, x, -x};  // the face's +s (sc)
+  const glm::vec3 up[6] = {-y, -y, z, -z, -y, -y};  // its +t (tc)
+  for (int face = 0; face < 6; ++face) {
+    const RenderScene::CubeFace c = RenderScene::cubeFace(face);
+    EXPECT_EQ(c.forward, forward[face]) << face;
+    EXPECT_NEAR(glm::distance(c.right, right[face]), 0.0f, 1e-6f) << face;
+    EXPECT_NEAR(glm::distance(c.up, up[face]), 0.0f, 1e-6f) << face;
+  }
+}
+
 }  // namespace
 }  // namespace relume
