@@ -1166,7 +1166,6 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     shadow_map_resolution_ = resolution;
     shadow_map_layers_ = layers;
   }
-  std::vector<GpuShadowMap> maps(static_cast<size_t>(layers));
   glm::vec3 centre(0.0f);
   float radius = 0.0f;
   const bool any = objectsSphere(objects, &centre, &radius);
@@ -1223,13 +1222,15 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
       const float u = kOctagon[k % 8][0], v = kOctagon[k % 8][1];
       frustum.corners[k] = eye + depth * (forward + tan_half * (u * side + v * other));
     }
-    GpuShadowMap& m = maps[static_cast<size_t>(i)];
-    m.clip_from_world = projection * view;
-    m.params = glm::vec4(near, tan_half, std::sqrt(light.area_m2 / kPiF), far);
-    m.eye = glm::vec4(eye, 1.0f);
-    frustum.clip_from_world = m.clip_from_world;
-    frustum.params = m.params;
-    frustum.eye = m.eye;
+    frustum.clip_from_world = projection * view;
+    frustum.params = glm::vec4(near, tan_half, std::sqrt(light.area_m2 / kPiF), far);
+    frustum.eye = glm::vec4(eye, 1.0f);
+  }
+  // The shaders' copy of the maps' cameras (zeros without objects: no light's map is read then).
+  std::vector<GpuShadowMap> maps(static_cast<size_t>(layers));
+  for (size_t i = 0; i < light_frusta_.size(); ++i) {
+    const LightFrustum& f = light_frusta_[i];
+    maps[i] = GpuShadowMap{f.clip_from_world, f.params, f.eye};
   }
   glNamedBufferData(shadow_buffer_, static_cast<GLsizeiptr>(maps.size() * sizeof(GpuShadowMap)),
                     maps.data(), GL_DYNAMIC_DRAW);
@@ -1248,7 +1249,7 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     for (int i = 0; i < count && any; ++i) {
       glNamedFramebufferTextureLayer(shadow_fbo_, GL_DEPTH_ATTACHMENT, shadow_maps_, 0, i);
       glClearNamedFramebufferfv(shadow_fbo_, GL_DEPTH, 0, &one);
-      const glm::mat4& clip_from_world = maps[static_cast<size_t>(i)].clip_from_world;
+      const glm::mat4& clip_from_world = light_frusta_[static_cast<size_t>(i)].clip_from_world;
       glProgramUniformMatrix4fv(map_program_, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
       drawObjectShadowProxies(map_program_, objects, 1);
     }
