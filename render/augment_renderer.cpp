@@ -29,7 +29,9 @@ constexpr GLuint kLightStencil = 0x01, kObjectStencil = 0x80;
 constexpr const char* kCommonGlsl = R"glsl(
 struct Light { vec4 centre_area; vec4 normal; vec4 radiance; };
 layout(std430, binding = 0) readonly buffer Lights { Light lights[]; };
-// Per shadowed light: the objects' map. params: x near, y tan(half fov), z disk radius, w far.
+// Per shadowed light: the objects' map. params: x near, y tan(half fov), z disk radius, w far;
+// eye: xyz the map's eye, w its reach (the objects' outer penumbra lies up to w times the map's
+// half width from its axis; the map's texels beyond it read as empty).
 struct ShadowMap { mat4 clip_from_world; vec4 params; vec4 eye; };
 layout(std430, binding = 1) readonly buffer ShadowMaps { ShadowMap shadow_maps[]; };
 layout(binding = 1) uniform samplerCubeArray real_shadows;
@@ -119,19 +121,20 @@ float roomVisibility(Light light, float layer, vec3 p, vec3 n) {
 }
 float realVisibility(int i, vec3 p, vec3 n) { return roomVisibility(lights[i], float(i), p, n); }
 
-// The map's square is cut to the octagon around its inscribed circle (the objects' cone), the
-// region the lights' passes cover (AugmentRenderer::LightFrustum).
-bool inMapOctagon(vec2 ndc) {
-  vec2 a = abs(ndc);
+// The region the objects can shadow, as the lights' passes cover it (AugmentRenderer::
+// LightFrustum): the map's square widened by its reach, cut to the octagon around its inscribed
+// circle (the cone of the objects' outer penumbra).
+bool inMapOctagon(ShadowMap map, vec2 ndc) {
+  vec2 a = abs(ndc) / map.eye.w;
   return all(lessThanEqual(a, vec2(1.0))) && a.x + a.y <= 1.41421356;
 }
 
 // Where p lies in a light's object map: uv, the depth along the light's axis, and 1 when inside
-// the map's octagon (else 0).
+// the map's reach (else 0).
 vec4 mapCoordinate(ShadowMap map, vec3 p) {
   vec4 clip = map.clip_from_world * vec4(p, 1.0);
   vec2 ndc = clip.xy / max(clip.w, 1e-6);
-  bool inside = clip.w > 1e-6 && inMapOctagon(ndc);
+  bool inside = clip.w > 1e-6 && inMapOctagon(map, ndc);
   return vec4(ndc * 0.5 + 0.5, clip.w, inside ? 1.0 : 0.0);
 }
 
@@ -153,7 +156,7 @@ float mapOcclusion(ShadowMap map, vec3 light_normal, float layer, vec3 p, float 
   vec4 clip = map.clip_from_world * vec4(p, 1.0);
   if (clip.w <= 1e-6) return 0.0;
   vec2 ndc = clip.xy / clip.w;
-  if (!inMapOctagon(ndc)) return 0.0;
+  if (!inMapOctagon(map, ndc)) return 0.0;
   vec2 uv = ndc * 0.5 + 0.5;
   float z_r = clip.w;  // depth along the light's axis
   float near = map.params.x;
@@ -483,9 +486,12 @@ void main() {
 
 // One important light's lost light, added to the shadow layer's (a pass per light, over the room
 // pixels inside its map's frustum): rho / pi E_i V_real,i B_virt,i at each of them.
-// Each test that leaves nothing to add discards: llvmpipe leaves a block of pixels once every
-// one of them is discarded, where an if or an early return runs the rest for all of them.
+// The stencil test comes first (early_fragment_tests): a shader that may discard while the
+// stencil is written is otherwise tested after it, and llvmpipe then runs it at every pixel the
+// frustum's faces cover, marked or not. (It skips no work for discarded pixels, nor for either
+// side of an if, only for the pixels a test before the shader leaves out.)
 constexpr const char* kLightLossFragmentHead = R"glsl(#version 450 core
+layout(early_fragment_tests) in;
 layout(location = 29) uniform int light;
 layout(binding = 14) uniform sampler2D surface_position;
 layout(binding = 15) uniform sampler2D surface_normal;
@@ -555,11 +561,18 @@ void main() {
 }
 )glsl";
 
-// A light's map frustum, as faces in world metres: what the lights' passes draw.
+// A light's map frustum, as faces in world metres: what the lights' passes draw. The far
+// octagon (w 0; it lies beyond the room, always turned away from the eye) is drawn at the far
+// plane's depth: behind every room surface, also where the room's depth was pushed back by its
+// slope's polygon offset (at a grazing floor in a coarse layer, by more than the octagon lies
+// beyond the room; a light straight above an object then lost its shadow on the floor).
 constexpr const char* kVolumeVertex = R"glsl(#version 450 core
-layout(location = 0) in vec3 position;
+layout(location = 0) in vec4 position;
 layout(location = 0) uniform mat4 clip_from_world;
-void main() { gl_Position = clip_from_world * vec4(position, 1.0); }
+void main() {
+  gl_Position = clip_from_world * vec4(position.xyz, 1.0);
+  if (position.w == 0.0) gl_Position.z = 0.99998 * gl_Position.w;
+}
 )glsl";
 
 // Depth only (the room in the overlay, the objects in the shadow layer and in their maps).
@@ -683,23 +696,43 @@ glm::vec3 boxCorner(const glm::vec3& lo, const glm::vec3& hi, int k) {
   return glm::vec3((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z);
 }
 
-/// The bounding sphere of every object's box, world metres.
+/// A sphere around every object's (ObjectGpuMesh::boundingSphere), world metres: theirs merged
+/// (the smallest sphere around the one so far and the next), or the sphere around all of their
+/// boxes where that is smaller.
 bool objectsSphere(const std::vector<AugmentObject>& objects, glm::vec3* centre, float* radius) {
-  glm::vec3 lo(0.0f), hi(0.0f);
+  glm::vec3 lo(0.0f), hi(0.0f), c(0.0f);
+  float r = 0.0f;
   bool any = false;
   for (const AugmentObject& o : objects) {
     if (o.mesh == nullptr) continue;
     const glm::vec3 a = o.mesh->boundsMin(), b = o.mesh->boundsMax();
     for (int corner = 0; corner < 8; ++corner) {
       const glm::vec3 w = glm::vec3(o.world_from_object * glm::vec4(boxCorner(a, b, corner), 1.0f));
-      lo = any ? glm::min(lo, w) : w;
-      hi = any ? glm::max(hi, w) : w;
-      any = true;
+      lo = any || corner > 0 ? glm::min(lo, w) : w;
+      hi = any || corner > 0 ? glm::max(hi, w) : w;
     }
+    const glm::vec4 own = o.mesh->boundingSphere();
+    const glm::mat3 linear(o.world_from_object);
+    const float scale =
+        std::max({glm::length(linear[0]), glm::length(linear[1]), glm::length(linear[2])});
+    const glm::vec3 at = glm::vec3(o.world_from_object * glm::vec4(glm::vec3(own), 1.0f));
+    const float own_r = own.w * scale;
+    const float d = glm::distance(at, c);
+    if (!any || d + r <= own_r) {
+      c = at;
+      r = own_r;
+    } else if (d + own_r > r) {
+      const float merged = 0.5f * (d + r + own_r);
+      c += (merged - r) / d * (at - c);
+      r = merged;
+    }
+    any = true;
   }
   if (!any) return false;
-  *centre = 0.5f * (lo + hi);
-  *radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
+  const float box_r = 0.5f * glm::length(hi - lo);
+  const bool boxes = box_r < r || !std::isfinite(r);
+  *centre = boxes ? 0.5f * (lo + hi) : c;
+  *radius = std::max(boxes ? box_r : r, 1e-3f);
   return true;
 }
 
@@ -764,12 +797,13 @@ glm::vec4 ndcRectangle(const FrustumCorners& corners, const glm::mat4& clip_from
 }
 
 /// A frustum's faces (corners as ndcRectangle's) as triangles, those facing the eye and then the
-/// others, appended to `triangles`; returns how many vertices face the eye. A room point lies in
-/// the frustum where a facing face is in front of it and a face turned away behind it (it is
-/// convex). 0, with nothing appended, when the eye lies in the frustum or a corner lies behind or
-/// within the view's near distance, where the faces would be clipped.
+/// others, appended to `triangles` (w 1, and 0 on the far octagon: kVolumeVertex); returns how
+/// many vertices face the eye. A room point lies in the frustum where a facing face is in front
+/// of it and a face turned away behind it (it is convex). 0, with nothing appended, when the eye
+/// lies in the frustum or a corner lies behind or within the view's near distance, where the
+/// faces would be clipped.
 int appendFrustumFaces(const FrustumCorners& corners, const glm::vec3& eye,
-                       const glm::mat4& clip_from_world, std::vector<glm::vec3>* triangles) {
+                       const glm::mat4& clip_from_world, std::vector<glm::vec4>* triangles) {
   constexpr float kNearClip = 0.05f;  // clip w: beyond the view's near plane (0.01 m)
   for (const glm::vec3& c : corners) {
     if ((clip_from_world * glm::vec4(c, 1.0f)).w < kNearClip) return 0;
@@ -777,28 +811,30 @@ int appendFrustumFaces(const FrustumCorners& corners, const glm::vec3& eye,
   constexpr size_t kSides = kFrustumCorners / 2;
   glm::vec3 middle(0.0f);
   for (const glm::vec3& c : corners) middle += c / static_cast<float>(kFrustumCorners);
-  std::vector<glm::vec3> facing, away;
+  std::vector<glm::vec4> facing, away;
   // Each face as a convex polygon (its corners in turn): the near and far octagons, then the
   // eight sides.
-  const auto addFace = [&](const std::vector<glm::vec3>& q) {
+  const auto addFace = [&](const std::vector<glm::vec3>& q, float w) {
     glm::vec3 normal = glm::cross(q[1] - q[0], q[2] - q[0]);
     glm::vec3 centre(0.0f);
     for (const glm::vec3& c : q) centre += c / static_cast<float>(q.size());
     if (glm::dot(normal, centre - middle) < 0.0f) normal = -normal;  // outwards
     const float side = glm::dot(normal, eye - centre);
     if (side == 0.0f) return false;  // edge-on: too near to tell
-    std::vector<glm::vec3>& out = side > 0.0f ? facing : away;
-    for (size_t k = 1; k + 1 < q.size(); ++k) out.insert(out.end(), {q[0], q[k], q[k + 1]});
+    std::vector<glm::vec4>& out = side > 0.0f ? facing : away;
+    for (size_t k = 1; k + 1 < q.size(); ++k) {
+      out.insert(out.end(), {glm::vec4(q[0], w), glm::vec4(q[k], w), glm::vec4(q[k + 1], w)});
+    }
     return true;
   };
   for (size_t ring = 0; ring < 2; ++ring) {
     std::vector<glm::vec3> q(kSides);
     for (size_t k = 0; k < kSides; ++k) q[k] = corners[ring * kSides + k];
-    if (!addFace(q)) return 0;
+    if (!addFace(q, ring == 0 ? 1.0f : 0.0f)) return 0;
   }
   for (size_t k = 0; k < kSides; ++k) {
     const size_t next = (k + 1) % kSides;
-    if (!addFace({corners[k], corners[next], corners[next + kSides], corners[k + kSides]})) {
+    if (!addFace({corners[k], corners[next], corners[next + kSides], corners[k + kSides]}, 1.0f)) {
       return 0;
     }
   }
@@ -1012,9 +1048,9 @@ AugmentRenderer::AugmentRenderer() {
   light_loss_screen_locations_ = passLightLocations(light_loss_screen_program_);
   glCreateBuffers(1, &volume_buffer_);
   glCreateVertexArrays(1, &volume_vao_);
-  glVertexArrayVertexBuffer(volume_vao_, 0, volume_buffer_, 0, sizeof(glm::vec3));
+  glVertexArrayVertexBuffer(volume_vao_, 0, volume_buffer_, 0, sizeof(glm::vec4));
   glEnableVertexArrayAttrib(volume_vao_, 0);
-  glVertexArrayAttribFormat(volume_vao_, 0, 3, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribFormat(volume_vao_, 0, 4, GL_FLOAT, GL_FALSE, 0);
   glVertexArrayAttribBinding(volume_vao_, 0, 0);
   exact_program_ = gl::linkProgram(
       "AugmentShadowExact", kSceneVertex,
@@ -1023,6 +1059,7 @@ AugmentRenderer::AugmentRenderer() {
       "AugmentShadowUpsample", kSceneVertex,
       join(kShadowFragmentHead, kCommonGlsl, kLostLightGlsl, kUpsampleFragmentMain).c_str());
   depth_program_ = gl::linkProgram("AugmentDepth", kSceneVertex, kDepthFragment);
+  volume_depth_program_ = gl::linkProgram("AugmentVolumeDepth", kVolumeVertex, kDepthFragment);
   map_program_ = gl::linkProgram("AugmentShadowMaps", kMapVertex, kDepthFragment);
   if (epoxy_has_gl_extension("GL_ARB_shader_viewport_layer_array")) {
     layered_map_program_ =
@@ -1043,10 +1080,10 @@ AugmentRenderer::AugmentRenderer() {
 }
 
 AugmentRenderer::~AugmentRenderer() {
-  for (GLuint p :
-       {surface_program_, coverage_program_, object_program_, shadow_program_, light_loss_program_,
-        light_loss_screen_program_, exact_program_, upsample_program_, depth_program_, map_program_,
-        layered_map_program_, panorama_program_, hidden_program_}) {
+  for (GLuint p : {surface_program_, coverage_program_, object_program_, shadow_program_,
+                   light_loss_program_, light_loss_screen_program_, exact_program_,
+                   upsample_program_, depth_program_, volume_depth_program_, map_program_,
+                   layered_map_program_, panorama_program_, hidden_program_}) {
     glDeleteProgram(p);
   }
   glDeleteFramebuffers(1, &hidden_fbo_);
@@ -1157,8 +1194,12 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     glTextureStorage3D(shadow_maps_, 1, GL_DEPTH_COMPONENT32F, resolution, resolution, layers);
     glTextureParameteri(shadow_maps_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTextureParameteri(shadow_maps_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTextureParameteri(shadow_maps_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTextureParameteri(shadow_maps_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    // Beyond the map (a receiver in the outer penumbra, its search reaching past the edge) the
+    // far plane: nothing there blocks.
+    const float far[4] = {1.0f, 1.0f, 1.0f, 1.0f};
+    glTextureParameteri(shadow_maps_, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_BORDER);
+    glTextureParameteri(shadow_maps_, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_BORDER);
+    glTextureParameterfv(shadow_maps_, GL_TEXTURE_BORDER_COLOR, far);
     glTextureParameteri(shadow_maps_, GL_TEXTURE_COMPARE_MODE, GL_NONE);
     glCreateFramebuffers(1, &shadow_fbo_);
     glNamedFramebufferDrawBuffer(shadow_fbo_, GL_NONE);
@@ -1183,8 +1224,9 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     const glm::vec3 eye = light.centre + 0.01f * light.normal;
     const glm::vec3 to_objects = centre - eye;
     const float d = glm::length(to_objects);
+    const float disk = std::sqrt(light.area_m2 / kPiF);
     glm::vec3 forward;
-    float tan_half, near, far;
+    float tan_half, near, far, tan_outer;
     if (d > 1.02f * radius) {
       // A frustum just around the objects' sphere: every texel on them.
       forward = to_objects / d;
@@ -1192,39 +1234,52 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
       tan_half = std::tan(std::min(half * 1.02f, glm::radians(85.0f)));
       near = std::max(d - radius, 1e-3f) * 0.98f;
       far = d + radius;
+      // The outer penumbra: inside the lines from the disk's far edge past the sphere's, which
+      // leave the axis at an angle of about (radius + disk) / d.
+      const float outer = std::asin(std::min((radius + disk) / d, 0.9999f));
+      tan_outer = std::max(std::tan(std::min(outer * 1.02f, glm::radians(85.0f))), tan_half);
     } else {
       // The light lies in the objects' sphere (touching or inside an object): its hemisphere.
       forward = light.normal;
       tan_half = std::tan(glm::radians(80.0f));
       near = 1e-3f;
       far = room;
+      tan_outer = tan_half;
     }
     const glm::vec3 side = anyPerpendicular(forward);
     const glm::mat4 view = glm::lookAt(eye, eye + forward, side);
     const glm::mat4 projection = glm::perspective(2.0f * std::atan(tan_half), 1.0f, near, far);
-    // The part of the map's frustum the room can hold (lightTiles): up to the room's farthest
-    // corner along the axis.
+    // The part of the map's frustum the room can hold (lightTiles): up to just beyond the room's
+    // farthest corner along the axis. (Not at it: for a light straight above the objects that
+    // is the floor's plane, and a far face there, no farther than the floor, marked none of the
+    // floor's pixels for the light's pass.)
     float deepest = near;
     for (int corner = 0; corner < 8; ++corner) {
       const glm::vec3 c = boxCorner(scene.boundsMin(), scene.boundsMax(), corner);
       deepest = std::max(deepest, glm::dot(c - eye, forward));
     }
+    deepest = 1.01f * deepest + 0.05f;
     const glm::vec3 other = glm::cross(forward, side);
     LightFrustum& frustum = light_frusta_[static_cast<size_t>(i)];
-    // The octagon inside the map's square around its inscribed circle (kCommonGlsl's
-    // mapCoordinate: |u|, |v| <= 1 and |u| + |v| <= sqrt 2), the objects' cone: a fifth fewer
-    // pixels for the lights' passes than the square.
+    // Octagons around circles (a fifth fewer pixels for the lights' passes than squares): at the
+    // near plane around the map's cone, at the far side around the outer penumbra, whose radius
+    // there is about the distance times tan_outer less the disk's radius. Between the two, the
+    // frustum holds both the map's cone and the outer penumbra (each grows linearly with the
+    // distance, and the frustum's radius is the line between theirs at its ends). The shaders'
+    // test (kCommonGlsl's inMapOctagon) is the looser cone of tan_outer from the light's centre.
     constexpr float kCut = 0.41421356f;  // tan(22.5 degrees)
     constexpr float kOctagon[8][2] = {{1, kCut},   {kCut, 1},   {-kCut, 1}, {-1, kCut},
                                       {-1, -kCut}, {-kCut, -1}, {kCut, -1}, {1, -kCut}};
+    const float far_radius = std::max(tan_half * deepest, tan_outer * deepest - disk);
     for (size_t k = 0; k < kFrustumCorners; ++k) {
       const float depth = k < 8 ? near : deepest;
+      const float r = k < 8 ? tan_half * near : far_radius;
       const float u = kOctagon[k % 8][0], v = kOctagon[k % 8][1];
-      frustum.corners[k] = eye + depth * (forward + tan_half * (u * side + v * other));
+      frustum.corners[k] = eye + depth * forward + r * (u * side + v * other);
     }
     frustum.clip_from_world = projection * view;
-    frustum.params = glm::vec4(near, tan_half, std::sqrt(light.area_m2 / kPiF), far);
-    frustum.eye = glm::vec4(eye, 1.0f);
+    frustum.params = glm::vec4(near, tan_half, disk, far);
+    frustum.eye = glm::vec4(eye, tan_outer / tan_half);
   }
   // The shaders' copy of the maps' cameras (zeros without objects: no light's map is read then).
   std::vector<GpuShadowMap> maps(static_cast<size_t>(layers));
@@ -1494,7 +1549,7 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
     // frustum's rectangle of the view instead. (A pass over the whole view per light, or one
     // pass looping over the lights of each tile, paid for every pixel near any light's frustum:
     // llvmpipe skips no work inside a shader for pixels that skip it, only pixels not drawn.)
-    std::vector<glm::vec3> volumes;
+    std::vector<glm::vec4> volumes;
     std::vector<glm::ivec3> volume_range(static_cast<size_t>(shadow_count), glm::ivec3(-1, 0, 0));
     for (int i = 0; i < shadow_count && i < static_cast<int>(light_frusta_.size()); ++i) {
       const int first = static_cast<int>(volumes.size());
@@ -1505,7 +1560,7 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
             glm::ivec3(first, facing, static_cast<int>(volumes.size()) - first - facing);
       }
     }
-    glNamedBufferData(volume_buffer_, static_cast<GLsizeiptr>(volumes.size() * sizeof(glm::vec3)),
+    glNamedBufferData(volume_buffer_, static_cast<GLsizeiptr>(volumes.size() * sizeof(glm::vec4)),
                       volumes.data(), GL_STREAM_DRAW);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.coarse_light_fbo);
     glDepthFunc(GL_LEQUAL);
@@ -1515,10 +1570,9 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE);  // alpha: the distance from the eye
     bindCommon(scene, light_loss_program_, light_count, shadow_count, settings.soft_shadows);
     bindCommon(scene, light_loss_screen_program_, light_count, shadow_count, settings.soft_shadows);
-    for (GLuint program : {light_loss_program_, depth_program_}) {
+    for (GLuint program : {light_loss_program_, volume_depth_program_}) {
       glProgramUniformMatrix4fv(program, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
     }
-    glProgramUniformMatrix4fv(depth_program_, kWorldFromModel, 1, GL_FALSE, &identity[0][0]);
     glEnable(GL_STENCIL_TEST);
     for (int k = 0; k < 3; ++k) glBindTextureUnit(14 + k, t.coarse_surfaces[k]);
     for (int i = 0; i < shadow_count && i < static_cast<int>(light_frusta_.size()); ++i) {
@@ -1526,7 +1580,7 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
       if (range.x >= 0) {
         glBindVertexArray(volume_vao_);
         // The faces turned away that lie behind the room's surface mark its pixels (stencil)...
-        glUseProgram(depth_program_);
+        glUseProgram(volume_depth_program_);
         glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
         glDepthFunc(GL_GREATER);
         glStencilFunc(GL_EQUAL, kLightStencil, kObjectStencil);

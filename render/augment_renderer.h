@@ -19,10 +19,10 @@
 //      the penumbra the light's disk, foreshortened as the receiver sees it, gives at the
 //      farthest blocker found); computed at 1 / shadow_scale of the view's pixels (the room's
 //      surfaces there and its lost indirect light, then a pass per light over the room pixels
-//      inside its map's frustum, found with the stencil) and upsampled along the room's
-//      surfaces (the pixels where that fails evaluate the lights whose map frustum reaches their
-//      16x16 tile). The objects hide the indirect light as spheres seen from the receiver, with
-//      the radiance (order-2 harmonics) arriving at each object's middle; the important lights
+//      its objects' outer penumbra can reach, found with the stencil) and upsampled along the
+//      room's surfaces (the pixels where that fails evaluate the lights whose map frustum reaches
+//      their 16x16 tile). The objects hide the indirect light as spheres seen from the receiver,
+//      with the radiance (order-2 harmonics) arriving at each object's middle; the important lights
 //      beyond the first N, which have no maps, are added to that radiance, so they are hidden
 //      too, only more blurred;
 //   4. composite: out = (1 - alpha) (photo - min(dL, photo)) + overlay, where photo is the
@@ -59,10 +59,11 @@ struct AugmentSettings {
   ShadingMode mode = ShadingMode::kAccurate;
   /// The photograph alone (objects and their shadows left out): the window's before/after.
   bool before = false;
-  /// Per light, the objects' shadow maps' size (each fitted around the objects): 256 gave the
-  /// armchair against Cycles -4.2 % on the object, 192 -4.5 %, 128 -6.0 % (its own shadows), at
-  /// about the same shadow error; 128 drew the 32-light maps in 10 ms instead of 22.
-  int shadow_resolution = 192;
+  /// Per light, the objects' shadow maps' size (each fitted around the objects' bounding
+  /// sphere): against Cycles, the armchair's object error -3.3 % at 192 and -3.8 % at 128 (its
+  /// own shadows), the sphere's shadow error 0.00252 and 0.00257; 128 drew the 32-light maps in
+  /// 14 ms instead of 24 (llvmpipe).
+  int shadow_resolution = 128;
   int samples = 4;  // multisampling of the overlay (1: off)
   /// The shadow layer's pixel in the view's pixels (1 to 8): the light lost in shadows is
   /// computed at 1 / scale of the view's resolution and upsampled along the room's surfaces,
@@ -147,8 +148,8 @@ class AugmentRenderer {
 
   uint32_t surface_program_ = 0, coverage_program_ = 0, object_program_ = 0, shadow_program_ = 0,
            light_loss_program_ = 0, light_loss_screen_program_ = 0, exact_program_ = 0,
-           upsample_program_ = 0, depth_program_ = 0, map_program_ = 0, panorama_program_ = 0,
-           empty_vao_ = 0;
+           upsample_program_ = 0, depth_program_ = 0, volume_depth_program_ = 0, map_program_ = 0,
+           panorama_program_ = 0, empty_vao_ = 0;
   uint32_t layered_map_program_ = 0;  // 0 where the driver cannot pick a layer per vertex
   bool layered_maps_ = true;
   uint32_t shadow_maps_ = 0, shadow_fbo_ = 0, shadow_buffer_ = 0;

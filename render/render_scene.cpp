@@ -423,6 +423,9 @@ Expected<std::unique_ptr<ObjectGpuMesh>> ObjectGpuMesh::upload(const ObjectMesh&
     gpu->bounds_min_ = glm::min(gpu->bounds_min_, p);
     gpu->bounds_max_ = glm::max(gpu->bounds_max_, p);
   }
+  std::vector<glm::vec3> drawn = mesh.positions;
+  drawn.insert(drawn.end(), proxy.positions.begin(), proxy.positions.end());
+  gpu->bounding_sphere_ = enclosingSphere(drawn);
   gpu->occluders_ = occluderSpheres(mesh, kMaxOccluders);
   double area = 0.0;
   glm::dvec3 albedo(0.0);
@@ -440,6 +443,56 @@ Expected<std::unique_ptr<ObjectGpuMesh>> ObjectGpuMesh::upload(const ObjectMesh&
   const std::string errors = takeGlErrors("GL");
   if (!errors.empty()) return Error{"object: cannot upload the mesh: " + errors};
   return gpu;
+}
+
+glm::vec4 enclosingSphere(const std::vector<glm::vec3>& points) {
+  if (points.empty()) return glm::vec4(0.0f);
+  const auto farthestFrom = [&](const glm::dvec3& from) {
+    size_t best = 0;
+    double best_d2 = -1.0;
+    for (size_t k = 0; k < points.size(); ++k) {
+      const glm::dvec3 d = glm::dvec3(points[k]) - from;
+      if (glm::dot(d, d) > best_d2) {
+        best_d2 = glm::dot(d, d);
+        best = k;
+      }
+    }
+    return glm::dvec3(points[best]);
+  };
+  const auto radiusAbout = [&](const glm::dvec3& centre) {
+    double r2 = 0.0;
+    for (const glm::vec3& p : points) {
+      const glm::dvec3 d = glm::dvec3(p) - centre;
+      r2 = std::max(r2, glm::dot(d, d));
+    }
+    return std::sqrt(r2);
+  };
+  // About the box's centre.
+  glm::dvec3 lo(points.front()), hi(points.front());
+  for (const glm::vec3& p : points) {
+    lo = glm::min(lo, glm::dvec3(p));
+    hi = glm::max(hi, glm::dvec3(p));
+  }
+  const glm::dvec3 box_centre = 0.5 * (lo + hi);
+  const double box_radius = radiusAbout(box_centre);
+  // Ritter's: the sphere on a far pair, grown over the points outside it.
+  const glm::dvec3 a = farthestFrom(glm::dvec3(points.front()));
+  const glm::dvec3 b = farthestFrom(a);
+  glm::dvec3 centre = 0.5 * (a + b);
+  double radius = 0.5 * glm::distance(a, b);
+  for (const glm::vec3& q : points) {
+    const glm::dvec3 p(q);
+    const double d = glm::distance(p, centre);
+    if (d <= radius) continue;
+    const double grown = 0.5 * (radius + d);
+    centre += (grown - radius) / d * (p - centre);
+    radius = grown;
+  }
+  // Rounding in the growth can leave a point a hair outside: the radius about the final centre.
+  radius = radiusAbout(centre);
+  const bool ritter = radius < box_radius;
+  const glm::dvec3 c = ritter ? centre : box_centre;
+  return glm::vec4(glm::vec3(c), static_cast<float>(ritter ? radius : box_radius));
 }
 
 std::vector<glm::vec4> occluderSpheres(const ObjectMesh& mesh, int clusters) {

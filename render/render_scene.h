@@ -143,9 +143,11 @@ class ObjectGpuMesh {
   uint32_t shadowVao() const { return shadow_vao_; }
   int shadowIndexCount() const { return shadow_index_count_; }
   double shadowProxyError() const { return shadow_proxy_error_m_; }
-  /// Bounds in the object frame, and the bounding sphere's centre and radius.
+  /// Bounds in the object frame, and a sphere around the mesh and its shadow proxy (xyz
+  /// centre, w radius; enclosingSphere): what the lights' shadow maps are fitted to.
   glm::vec3 boundsMin() const { return bounds_min_; }
   glm::vec3 boundsMax() const { return bounds_max_; }
+  glm::vec4 boundingSphere() const { return bounding_sphere_; }
   /// Spheres standing in for the object when it blocks the room's indirect light (object frame:
   /// xyz centre, w radius): its triangles in up to kMaxOccluders area-weighted clusters, each a
   /// sphere of the cluster's mean projected area (a quarter of its surface, Cauchy's formula
@@ -164,9 +166,16 @@ class ObjectGpuMesh {
   std::vector<Range> ranges_;
   std::vector<uint32_t> textures_;
   glm::vec3 bounds_min_{0.0f}, bounds_max_{0.0f};
+  glm::vec4 bounding_sphere_{0.0f};
   std::vector<glm::vec4> occluders_;
   glm::vec3 mean_albedo_{0.0f};
 };
+
+/// A sphere around every point (xyz centre, w radius; all zero without points): the smaller of
+/// the one about the points' box centre and Ritter's (a far pair's sphere, grown to take in each
+/// point outside it), whose radius is within about a fifth of the smallest sphere's. Exact for
+/// points on a sphere, and for a box's corners.
+glm::vec4 enclosingSphere(const std::vector<glm::vec3>& points);
 
 /// The occluder spheres of a mesh (ObjectGpuMesh::occluders): k-means of the triangles'
 /// centroids weighted by area, `clusters` at most; a cluster of area A becomes a sphere of

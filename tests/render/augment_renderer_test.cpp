@@ -59,7 +59,9 @@ RoomMesh testRoom() {
   return room;
 }
 
-Radiometry testRadiometry(int lights = 1) {
+// `lights` copies of one light at kLightCentre facing down, of `area` and kLightRadiance times
+// kLightArea / area (the same intensity).
+Radiometry testRadiometry(int lights = 1, float area = kLightArea) {
   Radiometry r;
   r.reflectance.materials.resize(5);
   for (int m : {0, 1, 2, 4})
@@ -68,7 +70,7 @@ Radiometry testRadiometry(int lights = 1) {
     ImportantLight l;
     l.centroid = glm::dvec3(kLightCentre);
     l.normal = glm::dvec3(0, 0, -1);
-    l.area_m2 = kLightArea;
+    l.area_m2 = area;
     l.flux = glm::dvec3(M_PI * kLightRadiance * kLightArea);
     r.lights.lights.push_back(l);
   }
@@ -102,10 +104,10 @@ class AugmentRendererTest : public ::testing::Test {
     renderer_ = std::make_unique<AugmentRenderer>();
   }
   // The scene rebuilt with `lights` copies of the one light (testRadiometry).
-  void useLights(int lights) {
+  void useLights(int lights, float area = kLightArea) {
     ProbePose pose;
     pose.centre_in_world = glm::dvec3(kProbe);
-    auto scene = RenderScene::build(*room_, testRadiometry(lights), uniformMap(), pose);
+    auto scene = RenderScene::build(*room_, testRadiometry(lights, area), uniformMap(), pose);
     ASSERT_TRUE(scene.ok()) << scene.error().message;
     scene_ = std::move(scene).value();
   }
@@ -204,6 +206,83 @@ TEST_F(AugmentRendererTest, SmallLightAndABoxGiveTheAnalyticShadowAndIrradiance)
   fast.mode = ShadingMode::kFast;
   const Image fast_image = panorama({o}, fast);
   EXPECT_NEAR(fast_image.at(tp.x, tp.y).x, 0.6f / float(M_PI) * kAllLight, 1e-3f);
+}
+
+// A light straight above an object: its frustum's far side lies under the floor, where the
+// floor's pixels, their depth pushed back by the polygon offset at a grazing angle, had lain
+// behind it and lost the shadow. The floor under the box is in its umbra.
+TEST_F(AugmentRendererTest, ALightStraightAboveAnObjectShadowsTheFloorUnderIt) {
+  const glm::vec3 at(kLightCentre.x, kLightCentre.y, 1.5f);  // a box on a (virtual) shelf
+  const AugmentObject o = place(box({0.5f, 0.5f, 0.5f}, glm::vec3(0.6f)), at);
+  const Image image = panorama({o});
+  const RenderLight light = scene_->lights()[0];
+  for (float x = -1.6f; x <= -1.1f; x += 0.1f) {
+    const glm::vec3 floor_point(x, 0.0f, 0.0f);
+    const glm::vec3 e = diskLightIrradiance(light, floor_point, {0, 0, 1});
+    const glm::ivec2 px = pixelOf(image, floor_point);
+    const float expected = kPhoto - kRho / float(M_PI) * e.x;
+    EXPECT_NEAR(image.at(px.x, px.y).x, expected, 0.01f * expected) << "floor x " << x;
+  }
+  if (HasFailure()) (void)writeExr(test::outputDir() / "straight_above.exr", image);
+}
+
+// A large light's outer penumbra reaches beyond the cone from the light's centre around the
+// object (where the shadow map is fitted): a floor point that sees the light's centre past a
+// sphere, but not all of its disk, loses the light of the part hidden, as a fine sum over the
+// disk gives it (soft shadows from 16 map taps: within a quarter of it).
+TEST_F(AugmentRendererTest, TheOuterPenumbraOfALargeLightReachesBeyondTheObjectsCone) {
+  const float area = 0.5f;  // a disk of radius 0.4 m
+  ASSERT_NO_FATAL_FAILURE(useLights(1, area));
+  const glm::vec3 centre(-1.5f, 0.0f, 1.5f);
+  const float radius = 0.3f;
+  // (makeSphereObject's sphere rests on its origin.)
+  const AugmentObject o =
+      place(makeSphereObject(radius, glm::vec3(0.6f), 64), centre - glm::vec3(0.0f, 0.0f, radius));
+  const Image image = panorama({o});
+  // The floor point at the centre of the panorama's pixel that shows (-0.7, 0, 0).
+  const glm::ivec2 px = pixelOf(image, {-0.7f, 0.0f, 0.0f});
+  const glm::vec3 dir = latlong::directionFromPixel(px.x, px.y, image.width, image.height);
+  const glm::vec3 floor_point = kProbe + dir * (-kProbe.z / dir.z);
+  // The line to the light's centre passes the sphere (7 cm from it): outside the map's cone.
+  const glm::vec3 to_centre = glm::normalize(kLightCentre - floor_point);
+  const glm::vec3 off = centre - floor_point;
+  const float miss = glm::length(off - glm::dot(off, to_centre) * to_centre) - radius;
+  ASSERT_GT(miss, 0.05f);
+  // The disk's irradiance at the point and the part the sphere hides, summed over a polar grid.
+  const RenderLight light = scene_->lights()[0];
+  const float disk = std::sqrt(area / float(M_PI));
+  const glm::vec3 n(0, 0, 1);
+  const auto hiddenFraction = [&](const glm::vec3& receiver) {
+    const glm::vec3 to_sphere = centre - receiver;
+    double all = 0.0, hidden = 0.0;
+    constexpr int kRings = 200, kSectors = 400;
+    for (int i = 0; i < kRings; ++i) {
+      for (int j = 0; j < kSectors; ++j) {
+        const float r = disk * std::sqrt((i + 0.5f) / kRings);  // equal areas
+        const float a = 2.0f * float(M_PI) * (j + 0.5f) / kSectors;
+        const glm::vec3 q = kLightCentre + glm::vec3(r * std::cos(a), r * std::sin(a), 0.0f);
+        const glm::vec3 d = q - receiver;
+        const float d2 = glm::dot(d, d);
+        // cos at the floor times cos at the light, over d^2
+        const double w = (d.z * d.z) / (d2 * d2);
+        all += w;
+        // The segment from the receiver to q against the sphere.
+        const glm::vec3 u = d / std::sqrt(d2);
+        const float t = glm::dot(to_sphere, u);
+        const glm::vec3 miss_q = to_sphere - t * u;
+        hidden += t > 0.0f && glm::dot(miss_q, miss_q) < radius * radius ? w : 0.0;
+      }
+    }
+    return static_cast<float>(hidden / all);
+  };
+  const float fraction = hiddenFraction(floor_point);
+  ASSERT_GT(fraction, 0.1f);
+  ASSERT_LT(fraction, 0.5f);
+  const float lost = kRho / float(M_PI) * diskLightIrradiance(light, floor_point, n).x * fraction;
+  EXPECT_NEAR(kPhoto - image.at(px.x, px.y).x, lost, 0.25f * lost)
+      << "the sphere hides " << fraction << " of the light's irradiance at floor point "
+      << floor_point.x << "," << floor_point.y;
+  if (HasFailure()) (void)writeExr(test::outputDir() / "outer_penumbra.exr", image);
 }
 
 // Whether the segment a-b passes through the axis-aligned box [lo, hi] (slab test).
@@ -577,6 +656,39 @@ TEST(DiskLight, IsZeroEdgeOnAndAtItsCentreAndFiniteNearIt) {
   EXPECT_NEAR(e.x, float(M_PI) * 10.0f * r2 / (1e-6f + r2), 1e-3f);
   // Behind it: nothing.
   EXPECT_EQ(diskLightIrradiance(light, {0, 0, 3.5f}, {0, 0, -1}), glm::vec3(0.0f));
+}
+
+// The sphere the shadow maps are fitted to: exact for points on a sphere and for a box's corners,
+// around every point of a cloud, never larger than the sphere about the cloud's box centre.
+TEST(EnclosingSphere, HoldsEveryPointAndIsExactWhereItCanBe) {
+  EXPECT_EQ(enclosingSphere({}), glm::vec4(0.0f));
+  EXPECT_EQ(enclosingSphere({{1, 2, 3}}), glm::vec4(1, 2, 3, 0));
+  const ObjectMesh sphere = makeSphereObject(0.25, glm::vec3(0.5f), 64);
+  const glm::vec4 s = enclosingSphere(sphere.positions);
+  EXPECT_NEAR(glm::distance(glm::vec3(s), glm::vec3(0, 0, 0.25f)), 0.0f, 1e-5f);
+  EXPECT_NEAR(s.w, 0.25f, 1e-5f);
+  std::vector<glm::vec3> corners;
+  for (int k = 0; k < 8; ++k) corners.emplace_back(k & 1 ? 2 : -2, k & 2 ? 1 : -1, k & 4 ? 3 : 0);
+  const glm::vec4 c = enclosingSphere(corners);
+  EXPECT_NEAR(c.w, 0.5f * std::sqrt(16.0f + 4.0f + 9.0f), 1e-5f);
+  // A chair-like cloud: a seat's corners and a back rising from one edge. The sphere about the
+  // box's centre reaches the box's far corners; Ritter's need not.
+  std::vector<glm::vec3> cloud;
+  uint32_t state = 12345u;
+  const auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<float>(state >> 8) / 16777216.0f;
+  };
+  for (int k = 0; k < 2000; ++k) cloud.emplace_back(next(), next(), 0.5f * next());
+  for (int k = 0; k < 500; ++k) cloud.emplace_back(next(), 0.1f * next(), 0.5f + next());
+  const glm::vec4 r = enclosingSphere(cloud);
+  float box_radius = 0.0f;
+  const glm::vec3 box_centre(0.5f, 0.5f, 0.75f);
+  for (const glm::vec3& p : cloud) {
+    EXPECT_LE(glm::distance(p, glm::vec3(r)), r.w * (1.0f + 1e-6f));
+    box_radius = std::max(box_radius, glm::distance(p, box_centre));
+  }
+  EXPECT_LE(r.w, box_radius * 1.001f);
 }
 
 // The cube faces' cameras are GL's cube-map faces (OpenGL 4.5, table 8.19): what a face draws at
