@@ -317,9 +317,10 @@ void main() { colour = vec4(1.0); }
 // The objects' colour, once per pixel of their box: diffuse from the volume (fast) or the volume
 // without the important lights plus every light with its visibility (accurate), glossy from the
 // photograph; times the pixel's coverage. A pixel its objects cover only off centre (an edge)
-// takes a covered neighbour's surface.
+// takes a covered neighbour's surface. A program for each mode (kFastShading, kAccurateShading):
+// llvmpipe runs a loop's body at least once even where its count is 0 for every pixel, and the
+// accurate mode's loop over the lights had cost the fast mode a tenth of its frame at 1280x720.
 constexpr const char* kShadeFragmentHead = R"glsl(#version 450 core
-layout(location = 6) uniform int accurate;
 layout(location = 7) uniform vec3 eye;
 layout(location = 8) uniform mat3 probe_from_world;
 layout(binding = 0) uniform sampler2D latlong;
@@ -330,6 +331,9 @@ layout(binding = 12) uniform sampler2D surface_specular;
 layout(binding = 13) uniform sampler2D coverage;
 layout(location = 0) out vec4 colour;
 )glsl";
+
+constexpr const char* kFastShading = "#define ACCURATE 0\n";
+constexpr const char* kAccurateShading = "#define ACCURATE 1\n";
 
 constexpr const char* kShadeFragmentMain = R"glsl(
 vec3 environment(vec3 dir_world, float lod) {
@@ -364,14 +368,18 @@ void main() {
     vec3 n = normalize(nr.xyz);
     vec3 v = normalize(eye - world);
     // Fast: all the volume's light. Accurate: the volume without the important lights, and each
-    // of them with its visibility (light_count is 0 when fast).
-    vec3 e = volumeIrradiance(world, n, accurate != 0 ? 1 : 0);
+    // of them with its visibility.
+#if ACCURATE
+    vec3 e = volumeIrradiance(world, n, 1);
     vec3 p = world + ab.w * n;
     for (int i = 0; i < light_count; ++i) {
       vec3 ei = lightIrradiance(i, world, n);
       if (ei == vec3(0.0)) continue;
       e += ei * realVisibility(i, p, n) * (1.0 - objectOcclusion(i, p, ab.w));
     }
+#else
+    vec3 e = volumeIrradiance(world, n, 0);
+#endif
     vec3 c = ab.rgb / kPi * e;
     for (int g = 0; g < (any(greaterThan(specular, vec3(0.0))) ? 1 : 0); ++g) {
       float levels = float(textureQueryLevels(latlong));
@@ -435,8 +443,11 @@ vec3 lostIndirect(vec3 at, vec3 p, vec3 n) {
   // sin^2(alpha) cos), less the indirect light they send back; only from objects that see the
   // receiver. Beyond about 30 radii a sphere hides under 0.1 % of the sky: left out. Beyond
   // three of its bounding radii an object's spheres are summed as one (their sum's error there
-  // is second order in the object's size over the distance).
-  for (int o = 0; o < occluding_count; ++o) {
+  // is second order in the object's size over the distance). A loop tested at its end: llvmpipe
+  // runs a loop's body once more than its count, where every pixel leaves it at its head.
+  int o = 0;
+  do {
+    if (o >= occluding_count) break;
     vec3 db = occluding[o].bound.xyz - at;
     bool near = dot(db, db) < 9.0 * occluding[o].bound.w * occluding[o].bound.w;
     float weight = 0.0;  // sum of sin^2 cos over what the object hides
@@ -454,7 +465,7 @@ vec3 lostIndirect(vec3 at, vec3 p, vec3 n) {
       if (!(dist > 0.0 && dist <= seen.r + 0.03 + 0.02 * dist)) continue;
       lost += seen.gba * kPi * weight;
     }
-  }
+  } while (++o < occluding_count);
   return lost;
 }
 
@@ -859,10 +870,10 @@ glm::vec3 anyPerpendicular(const glm::vec3& w) {
 
 // Uniform locations shared by the scene programs.
 constexpr GLint kClipFromWorld = 0, kWorldFromModel = 1, kDiffuse = 2, kSpecular = 3,
-                kRoughness = 4, kTextured = 5, kAccurate = 6, kEye = 7, kProbeFromWorld = 8,
-                kSelfBias = 9, kToCoarse = 10, kLightCount = 20, kShadowCount = 21,
-                kVolumeSize = 22, kVolumeOrigin = 23, kVolumeSpacing = 24, kOccludingCount = 25,
-                kHardShadows = 26, kTileFromPixel = 27, kTileGrid = 28, kLight = 29;
+                kRoughness = 4, kTextured = 5, kEye = 7, kProbeFromWorld = 8, kSelfBias = 9,
+                kToCoarse = 10, kLightCount = 20, kShadowCount = 21, kVolumeSize = 22,
+                kVolumeOrigin = 23, kVolumeSpacing = 24, kOccludingCount = 25, kHardShadows = 26,
+                kTileFromPixel = 27, kTileGrid = 28, kLight = 29;
 
 /// The light tiles' size, view pixels (AugmentRenderer::lightTiles, kCommonGlsl's light_tiles).
 constexpr int kLightTile = 16;
@@ -1024,9 +1035,12 @@ struct AugmentRenderer::Targets {
 AugmentRenderer::AugmentRenderer() {
   surface_program_ = gl::linkProgram("AugmentSurfaces", kSceneVertex, kSurfaceFragment);
   coverage_program_ = gl::linkProgram("AugmentCoverage", kSceneVertex, kCoverageFragment);
-  object_program_ =
-      gl::linkProgram("AugmentObjects", gl::kFullScreenTriangleVertex,
-                      join(kShadeFragmentHead, kCommonGlsl, kShadeFragmentMain).c_str());
+  fast_object_program_ = gl::linkProgram(
+      "AugmentObjectsFast", gl::kFullScreenTriangleVertex,
+      join(kShadeFragmentHead, kFastShading, kCommonGlsl, kShadeFragmentMain).c_str());
+  accurate_object_program_ = gl::linkProgram(
+      "AugmentObjectsAccurate", gl::kFullScreenTriangleVertex,
+      join(kShadeFragmentHead, kAccurateShading, kCommonGlsl, kShadeFragmentMain).c_str());
   shadow_program_ = gl::linkProgram(
       "AugmentShadows", kSceneVertex,
       join(kShadowFragmentHead, kCommonGlsl, kLostLightGlsl, kShadowFragmentMain).c_str());
@@ -1080,10 +1094,11 @@ AugmentRenderer::AugmentRenderer() {
 }
 
 AugmentRenderer::~AugmentRenderer() {
-  for (GLuint p : {surface_program_, coverage_program_, object_program_, shadow_program_,
-                   light_loss_program_, light_loss_screen_program_, exact_program_,
-                   upsample_program_, depth_program_, volume_depth_program_, map_program_,
-                   layered_map_program_, panorama_program_, hidden_program_}) {
+  for (GLuint p :
+       {surface_program_, coverage_program_, fast_object_program_, accurate_object_program_,
+        shadow_program_, light_loss_program_, light_loss_screen_program_, exact_program_,
+        upsample_program_, depth_program_, volume_depth_program_, map_program_,
+        layered_map_program_, panorama_program_, hidden_program_}) {
     glDeleteProgram(p);
   }
   glDeleteFramebuffers(1, &hidden_fbo_);
@@ -1483,11 +1498,12 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
                          box.z, box.w, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   // The colour.
   const int light_count = settings.mode == ShadingMode::kAccurate ? scene.lightCount() : 0;
-  bindCommon(scene, object_program_, light_count, shadow_count, settings.soft_shadows);
-  glUseProgram(object_program_);
-  glProgramUniform1i(object_program_, kAccurate, settings.mode == ShadingMode::kAccurate ? 1 : 0);
-  glProgramUniform3fv(object_program_, kEye, 1, &eye[0]);
-  glProgramUniformMatrix3fv(object_program_, kProbeFromWorld, 1, GL_FALSE, &probe_from_world[0][0]);
+  const GLuint object_program =
+      settings.mode == ShadingMode::kAccurate ? accurate_object_program_ : fast_object_program_;
+  bindCommon(scene, object_program, light_count, shadow_count, settings.soft_shadows);
+  glUseProgram(object_program);
+  glProgramUniform3fv(object_program, kEye, 1, &eye[0]);
+  glProgramUniformMatrix3fv(object_program, kProbeFromWorld, 1, GL_FALSE, &probe_from_world[0][0]);
   for (int k = 0; k < 4; ++k) glBindTextureUnit(9 + k, t.surfaces[k]);
   glBindTextureUnit(13, t.coverage);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, overlay_fbo);

@@ -512,19 +512,14 @@ std::vector<glm::vec4> occluderSpheres(const ObjectMesh& mesh, int clusters) {
   }
   std::vector<glm::vec4> out;
   if (tris.empty()) return out;
-  // A compact object (a sphere, a cube-like chair) is one sphere: when the sphere of its area is
+  // A compact object (a sphere, a ball-like chair) is one sphere: when the sphere of its area is
   // nearly its bounding sphere, more clusters only move the occlusion onto its surface.
   double total_area = 0.0;
-  glm::dvec3 lo(tris.front().centre), hi(tris.front().centre);
-  for (const glm::vec3& p : mesh.positions) {
-    lo = glm::min(lo, glm::dvec3(p));
-    hi = glm::max(hi, glm::dvec3(p));
-  }
   for (const Tri& t : tris) total_area += t.area;
   const double area_radius = std::sqrt(total_area / (4.0 * M_PI));
-  const double bounding_radius = 0.5 * glm::length(hi - lo);
-  if (bounding_radius <= 1.1 * area_radius) {
-    return {glm::vec4(glm::vec3(0.5 * (lo + hi)), static_cast<float>(area_radius))};
+  const glm::vec4 bounding = enclosingSphere(mesh.positions);
+  if (bounding.w <= 1.1 * area_radius) {
+    return {glm::vec4(glm::vec3(bounding), static_cast<float>(area_radius))};
   }
   const int k = std::clamp(clusters, 1, static_cast<int>(tris.size()));
   // Seeds spread through the triangles in file order (deterministic), then Lloyd iterations.

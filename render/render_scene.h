@@ -179,7 +179,8 @@ glm::vec4 enclosingSphere(const std::vector<glm::vec3>& points);
 
 /// The occluder spheres of a mesh (ObjectGpuMesh::occluders): k-means of the triangles'
 /// centroids weighted by area, `clusters` at most; a cluster of area A becomes a sphere of
-/// radius sqrt(A / (4 pi)) at its centroid.
+/// radius sqrt(A / (4 pi)) at its centroid. A compact mesh, whose enclosing sphere is within 1.1
+/// of the sphere of its area (a ball), is that one sphere.
 std::vector<glm::vec4> occluderSpheres(const ObjectMesh& mesh, int clusters);
 
 }  // namespace relume

@@ -691,6 +691,17 @@ TEST(EnclosingSphere, HoldsEveryPointAndIsExactWhereItCanBe) {
   EXPECT_LE(r.w, box_radius * 1.001f);
 }
 
+// A ball hides the indirect light as the one sphere it is; a box, less compact, as clusters.
+TEST(OccluderSpheres, ABallIsOneSphereAndABoxIsClusters) {
+  const std::vector<glm::vec4> ball =
+      occluderSpheres(makeSphereObject(0.25, glm::vec3(0.5f), 64), 16);
+  ASSERT_EQ(ball.size(), 1u);
+  EXPECT_NEAR(glm::distance(glm::vec3(ball[0]), glm::vec3(0, 0, 0.25f)), 0.0f, 1e-5f);
+  EXPECT_NEAR(ball[0].w, 0.25f, 1e-3f);  // the 64-segment sphere's area is a hair under 4 pi r^2
+  const ObjectMesh box = makeBoxObject(glm::dvec3(1.0, 0.5, 0.25), glm::vec3(0.5f));
+  EXPECT_GT(occluderSpheres(box, 16).size(), 1u);
+}
+
 // The cube faces' cameras are GL's cube-map faces (OpenGL 4.5, table 8.19): what a face draws at
 // its normalised device x, y is what a lookup along forward + x right + y up reads, the texel at
 // s = x, t = y (the object views' distances and their hidden light share this).
