@@ -372,11 +372,20 @@ void main() {
 #if ACCURATE
     vec3 e = volumeIrradiance(world, n, 1);
     vec3 p = world + ab.w * n;
-    for (int i = 0; i < light_count; ++i) {
+    // The lights with maps, then the others, without a map to read (llvmpipe would read it for
+    // them too); loops tested at their ends (see lostIndirect).
+    int i = 0, mapped = min(shadow_count, light_count);
+    do {
+      if (i >= mapped) break;
       vec3 ei = lightIrradiance(i, world, n);
       if (ei == vec3(0.0)) continue;
-      e += ei * realVisibility(i, p, n) * (1.0 - objectOcclusion(i, p, ab.w));
-    }
+      float blocked = mapOcclusion(shadow_maps[i], lights[i].normal.xyz, float(i), p, ab.w);
+      e += ei * realVisibility(i, p, n) * (1.0 - blocked);
+    } while (++i < mapped);
+    do {
+      if (i >= light_count) break;
+      e += lightIrradiance(i, world, n) * realVisibility(i, p, n);
+    } while (++i < light_count);
 #else
     vec3 e = volumeIrradiance(world, n, 0);
 #endif
