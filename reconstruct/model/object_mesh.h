@@ -122,7 +122,10 @@ ObjectMesh makeBoxObject(glm::dvec3 size_m, glm::vec3 albedo);
 void updateObjectBounds(ObjectMesh& mesh);
 
 struct ShadowProxyOptions {
-  double tolerance_fraction = 0.002;  // of the bounding box's diagonal
+  // Of the bounding box's diagonal: about a texel of render mode's shadow maps (128 a side around
+  // the object's bounding sphere). 0.2 % drew a ball's maps twice as slowly for the same error
+  // against Cycles; 1 % made the ball's shadow error 3 % worse.
+  double tolerance_fraction = 0.005;
   int max_triangles = 10000;          // beyond the tolerance, when more remain within it
 };
 

@@ -38,7 +38,8 @@ TEST(ShadowProxy, ASphereIsDecimatedWithinItsTolerance) {
   const double r = 0.3;
   const ObjectMesh sphere = makeSphereObject(r, glm::vec3(0.5f), 64);
   const ShadowProxy proxy = makeShadowProxy(sphere);
-  const double tolerance = 0.002 * glm::length(glm::dvec3(sphere.bounds_max - sphere.bounds_min));
+  const double tolerance = ShadowProxyOptions{}.tolerance_fraction *
+                           glm::length(glm::dvec3(sphere.bounds_max - sphere.bounds_min));
   EXPECT_DOUBLE_EQ(proxy.error_m, tolerance);
   EXPECT_LT(proxy.triangles.size(), sphere.triangles.size() / 2)
       << "from " << sphere.triangles.size();
@@ -120,7 +121,8 @@ TEST(ShadowProxy, TheTriangleCapIsReachedBeyondTheToleranceWithItsError) {
   ShadowProxyOptions options;
   options.max_triangles = 100;
   const ShadowProxy proxy = makeShadowProxy(sphere, options);
-  const double tolerance = 0.002 * glm::length(glm::dvec3(sphere.bounds_max - sphere.bounds_min));
+  const double tolerance = ShadowProxyOptions{}.tolerance_fraction *
+                           glm::length(glm::dvec3(sphere.bounds_max - sphere.bounds_min));
   EXPECT_LE(proxy.triangles.size(), 100u);
   EXPECT_GT(proxy.triangles.size(), 50u);
   EXPECT_GT(proxy.error_m, tolerance);
