@@ -172,7 +172,7 @@ float mapOcclusion(ShadowMap map, vec3 light_normal, float layer, vec3 p, float 
   float cos_l = dot(light_normal, from_light) * inversesqrt(max(dot(from_light, from_light), 1e-12));
   float radius = map.params.z * sqrt(clamp(cos_l, 0.05, 1.0));
   // Hard: the light a point at its centre, one tap (the straightforward method's shadows).
-  for (int k = 0; k < hard_shadows; ++k) {
+  if (hard_shadows != 0) {
     return textureLod(object_shadows, vec3(uv, layer), 0.0).r < limit ? 1.0 : 0.0;
   }
   mat2 rot = diskRotation();
@@ -213,9 +213,8 @@ float mapOcclusion(ShadowMap map, vec3 light_normal, float layer, vec3 p, float 
   return blocked / 16.0;
 }
 
-// The same for light i of the scene's. A light without a map returns first: the test is the
-// same for every pixel, so llvmpipe skips the rest (it runs both sides of a test that differs
-// between the pixels).
+// The same for light i of the scene's (0 for a light without a map; llvmpipe reads its map all
+// the same: it skips neither side of an if, nor the first run of a loop's body).
 float objectOcclusion(int i, vec3 p, float bias) {
   if (i >= shadow_count) return 0.0;
   return mapOcclusion(shadow_maps[i], lights[i].normal.xyz, float(i), p, bias);
@@ -297,10 +296,11 @@ void main() {
   vec3 n = normalize(world_normal);
   if (dot(n, eye - world) < 0.0) n = -n;  // open meshes and the inside of an object: both sides
   vec3 albedo = diffuse;
-  // A texture replaces the MTL's Kd (object_mesh.h), as the furniture's own program shows it. In
-  // a loop, not an if: llvmpipe runs both sides of an if for its whole block of pixels, texture
-  // reads included, but skips a loop no pixel enters.
-  for (int t = 0; t < textured; ++t) albedo = texture(albedo_map, vec2(extra.x, 1.0 - extra.y)).rgb;
+  // A texture replaces the MTL's Kd (object_mesh.h), as the furniture's own program shows it.
+  // (Optional work in an if, not a loop: llvmpipe runs an if's both sides for every block of
+  // pixels, but a loop's body once more than the most any of its pixels needs, at least once;
+  // a loop saves work only where most blocks need none of its several turns.)
+  if (textured != 0) albedo = texture(albedo_map, vec2(extra.x, 1.0 - extra.y)).rgb;
   surface_position = vec4(world, 1.0);
   surface_normal = vec4(n, roughness);
   surface_albedo = vec4(albedo, self_bias);
@@ -350,7 +350,7 @@ void main() {
   vec4 position = texelFetch(surface_position, q, 0);
   const ivec2 kNeighbours[4] = ivec2[](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
   ivec2 last = textureSize(surface_position, 0) - 1;
-  // (Optional work in loops, not ifs: see kSurfaceFragment.)
+  // (A loop, of which most blocks need no turn: see kSurfaceFragment.)
   for (int k = 0; k < (position.w == 0.0 && covered > 0.0 ? 4 : 0); ++k) {
     ivec2 next = clamp(q + kNeighbours[k], ivec2(0), last);
     vec4 p = texelFetch(surface_position, next, 0);
@@ -360,7 +360,7 @@ void main() {
     }
   }
   colour = vec4(0.0);
-  for (int once = 0; once < (position.w > 0.0 && covered > 0.0 ? 1 : 0); ++once) {
+  if (position.w > 0.0 && covered > 0.0) {
     vec3 world = position.xyz;
     vec4 nr = texelFetch(surface_normal, at, 0);
     vec4 ab = texelFetch(surface_albedo, at, 0);
@@ -390,7 +390,7 @@ void main() {
     vec3 e = volumeIrradiance(world, n, 0);
 #endif
     vec3 c = ab.rgb / kPi * e;
-    for (int g = 0; g < (any(greaterThan(specular, vec3(0.0))) ? 1 : 0); ++g) {
+    if (any(greaterThan(specular, vec3(0.0)))) {
       float levels = float(textureQueryLevels(latlong));
       c += specular * environment(reflect(-v, n), nr.w * (levels - 1.0));
     }
@@ -465,14 +465,12 @@ vec3 lostIndirect(vec3 at, vec3 p, vec3 n) {
     int last = near ? first + occluding[o].spheres.y : first;
     for (int j = first; j < last; ++j) weight += sphereWeight(occluders[j], at, n);
     if (!near) weight = sphereWeight(occluding[o].far_sphere, at, n);
-    // Whether the object sees the receiver, and what it hides there: once, where it hides
-    // something (a loop the other pixels do not enter).
-    for (int k = 0; k < (weight > 0.0 ? 1 : 0); ++k) {
+    // Whether the object sees the receiver, and what it hides there.
+    if (weight > 0.0) {
       vec3 from_object = p - occluding[o].eye.xyz;
       float dist = length(from_object);
       vec4 seen = texture(object_views, vec4(from_object, float(o)));
-      if (!(dist > 0.0 && dist <= seen.r + 0.03 + 0.02 * dist)) continue;
-      lost += seen.gba * kPi * weight;
+      if (dist > 0.0 && dist <= seen.r + 0.03 + 0.02 * dist) lost += seen.gba * kPi * weight;
     }
   } while (++o < occluding_count);
   return lost;
