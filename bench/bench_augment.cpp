@@ -111,7 +111,8 @@ bool renderCycles(const fs::path& source, const fs::path& work, int samples, Ima
   const fs::path out = work / ("cycles-" + std::to_string(samples));
   fs::create_directories(out);
   // The script renders only the sphere when the other renders are there to reuse: a copy of the
-  // committed fixtures.
+  // committed fixtures, less the sphere's render, so that a failed render cannot pass for the
+  // fixture's.
   const fs::path fixtures = source / "tests" / "fixtures" / "blender" / "augment";
   std::error_code ec;
   for (const fs::directory_entry& file : fs::directory_iterator(fixtures, ec)) {
@@ -120,12 +121,15 @@ bool renderCycles(const fs::path& source, const fs::path& work, int samples, Ima
     if (ec) return false;
   }
   if (ec) return false;
-  const std::string command =
-      "cd '" + source.string() +
-      "' && blender -b --factory-startup -P tools/blender/make_augmentation_fixtures.py -- "
-      "--out '" +
-      out.string() + "' --samples " + std::to_string(samples) +
-      " --mask-samples 1 --only sphere > '" + (out / "blender.log").string() + "' 2>&1";
+  fs::remove(out / "sphere.exr", ec);
+  // --python-exit-code: a failing script (a missing module) fails the command.
+  const std::string command = "cd '" + source.string() +
+                              "' && blender -b --factory-startup --python-exit-code 1 "
+                              "-P tools/blender/make_augmentation_fixtures.py -- "
+                              "--out '" +
+                              out.string() + "' --samples " + std::to_string(samples) +
+                              " --mask-samples 1 --only sphere > '" +
+                              (out / "blender.log").string() + "' 2>&1";
   if (std::system(command.c_str()) != 0) return false;
   std::ifstream in(out / "truth.json");
   if (!in) return false;

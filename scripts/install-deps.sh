@@ -14,7 +14,8 @@ packages=(
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth xdotool x11-utils imagemagick pfstools
 )
-if [[ "${1:-}" == "--with-blender" ]]; then packages+=(blender); fi
+# The fixtures' Blender scripts import numpy, which Debian's blender does not bring.
+if [[ "${1:-}" == "--with-blender" ]]; then packages+=(blender python3-numpy); fi
 
 missing=()
 for p in "${packages[@]}"; do
