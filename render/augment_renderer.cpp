@@ -1271,10 +1271,10 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     const glm::vec3 side = anyPerpendicular(forward);
     const glm::mat4 view = glm::lookAt(eye, eye + forward, side);
     const glm::mat4 projection = glm::perspective(2.0f * std::atan(tan_half), 1.0f, near, far);
-    // The part of the map's frustum the room can hold (lightTiles): up to just beyond the room's
-    // farthest corner along the axis. (Not at it: for a light straight above the objects that
-    // is the floor's plane, and a far face there, no farther than the floor, marked none of the
-    // floor's pixels for the light's pass.)
+    // The part of the map's frustum the room can hold (lightTiles): up to a little beyond the
+    // room's farthest corner along the axis. (For a light straight above the objects that corner
+    // is in the floor's plane; what keeps the floor's pixels marked there is the far face drawn at
+    // the far plane's depth, kVolumeVertex: the margin alone had not.)
     float deepest = near;
     for (int corner = 0; corner < 8; ++corner) {
       const glm::vec3 c = boxCorner(scene.boundsMin(), scene.boundsMax(), corner);

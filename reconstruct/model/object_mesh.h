@@ -126,7 +126,7 @@ struct ShadowProxyOptions {
   // the object's bounding sphere). 0.2 % drew a ball's maps twice as slowly for the same error
   // against Cycles; 1 % made the ball's shadow error 3 % worse.
   double tolerance_fraction = 0.005;
-  int max_triangles = 10000;          // beyond the tolerance, when more remain within it
+  int max_triangles = 10000;  // beyond the tolerance, when more remain within it
 };
 
 ShadowProxy makeShadowProxy(const ObjectMesh& mesh, const ShadowProxyOptions& options = {});
