@@ -25,7 +25,9 @@ namespace {
 // coarsest level there (a blurred "hole" at the pole). Up to the anisotropy the sampler
 // supports (max_stretch) the true footprint is kept and filtered anisotropically; beyond it
 // the footprint is capped so the LOD follows the angular size of the pixel.
-constexpr const char* kFragmentShader = R"glsl(#version 450 core
+// FROM_CACHE 1: the photograph's view was drawn before into the `cached` texture (linear, the
+// same numbers), and this pass composites and tone maps it.
+constexpr const char* kFragmentShader = R"glsl(
 layout(location = 0) uniform mat3 probe_from_view;
 layout(location = 1) uniform vec4 viewport;      // origin x, y; width, height in pixels
 layout(location = 2) uniform float focal;        // focal length in pixels
@@ -38,6 +40,7 @@ layout(location = 8) uniform int layers_on;       // ViewLayers given
 layout(binding = 0) uniform sampler2D latlong;
 layout(binding = 1) uniform sampler2D overlay;
 layout(binding = 2) uniform sampler2D shadow;
+layout(binding = 3) uniform sampler2D cached;
 layout(location = 0) out vec4 colour;
 
 const float kInvTwoPi = 0.15915494309189535;
@@ -47,6 +50,9 @@ void main() {
   // gl_FragCoord has y up; ViewCamera's pixel y points down, so its (0.5*H - y) is ours
   // (y - 0.5*H).
   vec2 p = gl_FragCoord.xy - viewport.xy;
+#if FROM_CACHE
+  vec3 c = texelFetch(cached, ivec2(p), 0).rgb;
+#else
   vec3 d = probe_from_view * vec3(p.x - 0.5 * viewport.z, p.y - 0.5 * viewport.w, -focal);
   float h2 = d.x * d.x + d.y * d.y;
   float r2 = h2 + d.z * d.z;
@@ -68,6 +74,7 @@ void main() {
   vec2 grad_y = vec2((d.y * ey.x - d.x * ey.y) * u_scale,
                      (h2 * ey.z - d.z * (d.x * ey.x + d.y * ey.y)) * v_scale);
   vec3 c = textureGrad(latlong, uv, grad_x, grad_y).rgb;
+#endif
   if (layers_on != 0) {
     // Render mode (panorama_renderer.h ViewLayers): where nothing changed this is c exactly.
     ivec2 q = ivec2(p);
@@ -118,7 +125,13 @@ float supportedAnisotropy() {
 }  // namespace
 
 PanoramaRenderer::PanoramaRenderer() {
-  program_ = gl::linkProgram("PanoramaRenderer", gl::kFullScreenTriangleVertex, kFragmentShader);
+  const std::string direct =
+      std::string("#version 450 core\n#define FROM_CACHE 0\n") + kFragmentShader;
+  const std::string cached =
+      std::string("#version 450 core\n#define FROM_CACHE 1\n") + kFragmentShader;
+  program_ = gl::linkProgram("PanoramaRenderer", gl::kFullScreenTriangleVertex, direct.c_str());
+  cached_program_ =
+      gl::linkProgram("PanoramaRendererCached", gl::kFullScreenTriangleVertex, cached.c_str());
   glCreateVertexArrays(1, &vao_);
   // Warm-up: the first draw with a new program compiles its code on llvmpipe (75-310 ms,
   // DESIGN.md section 6); draw one pixel now so the first real frame is not slow.
@@ -139,7 +152,12 @@ PanoramaRenderer::PanoramaRenderer() {
   texture_ = texture;
   env_width_ = env_height_ = 1;
   draw(PanoramaView{}, 1, 1);
+  draw(PanoramaView{}, 1, 1);  // the same view again: the kept view's program
   glFinish();
+  glDeleteTextures(1, &cache_);
+  glDeleteFramebuffers(1, &cache_fbo_);
+  cache_ = cache_fbo_ = 0;
+  cache_key_ = last_key_ = ViewKey{};
   texture_ = 0;
   env_width_ = env_height_ = 0;
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(previous_framebuffer));
@@ -152,8 +170,11 @@ PanoramaRenderer::PanoramaRenderer() {
 
 PanoramaRenderer::~PanoramaRenderer() {
   glDeleteTextures(1, &texture_);
+  glDeleteTextures(1, &cache_);
+  glDeleteFramebuffers(1, &cache_fbo_);
   glDeleteVertexArrays(1, &vao_);
   glDeleteProgram(program_);
+  glDeleteProgram(cached_program_);
 }
 
 Status PanoramaRenderer::setEnvironment(const Image& latlong) {
@@ -165,7 +186,47 @@ Status PanoramaRenderer::setEnvironment(const Image& latlong) {
   texture_ = *texture;
   env_width_ = latlong.width;
   env_height_ = latlong.height;
+  ++environment_;
   return Status::success();
+}
+
+void PanoramaRenderer::setView(GLuint program, const PanoramaView& view, int width, int height,
+                               glm::ivec2 origin) const {
+  const glm::mat3 probe_from_view = view.camera.probeFromView();
+  glProgramUniformMatrix3fv(program, kProbeFromView, 1, GL_FALSE, &probe_from_view[0][0]);
+  glProgramUniform4f(program, kViewport, static_cast<float>(origin.x), static_cast<float>(origin.y),
+                     static_cast<float>(width), static_cast<float>(height));
+  glProgramUniform1f(program, kFocal, view.camera.focalPixels(height));
+  GLfloat anisotropy = 1.0f;
+  glGetTextureParameterfv(texture_, GL_TEXTURE_MAX_ANISOTROPY, &anisotropy);
+  glProgramUniform1f(program, kMaxStretch, std::max(anisotropy, 1.0f));
+}
+
+void PanoramaRenderer::fillCache(const PanoramaView& view, const ViewKey& key) const {
+  if (cache_ == 0 || cache_key_.width != key.width || cache_key_.height != key.height) {
+    glDeleteTextures(1, &cache_);
+    glDeleteFramebuffers(1, &cache_fbo_);
+    glCreateTextures(GL_TEXTURE_2D, 1, &cache_);
+    glTextureStorage2D(cache_, 1, GL_RGBA32F, key.width, key.height);
+    glCreateFramebuffers(1, &cache_fbo_);
+    glNamedFramebufferTexture(cache_fbo_, GL_COLOR_ATTACHMENT0, cache_, 0);
+  }
+  GLint previous_framebuffer = 0, previous_viewport[4] = {0, 0, 0, 0};
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous_framebuffer);
+  glGetIntegerv(GL_VIEWPORT, previous_viewport);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, cache_fbo_);
+  glViewport(0, 0, key.width, key.height);
+  setView(program_, view, key.width, key.height, glm::ivec2(0));
+  glProgramUniform1i(program_, kToneMapOn, 0);
+  glProgramUniform1i(program_, kLayersOn, 0);
+  glUseProgram(program_);
+  glBindTextureUnit(0, texture_);
+  glBindVertexArray(vao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(previous_framebuffer));
+  glViewport(previous_viewport[0], previous_viewport[1], previous_viewport[2],
+             previous_viewport[3]);
+  cache_key_ = key;
 }
 
 void PanoramaRenderer::draw(const PanoramaView& view, int width, int height,
@@ -176,37 +237,45 @@ void PanoramaRenderer::draw(const PanoramaView& view, int width, int height,
   GLint viewport[4] = {0, 0, 0, 0};
   glGetIntegerv(GL_VIEWPORT, viewport);
 
-  const glm::mat3 probe_from_view = view.camera.probeFromView();
-  glProgramUniformMatrix3fv(program_, kProbeFromView, 1, GL_FALSE, &probe_from_view[0][0]);
-  glProgramUniform4f(program_, kViewport, static_cast<float>(viewport[0]),
-                     static_cast<float>(viewport[1]), static_cast<float>(width),
-                     static_cast<float>(height));
-  glProgramUniform1f(program_, kFocal, view.camera.focalPixels(height));
-  GLfloat anisotropy = 1.0f;
-  glGetTextureParameterfv(texture_, GL_TEXTURE_MAX_ANISOTROPY, &anisotropy);
-  glProgramUniform1f(program_, kMaxStretch, std::max(anisotropy, 1.0f));
-
-  // The same numbers toneMapChannel uses (reconstruct/base/tonemap.cpp).
-  const ToneMap& tone = view.tone;
-  glProgramUniform1i(program_, kToneMapOn, view.tone_map ? 1 : 0);
-  glProgramUniform1f(program_, kExposure, std::exp2(tone.exposure_stops));
-  if (tone.srgb) {
-    glProgramUniform4f(program_, kCurve, 0.0031308f, 12.92f, 1.055f, 1.0f / 2.4f);
-    glProgramUniform1f(program_, kCurveOffset, 0.055f);
-  } else {
-    // x <= 0 takes the linear branch with slope 0: pow(0, p) is undefined in GLSL.
-    glProgramUniform4f(program_, kCurve, 0.0f, 0.0f, 1.0f, 1.0f / std::max(tone.gamma, 1e-3f));
-    glProgramUniform1f(program_, kCurveOffset, 0.0f);
-  }
-
   // A background pass: it covers every pixel, so it neither tests nor writes depth, and it
   // replaces colour rather than blending.
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
-  glUseProgram(program_);
-  glProgramUniform1i(program_, kLayersOn, layers.empty() ? 0 : 1);
+
+  // The photograph's view: kept from the previous draw of the same view, or sampled now.
+  const ViewKey key{view.camera, width, height, environment_};
+  const bool keep = key == last_key_ &&
+                    static_cast<int64_t>(width) * static_cast<int64_t>(height) <= kMaxCachedPixels;
+  last_key_ = key;
+  if (keep && !(cache_key_ == key)) fillCache(view, key);
+  last_cached_ = keep;
+  const GLuint program = keep ? cached_program_ : program_;
+  if (keep) {
+    // (The kept view's program reads only its pixel: the view's other uniforms are not in it.)
+    glProgramUniform4f(program, kViewport, static_cast<float>(viewport[0]),
+                       static_cast<float>(viewport[1]), static_cast<float>(width),
+                       static_cast<float>(height));
+  } else {
+    setView(program, view, width, height, glm::ivec2(viewport[0], viewport[1]));
+  }
+
+  // The same numbers toneMapChannel uses (reconstruct/base/tonemap.cpp).
+  const ToneMap& tone = view.tone;
+  glProgramUniform1i(program, kToneMapOn, view.tone_map ? 1 : 0);
+  glProgramUniform1f(program, kExposure, std::exp2(tone.exposure_stops));
+  if (tone.srgb) {
+    glProgramUniform4f(program, kCurve, 0.0031308f, 12.92f, 1.055f, 1.0f / 2.4f);
+    glProgramUniform1f(program, kCurveOffset, 0.055f);
+  } else {
+    // x <= 0 takes the linear branch with slope 0: pow(0, p) is undefined in GLSL.
+    glProgramUniform4f(program, kCurve, 0.0f, 0.0f, 1.0f, 1.0f / std::max(tone.gamma, 1e-3f));
+    glProgramUniform1f(program, kCurveOffset, 0.0f);
+  }
+  glProgramUniform1i(program, kLayersOn, layers.empty() ? 0 : 1);
+  glUseProgram(program);
   glBindTextureUnit(0, texture_);
+  if (keep) glBindTextureUnit(3, cache_);
   if (!layers.empty()) {
     glBindTextureUnit(1, layers.overlay);
     glBindTextureUnit(2, layers.shadow);

@@ -5,6 +5,8 @@
 // The view math is reconstruct/probe/view_camera.h's; the tone curve reconstruct/base/tonemap.h's.
 #include <cstdint>
 
+#include <glm/vec2.hpp>
+
 #include "reconstruct/base/image.h"
 #include "reconstruct/base/result.h"
 #include "reconstruct/base/tonemap.h"
@@ -42,11 +44,40 @@ class PanoramaRenderer {
   bool hasEnvironment() const { return texture_ != 0; }
   /// Draws the view into the currently bound framebuffer's viewport (width x height), with
   /// `layers` (of the same size) composited over the photograph when given.
+  ///
+  /// The same view drawn twice in a row (camera and size; render mode redraws it every frame
+  /// while an object moves) is sampled from the photograph once: the second draw keeps that
+  /// view's linear radiance in a float texture, and it and later draws of that view composite
+  /// and tone map what was kept (the same numbers, bit for bit). A view that changes every draw
+  /// (turning the camera) is sampled directly, as before. Views of more than kMaxCachedPixels
+  /// are never kept.
   void draw(const PanoramaView& view, int width, int height, const ViewLayers& layers = {}) const;
+  /// Whether the last draw composited a kept view (for tests).
+  bool lastDrawWasCached() const { return last_cached_; }
+  static constexpr int64_t kMaxCachedPixels = int64_t{3840} * 2160;
 
  private:
-  uint32_t program_ = 0, vao_ = 0, texture_ = 0;
+  struct ViewKey {
+    ViewCamera camera;
+    int width = 0, height = 0;
+    uint64_t environment = 0;
+    bool operator==(const ViewKey&) const = default;
+  };
+  /// Sets the view's uniforms (all but the tone curve's) in `program` for a width x height view
+  /// whose viewport starts at `origin`.
+  void setView(uint32_t program, const PanoramaView& view, int width, int height,
+               glm::ivec2 origin) const;
+  /// Draws the photograph's view alone, linear, into cache_ (made for key's size).
+  void fillCache(const PanoramaView& view, const ViewKey& key) const;
+
+  uint32_t program_ = 0, cached_program_ = 0, vao_ = 0, texture_ = 0;
   int env_width_ = 0, env_height_ = 0;
+  uint64_t environment_ = 0;  // counts setEnvironment's uploads
+  // The kept view (a cache: draw stays const): its key, texture (RGBA32F) and framebuffer, and
+  // the previous draw's key.
+  mutable ViewKey cache_key_, last_key_;
+  mutable uint32_t cache_ = 0, cache_fbo_ = 0;
+  mutable bool last_cached_ = false;
 };
 
 }  // namespace relume

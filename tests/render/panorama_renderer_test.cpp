@@ -303,5 +303,83 @@ TEST_F(PanoramaRendererTest, DrawsIntoAnOffsetViewport) {
   EXPECT_EQ(all.at(10, 10), glm::vec3(0.0f));
 }
 
+// The same view drawn again (render mode's frames while an object moves) composites the view
+// kept from the draw before: the same pixels, bit for bit, also tone mapped, with render mode's
+// layers and in an offset viewport; a new camera, size or environment is sampled afresh.
+TEST_F(PanoramaRendererTest, ARepeatedViewIsKeptAndGivesTheSamePixels) {
+  const Image map = makeMap(256, 128, highFrequencyRadiance);
+  ASSERT_TRUE(renderer_->setEnvironment(map).ok());
+  PanoramaView view;
+  view.camera = ViewCamera{-30.0f, 25.0f, 70.0f};
+  view.tone_map = false;
+  const auto drawTwice = [&](const PanoramaView& v, int w, int h, const ViewLayers& layers,
+                             glm::ivec2 origin) {
+    RenderTarget target(w + origin.x, h + origin.y);
+    target.bind();
+    glViewport(origin.x, origin.y, w, h);
+    renderer_->draw(v, w, h, layers);
+    const bool first_cached = renderer_->lastDrawWasCached();
+    const Image first = target.readback();
+    renderer_->draw(v, w, h, layers);
+    EXPECT_TRUE(renderer_->lastDrawWasCached());
+    EXPECT_FALSE(first_cached);
+    const Image second = target.readback();
+    renderer_->draw(v, w, h, layers);
+    EXPECT_TRUE(renderer_->lastDrawWasCached());
+    const Image third = target.readback();
+    EXPECT_EQ(takeGlErrors("draw"), "");
+    int differ = 0;
+    for (int y = 0; y < first.height; ++y) {
+      for (int x = 0; x < first.width; ++x) {
+        differ += first.at(x, y) != second.at(x, y) || first.at(x, y) != third.at(x, y) ? 1 : 0;
+      }
+    }
+    return differ;
+  };
+  EXPECT_EQ(drawTwice(view, 96, 64, {}, glm::ivec2(0)), 0) << "linear";
+  view.tone_map = true;
+  view.tone.exposure_stops = 0.5f;
+  EXPECT_EQ(drawTwice(view, 95, 64, {}, glm::ivec2(7, 5)), 0) << "tone mapped, offset";
+  // Render mode's layers: a half-covering overlay and a shadow, both varying per pixel.
+  const int w = 80, h = 48;
+  std::vector<glm::vec4> overlay(static_cast<size_t>(w * h)), shadow(overlay.size());
+  for (int k = 0; k < w * h; ++k) {
+    overlay[static_cast<size_t>(k)] = glm::vec4(0.1f, 0.2f, 0.3f, (k % 7) / 6.0f);
+    shadow[static_cast<size_t>(k)] = glm::vec4(0.05f * (k % 5), 0.1f, 0.0f, 0.0f);
+  }
+  GLuint textures[2] = {0, 0};
+  glCreateTextures(GL_TEXTURE_2D, 2, textures);
+  for (int t = 0; t < 2; ++t) {
+    glTextureStorage2D(textures[t], 1, GL_RGBA16F, w, h);
+    glTextureSubImage2D(textures[t], 0, 0, 0, w, h, GL_RGBA, GL_FLOAT,
+                        t == 0 ? overlay.data() : shadow.data());
+  }
+  EXPECT_EQ(drawTwice(view, w, h, ViewLayers{textures[0], textures[1]}, glm::ivec2(3, 0)), 0)
+      << "with layers";
+  glDeleteTextures(2, textures);
+
+  // Anything that changes the photograph's view samples it afresh.
+  RenderTarget target(96, 64);
+  target.bind();
+  renderer_->draw(view, 96, 64);
+  renderer_->draw(view, 96, 64);
+  EXPECT_TRUE(renderer_->lastDrawWasCached());
+  renderer_->draw(view, 96, 63);
+  EXPECT_FALSE(renderer_->lastDrawWasCached()) << "new size";
+  PanoramaView turned = view;
+  turned.camera.yaw_deg += 0.5f;
+  renderer_->draw(turned, 96, 64);
+  EXPECT_FALSE(renderer_->lastDrawWasCached()) << "new camera";
+  renderer_->draw(turned, 96, 64);
+  ASSERT_TRUE(renderer_->lastDrawWasCached());
+  const Image before = target.readback();
+  ASSERT_TRUE(renderer_->setEnvironment(makeMap(256, 128, smoothRadiance)).ok());
+  renderer_->draw(turned, 96, 64);
+  EXPECT_FALSE(renderer_->lastDrawWasCached()) << "new environment";
+  renderer_->draw(turned, 96, 64);
+  EXPECT_TRUE(renderer_->lastDrawWasCached());
+  EXPECT_NE(target.readback().at(40, 30), before.at(40, 30)) << "the old view was kept";
+}
+
 }  // namespace
 }  // namespace relume
