@@ -484,21 +484,62 @@ vec3 lostLight(vec3 at, vec3 n, vec3 rho) {
 }
 )glsl";
 
-// The shadow layer's surfaces: the room's position, normal and reflectance at its pixels (for the
-// lights' passes, kLightLossFragmentMain), and the indirect light lost there with the distance
-// from the eye (the lights' passes add theirs to it).
-constexpr const char* kShadowFragmentMain = R"glsl(
-layout(location = 1) out vec4 surface_position;  // xyz world, w 1 where the room is
-layout(location = 2) out vec4 surface_normal;
-layout(location = 3) out vec4 surface_albedo;
+// The shadow layer's surfaces: the room's position, normal and reflectance at its pixels, without
+// the objects (for the lights' passes, kLightLossFragmentMain, and the indirect light lost,
+// kIndirectLossFragmentMain). Drawn when the view changes; kept while it stays (an object moves).
+constexpr const char* kRoomSurfaceFragment = R"glsl(#version 450 core
+in vec3 world;
+in vec3 world_normal;
+in vec3 extra;
+layout(location = 0) out vec4 surface_position;  // xyz world, w 1 where the room is
+layout(location = 1) out vec4 surface_normal;
+layout(location = 2) out vec4 surface_albedo;
 void main() {
-  vec3 n = normalize(world_normal);
-  bool any_loss = extra != vec3(0.0) && occluding_count > 0;
-  vec3 lost = any_loss ? extra / kPi * lostIndirect(world, world + 0.005 * n, n) : vec3(0.0);
-  colour = vec4(lost, max(distance(world, eye), 1e-6));
   surface_position = vec4(world, 1.0);
-  surface_normal = vec4(n, 0.0);
+  surface_normal = vec4(normalize(world_normal), 0.0);
   surface_albedo = vec4(extra, 0.0);
+}
+)glsl";
+
+// The room's surfaces at the shadow layer's pixels (kRoomSurfaceFragment's), as the passes over
+// that layer read them.
+constexpr const char* kCoarseSurfacesGlsl = R"glsl(
+layout(binding = 14) uniform sampler2D surface_position;
+layout(binding = 15) uniform sampler2D surface_normal;
+layout(binding = 16) uniform sampler2D surface_albedo;
+)glsl";
+
+// The shadow layer's start, at the room's pixels the objects leave (the stencil): the indirect
+// light the objects take away there, and the surface's distance from the eye (0 where no room
+// surface is) for the upsampling; the lights' passes add theirs to it.
+constexpr const char* kIndirectLossFragmentMain = R"glsl(
+layout(early_fragment_tests) in;
+layout(location = 7) uniform vec3 eye;
+layout(location = 0) out vec4 colour;
+void main() {
+  ivec2 q = ivec2(gl_FragCoord.xy);
+  vec4 at = texelFetch(surface_position, q, 0);
+  if (at.w == 0.0) discard;  // no surface: the clear
+  vec3 n = texelFetch(surface_normal, q, 0).xyz;
+  vec3 rho = texelFetch(surface_albedo, q, 0).rgb;
+  bool any_loss = rho != vec3(0.0) && occluding_count > 0;
+  vec3 lost = any_loss ? rho / kPi * lostIndirect(at.xyz, at.xyz + 0.005 * n, n) : vec3(0.0);
+  colour = vec4(lost, max(distance(at.xyz, eye), 1e-6));
+}
+)glsl";
+
+// Each shadowed light's visibility past the real room (roomVisibility) at the room's pixels of the
+// shadow layer, a layer per light: kept with the room's surfaces while the view stays, so that
+// the lights' passes read it instead of its 5 cube-map taps (their costliest part after the
+// objects' own shadow).
+constexpr const char* kVisibilityFragmentMain = R"glsl(
+layout(location = 29) uniform int light;
+layout(location = 0) out float visibility;
+void main() {
+  ivec2 q = ivec2(gl_FragCoord.xy);
+  vec4 at = texelFetch(surface_position, q, 0);
+  vec3 n = texelFetch(surface_normal, q, 0).xyz;
+  visibility = at.w == 0.0 ? 0.0 : realVisibility(light, at.xyz + 0.005 * n, n);
 }
 )glsl";
 
@@ -508,12 +549,9 @@ void main() {
 // stencil is written is otherwise tested after it, and llvmpipe then runs it at every pixel the
 // frustum's faces cover, marked or not. (It skips no work for discarded pixels, nor for either
 // side of an if, only for the pixels a test before the shader leaves out.)
-constexpr const char* kLightLossFragmentHead = R"glsl(#version 450 core
+constexpr const char* kLightLossFragmentHead = R"glsl(
 layout(early_fragment_tests) in;
 layout(location = 29) uniform int light;
-layout(binding = 14) uniform sampler2D surface_position;
-layout(binding = 15) uniform sampler2D surface_normal;
-layout(binding = 16) uniform sampler2D surface_albedo;
 layout(location = 0) out vec4 colour;
 )glsl";
 
@@ -523,6 +561,14 @@ constexpr const char* kLightLossFragmentMain = R"glsl(
 // as much as its shadow's taps).
 uniform Light pass_light;
 uniform ShadowMap pass_map;
+#if KEPT_VISIBILITY
+layout(binding = 17) uniform sampler2DArray kept_visibility;  // kVisibilityFragmentMain's
+float passVisibility(vec3 p, vec3 n) {
+  return texelFetch(kept_visibility, ivec3(ivec2(gl_FragCoord.xy), light), 0).r;
+}
+#else
+float passVisibility(vec3 p, vec3 n) { return roomVisibility(pass_light, float(light), p, n); }
+#endif
 void main() {
   ivec2 q = ivec2(gl_FragCoord.xy);
   vec4 at = texelFetch(surface_position, q, 0);
@@ -535,7 +581,7 @@ void main() {
   if (mapCoordinate(pass_map, p).w == 0.0) discard;
   float blocked = mapOcclusion(pass_map, pass_light.normal.xyz, float(light), p, 0.01);
   if (blocked == 0.0) discard;
-  colour = vec4(rho / kPi * ei * blocked * roomVisibility(pass_light, float(light), p, n), 0.0);
+  colour = vec4(rho / kPi * ei * blocked * passVisibility(p, n), 0.0);
 }
 )glsl";
 
@@ -939,11 +985,18 @@ struct AugmentRenderer::Targets {
   GLuint coverage_fbo = 0, coverage = 0;
   GLuint surface_fbo = 0, surfaces[4] = {0, 0, 0, 0}, surface_depth = 0;
   GLuint shadow_fbo = 0, shadow = 0, shadow_depth = 0;
-  // The shadow layer at 1 / scale of the view's resolution, with the room's surfaces there
-  // (position, normal, reflectance) for the lights' passes, which draw into it alone.
+  // The shadow layer at 1 / scale of the view's resolution (coarse_light_fbo: its colour and
+  // depth), and the room's surfaces there without the objects (room_fbo: position, normal,
+  // reflectance, and the room's depth), drawn for the view `room_key` and kept while it stays.
   int scale = 1, coarse_width = 0, coarse_height = 0;
-  GLuint coarse_fbo = 0, coarse = 0, coarse_depth = 0, coarse_surfaces[3] = {0, 0, 0};
-  GLuint coarse_light_fbo = 0;
+  GLuint coarse = 0, coarse_depth = 0, coarse_surfaces[3] = {0, 0, 0};
+  GLuint coarse_light_fbo = 0, room_fbo = 0, room_depth = 0;
+  FaceKey room_key, last_key;  // the room's surfaces' view; the last frame's
+  // Each shadowed light's visibility past the room at the room's pixels (kVisibilityFragmentMain),
+  // a layer per light: kept for `visibility_key`'s view from the second frame of a view on.
+  GLuint visibility = 0, visibility_fbo = 0;
+  int visibility_layers = 0, visibility_lights = 0;
+  FaceKey visibility_key;
 
   Targets(int w, int h, int s, int shadow_scale)
       : width(w), height(h), samples(s), scale(shadow_scale) {
@@ -962,42 +1015,43 @@ struct AugmentRenderer::Targets {
     glCreateFramebuffers(1, &coverage_fbo);
     glNamedFramebufferTexture(coverage_fbo, GL_COLOR_ATTACHMENT0, coverage, 0);
     // Position and normal in full floats; albedo and specular colour in half floats.
-    glCreateFramebuffers(1, &surface_fbo);
-    const GLenum draw[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
-                            GL_COLOR_ATTACHMENT3};
-    for (int k = 0; k < 4; ++k) {
-      surfaces[k] = texture(w, h, k < 2 ? GL_RGBA32F : GL_RGBA16F);
-      glNamedFramebufferTexture(surface_fbo, draw[k], surfaces[k], 0);
-    }
-    glNamedFramebufferDrawBuffers(surface_fbo, 4, draw);
-    glCreateRenderbuffers(1, &surface_depth);
-    glNamedRenderbufferStorage(surface_depth, GL_DEPTH24_STENCIL8, w, h);
-    glNamedFramebufferRenderbuffer(surface_fbo, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
-                                   surface_depth);
+    const GLenum object_formats[4] = {GL_RGBA32F, GL_RGBA32F, GL_RGBA16F, GL_RGBA16F};
+    withSurfaces(w, h, 4, object_formats, surfaces, &surface_fbo, &surface_depth);
     shadow = texture(w, h);
     withDepth(shadow, w, h, &shadow_fbo, &shadow_depth);
     std::vector<GLuint> fbos = {msaa_fbo, overlay_fbo, coverage_fbo, surface_fbo, shadow_fbo};
     coarse_width = (w + scale - 1) / scale;
     coarse_height = (h + scale - 1) / scale;
     coarse = texture(coarse_width, coarse_height, GL_RGBA32F);
-    withDepth(coarse, coarse_width, coarse_height, &coarse_fbo, &coarse_depth);
-    for (int k = 0; k < 3; ++k) {
-      coarse_surfaces[k] = texture(coarse_width, coarse_height, k == 0 ? GL_RGBA32F : GL_RGBA16F);
-      glNamedFramebufferTexture(coarse_fbo, draw[k + 1], coarse_surfaces[k], 0);
-    }
-    glNamedFramebufferDrawBuffers(coarse_fbo, 4, draw);
-    glCreateFramebuffers(1, &coarse_light_fbo);
-    glNamedFramebufferTexture(coarse_light_fbo, GL_COLOR_ATTACHMENT0, coarse, 0);
-    glNamedFramebufferRenderbuffer(coarse_light_fbo, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
-                                   coarse_depth);
-    fbos.push_back(coarse_fbo);
+    withDepth(coarse, coarse_width, coarse_height, &coarse_light_fbo, &coarse_depth);
+    // In full floats: half floats' normals and reflectances moved the lost indirect light.
+    const GLenum room_formats[3] = {GL_RGBA32F, GL_RGBA32F, GL_RGBA32F};
+    withSurfaces(coarse_width, coarse_height, 3, room_formats, coarse_surfaces, &room_fbo,
+                 &room_depth);
     fbos.push_back(coarse_light_fbo);
+    fbos.push_back(room_fbo);
     for (GLuint fbo : fbos) {
       const GLenum status = glCheckNamedFramebufferStatus(fbo, GL_DRAW_FRAMEBUFFER);
       RELUME_REQUIRE(status == GL_FRAMEBUFFER_COMPLETE,
                      "augment targets " + std::to_string(w) + "x" + std::to_string(h) +
                          " incomplete: " + gl::framebufferStatusName(status));
     }
+  }
+  /// A framebuffer drawing into `count` new textures (w x h, of `formats`, at attachments 0 on)
+  /// with a depth buffer of its own.
+  static void withSurfaces(int w, int h, int count, const GLenum* formats, GLuint* textures,
+                           GLuint* fbo, GLuint* depth) {
+    const GLenum draw[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
+                            GL_COLOR_ATTACHMENT3};
+    glCreateFramebuffers(1, fbo);
+    for (int k = 0; k < count; ++k) {
+      textures[k] = texture(w, h, formats[k]);
+      glNamedFramebufferTexture(*fbo, draw[k], textures[k], 0);
+    }
+    glNamedFramebufferDrawBuffers(*fbo, count, draw);
+    glCreateRenderbuffers(1, depth);
+    glNamedRenderbufferStorage(*depth, GL_DEPTH24_STENCIL8, w, h);
+    glNamedFramebufferRenderbuffer(*fbo, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, *depth);
   }
   /// A framebuffer drawing into `colour` (w x h) with a depth buffer of its own.
   static void withDepth(GLuint colour, int w, int h, GLuint* fbo, GLuint* depth) {
@@ -1031,11 +1085,14 @@ struct AugmentRenderer::Targets {
     glDeleteTextures(1, &coverage);
     glDeleteTextures(4, surfaces);
     glDeleteTextures(1, &shadow);
-    glDeleteFramebuffers(1, &coarse_fbo);
     glDeleteFramebuffers(1, &coarse_light_fbo);
+    glDeleteFramebuffers(1, &room_fbo);
+    glDeleteFramebuffers(1, &visibility_fbo);
     glDeleteRenderbuffers(1, &coarse_depth);
+    glDeleteRenderbuffers(1, &room_depth);
     glDeleteTextures(1, &coarse);
     glDeleteTextures(3, coarse_surfaces);
+    glDeleteTextures(1, &visibility);
   }
 };
 
@@ -1048,13 +1105,26 @@ AugmentRenderer::AugmentRenderer() {
   accurate_object_program_ = gl::linkProgram(
       "AugmentObjectsAccurate", gl::kFullScreenTriangleVertex,
       join(kShadeFragmentHead, kAccurateShading, kCommonGlsl, kShadeFragmentMain).c_str());
-  shadow_program_ = gl::linkProgram(
-      "AugmentShadows", kSceneVertex,
-      join(kShadowFragmentHead, kCommonGlsl, kLostLightGlsl, kShadowFragmentMain).c_str());
-  const std::string light_loss = join(kLightLossFragmentHead, kCommonGlsl, kLightLossFragmentMain);
-  light_loss_program_ = gl::linkProgram("AugmentLightLoss", kVolumeVertex, light_loss.c_str());
-  light_loss_screen_program_ =
-      gl::linkProgram("AugmentLightLossScreen", gl::kFullScreenTriangleVertex, light_loss.c_str());
+  room_surface_program_ =
+      gl::linkProgram("AugmentRoomSurfaces", kSceneVertex, kRoomSurfaceFragment);
+  indirect_loss_program_ = gl::linkProgram(
+      "AugmentIndirectLoss", gl::kFullScreenTriangleVertex,
+      (join("#version 450 core\n", kCommonGlsl, kLostLightGlsl, kCoarseSurfacesGlsl) +
+       kIndirectLossFragmentMain)
+          .c_str());
+  visibility_program_ = gl::linkProgram(
+      "AugmentVisibility", gl::kFullScreenTriangleVertex,
+      join("#version 450 core\n", kCommonGlsl, kCoarseSurfacesGlsl, kVisibilityFragmentMain)
+          .c_str());
+  for (int kept = 0; kept < 2; ++kept) {
+    const std::string light_loss =
+        std::string("#version 450 core\n#define KEPT_VISIBILITY ") + std::to_string(kept) + "\n" +
+        join(kLightLossFragmentHead, kCoarseSurfacesGlsl, kCommonGlsl, kLightLossFragmentMain);
+    light_loss_program_[kept] =
+        gl::linkProgram("AugmentLightLoss", kVolumeVertex, light_loss.c_str());
+    light_loss_screen_program_[kept] = gl::linkProgram(
+        "AugmentLightLossScreen", gl::kFullScreenTriangleVertex, light_loss.c_str());
+  }
   const auto passLightLocations = [](GLuint program) {
     std::array<int, 6> at{};
     const char* names[6] = {"pass_light.centre_area",   "pass_light.normal", "pass_light.radiance",
@@ -1065,8 +1135,10 @@ AugmentRenderer::AugmentRenderer() {
     }
     return at;
   };
-  light_loss_locations_ = passLightLocations(light_loss_program_);
-  light_loss_screen_locations_ = passLightLocations(light_loss_screen_program_);
+  for (int kept = 0; kept < 2; ++kept) {
+    light_loss_locations_[kept] = passLightLocations(light_loss_program_[kept]);
+    light_loss_screen_locations_[kept] = passLightLocations(light_loss_screen_program_[kept]);
+  }
   glCreateBuffers(1, &volume_buffer_);
   glCreateVertexArrays(1, &volume_vao_);
   glVertexArrayVertexBuffer(volume_vao_, 0, volume_buffer_, 0, sizeof(glm::vec4));
@@ -1103,8 +1175,9 @@ AugmentRenderer::AugmentRenderer() {
 AugmentRenderer::~AugmentRenderer() {
   for (GLuint p :
        {surface_program_, coverage_program_, fast_object_program_, accurate_object_program_,
-        shadow_program_, light_loss_program_, light_loss_screen_program_, exact_program_,
-        upsample_program_, depth_program_, volume_depth_program_, map_program_,
+        room_surface_program_, indirect_loss_program_, visibility_program_, light_loss_program_[0],
+        light_loss_program_[1], light_loss_screen_program_[0], light_loss_screen_program_[1],
+        exact_program_, upsample_program_, depth_program_, volume_depth_program_, map_program_,
         layered_map_program_, panorama_program_, hidden_program_}) {
     glDeleteProgram(p);
   }
@@ -1424,10 +1497,41 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
 }
 
+bool AugmentRenderer::keepVisibility(const RenderScene& scene, Targets& t, const FaceKey& key,
+                                     int shadow_count, bool soft_shadows) {
+  if (shadow_count <= 0) return false;
+  const int64_t texels = int64_t{t.coarse_width} * t.coarse_height * shadow_count;
+  if (texels > kMaxKeptVisibilityTexels) return false;
+  if (t.visibility_key == key && t.visibility_lights >= shadow_count) return true;
+  if (t.visibility_layers < shadow_count) {
+    glDeleteTextures(1, &t.visibility);
+    glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &t.visibility);
+    glTextureStorage3D(t.visibility, 1, GL_R8, t.coarse_width, t.coarse_height, shadow_count);
+    if (t.visibility_fbo == 0) glCreateFramebuffers(1, &t.visibility_fbo);
+    t.visibility_layers = shadow_count;
+  }
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.visibility_fbo);
+  glViewport(0, 0, t.coarse_width, t.coarse_height);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_STENCIL_TEST);
+  glDisable(GL_BLEND);
+  bindCommon(scene, visibility_program_, 0, shadow_count, soft_shadows);
+  glUseProgram(visibility_program_);
+  glBindVertexArray(empty_vao_);
+  for (int i = 0; i < shadow_count; ++i) {
+    glNamedFramebufferTextureLayer(t.visibility_fbo, GL_COLOR_ATTACHMENT0, t.visibility, 0, i);
+    glProgramUniform1i(visibility_program_, kLight, i);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+  t.visibility_key = key;
+  t.visibility_lights = shadow_count;
+  return true;
+}
+
 void AugmentRenderer::renderFace(const RenderScene& scene,
                                  const std::vector<AugmentObject>& objects,
                                  const AugmentSettings& settings, int shadow_count,
-                                 const Face& face, const Targets& t) {
+                                 const Face& face, Targets& t) {
   const GLuint overlay_fbo = t.overlay_fbo, shadow_fbo = t.shadow_fbo;
   const glm::mat3 world_from_view = glm::mat3(scene.pose().world_from_probe) * face.probe_from_view;
   const glm::vec3 eye(scene.pose().centre_in_world);
@@ -1550,28 +1654,58 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
   const glm::vec2 coarse_size(static_cast<float>(t.coarse_width),
                               static_cast<float>(t.coarse_height));
   if (lost_light) {
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.coarse_fbo);
+    // The room's surfaces at the coarse pixels, without the objects: drawn when the view changes,
+    // kept while it stays.
+    const FaceKey key{scene.id(), face.probe_from_view, face.tan_half_fov_y};
+    const bool same_view = key == t.last_key;
+    t.last_key = key;
     glViewport(0, 0, t.coarse_width, t.coarse_height);
-    for (int k = 0; k < 4; ++k) glClearNamedFramebufferfv(t.coarse_fbo, GL_COLOR, k, clear);
-    glClearNamedFramebufferfi(t.coarse_fbo, GL_DEPTH_STENCIL, 0, 1.0f, 0);
-    // The objects' pixels are marked in the stencil (the room's nearer pixels unmark them): the
-    // lights' passes below leave them out (every light's frustum holds the whole objects).
+    if (!(t.room_key == key)) {
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.room_fbo);
+      for (int k = 0; k < 3; ++k) glClearNamedFramebufferfv(t.room_fbo, GL_COLOR, k, clear);
+      glClearNamedFramebufferfi(t.room_fbo, GL_DEPTH_STENCIL, 0, 1.0f, 0);
+      glUseProgram(room_surface_program_);
+      glProgramUniformMatrix4fv(room_surface_program_, kClipFromWorld, 1, GL_FALSE,
+                                &clip_from_world[0][0]);
+      glProgramUniformMatrix4fv(room_surface_program_, kWorldFromModel, 1, GL_FALSE,
+                                &identity[0][0]);
+      glEnable(GL_POLYGON_OFFSET_FILL);
+      glPolygonOffset(1.0f, 4.0f);  // as in the overlay: an object's face in a wall hides it
+      scene.drawRoom();
+      glDisable(GL_POLYGON_OFFSET_FILL);
+      t.room_key = key;
+    }
+    // The layer's depth: the room's, then the objects' where they are nearer, their pixels marked
+    // in the stencil: the passes below leave them out (every light's frustum holds the whole
+    // objects).
+    glBlitNamedFramebuffer(t.room_fbo, t.coarse_light_fbo, 0, 0, t.coarse_width, t.coarse_height, 0,
+                           0, t.coarse_width, t.coarse_height,
+                           GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.coarse_light_fbo);
+    glClearNamedFramebufferfv(t.coarse_light_fbo, GL_COLOR, 0, clear);
     glEnable(GL_STENCIL_TEST);
     glStencilFunc(GL_ALWAYS, kObjectStencil, 0xff);
     glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
     drawObjectsDepth();
-    glStencilFunc(GL_ALWAYS, 0, 0xff);
-    drawRoomWith(
-        shadow_program_,
-        glm::vec2(static_cast<float>(face.width), static_cast<float>(face.height)) / coarse_size);
+    for (int k = 0; k < 3; ++k) glBindTextureUnit(14 + k, t.coarse_surfaces[k]);
+    // The indirect light lost at the room's pixels the objects leave.
+    glStencilFunc(GL_EQUAL, 0, kObjectStencil);
     glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
-    // Each light's loss, added at the room's pixels inside its map's frustum, and only there: the
-    // frustum's faces turned away from the eye that lie behind the room's surface mark its
-    // pixels in the stencil, then its faces toward the eye in front of the surface shade the
-    // marked ones. Where the eye lies in or next to a frustum, that light's pass covers the
-    // frustum's rectangle of the view instead. (A pass over the whole view per light, or one
-    // pass looping over the lights of each tile, paid for every pixel near any light's frustum:
-    // llvmpipe skips no work inside a shader for pixels that skip it, only pixels not drawn.)
+    glDisable(GL_DEPTH_TEST);
+    bindCommon(scene, indirect_loss_program_, light_count, shadow_count, settings.soft_shadows);
+    glUseProgram(indirect_loss_program_);
+    glProgramUniform3fv(indirect_loss_program_, kEye, 1, &eye[0]);
+    glBindVertexArray(empty_vao_);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDisable(GL_STENCIL_TEST);
+    // The lights' visibility past the room, from the view's second frame on (not while it turns).
+    const int kept =
+        same_view && keepVisibility(scene, t, key, shadow_count, settings.soft_shadows) ? 1 : 0;
+    kept_visibility_ = kept == 1;
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.coarse_light_fbo);
+    glViewport(0, 0, t.coarse_width, t.coarse_height);
+    glEnable(GL_DEPTH_TEST);
+    glStencilFunc(GL_ALWAYS, 0, 0xff);
     std::vector<glm::vec4> volumes;
     std::vector<glm::ivec3> volume_range(static_cast<size_t>(shadow_count), glm::ivec3(-1, 0, 0));
     for (int i = 0; i < shadow_count && i < static_cast<int>(light_frusta_.size()); ++i) {
@@ -1591,13 +1725,15 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
     glEnable(GL_BLEND);
     glBlendFunc(GL_ONE, GL_ONE);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE);  // alpha: the distance from the eye
-    bindCommon(scene, light_loss_program_, light_count, shadow_count, settings.soft_shadows);
-    bindCommon(scene, light_loss_screen_program_, light_count, shadow_count, settings.soft_shadows);
-    for (GLuint program : {light_loss_program_, volume_depth_program_}) {
+    const GLuint light_loss = light_loss_program_[kept];
+    const GLuint light_loss_screen = light_loss_screen_program_[kept];
+    bindCommon(scene, light_loss, light_count, shadow_count, settings.soft_shadows);
+    bindCommon(scene, light_loss_screen, light_count, shadow_count, settings.soft_shadows);
+    for (GLuint program : {light_loss, volume_depth_program_}) {
       glProgramUniformMatrix4fv(program, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
     }
+    if (kept == 1) glBindTextureUnit(17, t.visibility);
     glEnable(GL_STENCIL_TEST);
-    for (int k = 0; k < 3; ++k) glBindTextureUnit(14 + k, t.coarse_surfaces[k]);
     for (int i = 0; i < shadow_count && i < static_cast<int>(light_frusta_.size()); ++i) {
       const glm::ivec3 range = volume_range[static_cast<size_t>(i)];
       if (range.x >= 0) {
@@ -1611,13 +1747,13 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
         glStencilMask(kLightStencil);
         glDrawArrays(GL_TRIANGLES, range.x + range.y, range.z);
         // ... and the facing ones in front of it, there, shade them (clearing the marks).
-        glUseProgram(light_loss_program_);
+        glUseProgram(light_loss);
         glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE);
         glDepthFunc(GL_LEQUAL);
         glStencilFunc(GL_EQUAL, kLightStencil, kLightStencil);
         glStencilOp(GL_ZERO, GL_ZERO, GL_ZERO);
-        glProgramUniform1i(light_loss_program_, kLight, i);
-        setPassLight(light_loss_program_, light_loss_locations_, scene, i);
+        glProgramUniform1i(light_loss, kLight, i);
+        setPassLight(light_loss, light_loss_locations_[kept], scene, i);
         glDrawArrays(GL_TRIANGLES, range.x, range.y);
         glStencilFunc(GL_ALWAYS, 0, 0xff);
         glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
@@ -1636,9 +1772,9 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
       glScissor(lo.x, lo.y, std::max(hi.x - lo.x, 0), std::max(hi.y - lo.y, 0));
       glDisable(GL_DEPTH_TEST);
       glDisable(GL_STENCIL_TEST);
-      glUseProgram(light_loss_screen_program_);
-      glProgramUniform1i(light_loss_screen_program_, kLight, i);
-      setPassLight(light_loss_screen_program_, light_loss_screen_locations_, scene, i);
+      glUseProgram(light_loss_screen);
+      glProgramUniform1i(light_loss_screen, kLight, i);
+      setPassLight(light_loss_screen, light_loss_screen_locations_[kept], scene, i);
       glBindVertexArray(empty_vao_);
       glDrawArrays(GL_TRIANGLES, 0, 3);
       glEnable(GL_DEPTH_TEST);
@@ -1691,6 +1827,7 @@ AugmentLayers AugmentRenderer::renderLayers(const RenderScene& scene,
                  "view size " + std::to_string(width) + "x" + std::to_string(height));
   const bool any = std::any_of(objects.begin(), objects.end(),
                                [](const AugmentObject& o) { return o.mesh != nullptr; });
+  kept_visibility_ = false;
   if (settings.before || !any) {
     timings_ = AugmentTimings{};
     return {};

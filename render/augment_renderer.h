@@ -18,13 +18,14 @@
 //      shadow map with percentage-closer soft shadows (blocker search, then a filter as wide as
 //      the penumbra the light's disk, foreshortened as the receiver sees it, gives at the
 //      farthest blocker found); computed at 1 / shadow_scale of the view's pixels (the room's
-//      surfaces there and its lost indirect light, then a pass per light over the room pixels
-//      its objects' outer penumbra can reach, found with the stencil) and upsampled along the
-//      room's surfaces (the pixels where that fails evaluate the lights whose map frustum reaches
-//      their 16x16 tile). The objects hide the indirect light as spheres seen from the receiver,
-//      with the radiance (order-2 harmonics) arriving at each object's middle; the important lights
-//      beyond the first N, which have no maps, are added to that radiance, so they are hidden
-//      too, only more blurred;
+//      surfaces there, without the objects and kept while the view stays; its lost indirect
+//      light; then a pass per light over the room pixels its objects' outer penumbra can reach,
+//      found with the stencil, reading V_real from the frame before where the view stayed) and
+//      upsampled along the room's surfaces (the pixels where that fails evaluate the lights whose
+//      map frustum reaches their 16x16 tile). The objects hide the indirect light as spheres seen
+//      from the receiver, with the radiance (order-2 harmonics) arriving at each object's middle;
+//      the important lights beyond the first N, which have no maps, are added to that radiance, so
+//      they are hidden too, only more blurred;
 //   4. composite: out = (1 - alpha) (photo - min(dL, photo)) + overlay, where photo is the
 //      probe's radiance in the pixel's direction. Where nothing changed (alpha = 0, dL = 0) out
 //      is the photograph bit for bit.
@@ -106,6 +107,9 @@ class AugmentRenderer {
                     const AugmentSettings& settings, int width, int height);
 
   const AugmentTimings& timings() const { return timings_; }
+  /// Whether the last perspective view's lights' passes read the room's visibility kept from
+  /// the frame before (the view unchanged: an object moving), rather than computing it.
+  bool keptVisibility() const { return kept_visibility_; }
 
   /// Whether the shadow maps are drawn all at once (one layered framebuffer, each vertex picking
   /// its light's layer) where the driver can; false: a layer at a time, as on drivers without
@@ -128,11 +132,25 @@ class AugmentRenderer {
     float tan_half_fov_y = 1.0f;
     int width = 1, height = 1;
   };
+  /// What the room's surfaces in a face's shadow layer depend on (scene 0: none).
+  struct FaceKey {
+    uint64_t scene = 0;
+    glm::mat3 probe_from_view{1.0f};
+    float tan_half_fov_y = 0.0f;
+    bool operator==(const FaceKey&) const = default;
+  };
   void renderShadowMaps(const RenderScene& scene, const std::vector<AugmentObject>& objects,
                         int count, int resolution);
   void renderFace(const RenderScene& scene, const std::vector<AugmentObject>& objects,
                   const AugmentSettings& settings, int shadow_count, const Face& face,
-                  const Targets& targets);
+                  Targets& targets);
+  /// Makes targets' kept visibility hold the first shadow_count lights for `key`'s view (drawn
+  /// now unless it already does); false where it would exceed kMaxKeptVisibilityTexels.
+  bool keepVisibility(const RenderScene& scene, Targets& targets, const FaceKey& key,
+                      int shadow_count, bool soft_shadows);
+  /// The kept visibility's largest size, texels (bytes): 64 lights of a 1920x1080 view's
+  /// half-resolution shadow layer.
+  static constexpr int64_t kMaxKeptVisibilityTexels = int64_t{960} * 540 * 64;
   void bindCommon(const RenderScene& scene, uint32_t program, int light_count, int shadow_count,
                   bool soft_shadows) const;
   /// Which of the first `shadow_count` lights' frusta reach each 16x16 tile of a view: a bit per
@@ -147,17 +165,18 @@ class AugmentRenderer {
   void endTimers(int lights);
 
   uint32_t surface_program_ = 0, coverage_program_ = 0, fast_object_program_ = 0,
-           accurate_object_program_ = 0, shadow_program_ = 0, light_loss_program_ = 0,
-           light_loss_screen_program_ = 0, exact_program_ = 0, upsample_program_ = 0,
-           depth_program_ = 0, volume_depth_program_ = 0, map_program_ = 0, panorama_program_ = 0,
-           empty_vao_ = 0;
+           accurate_object_program_ = 0, room_surface_program_ = 0, indirect_loss_program_ = 0,
+           visibility_program_ = 0, exact_program_ = 0, upsample_program_ = 0, depth_program_ = 0,
+           volume_depth_program_ = 0, map_program_ = 0, panorama_program_ = 0, empty_vao_ = 0;
   uint32_t layered_map_program_ = 0;  // 0 where the driver cannot pick a layer per vertex
   bool layered_maps_ = true;
   uint32_t shadow_maps_ = 0, shadow_fbo_ = 0, shadow_buffer_ = 0;
   uint32_t occluder_buffer_ = 0, occluding_buffer_ = 0, object_views_ = 0;
   uint32_t hidden_program_ = 0, hidden_fbo_ = 0;  // object_views_' hidden light (gba)
   uint32_t light_tile_buffer_ = 0, volume_buffer_ = 0, volume_vao_ = 0;
-  std::array<int, 6> light_loss_locations_{}, light_loss_screen_locations_{};
+  // The lights' passes, [1] reading the kept visibility (Targets::visibility), [0] not.
+  uint32_t light_loss_program_[2] = {0, 0}, light_loss_screen_program_[2] = {0, 0};
+  std::array<int, 6> light_loss_locations_[2]{}, light_loss_screen_locations_[2]{};
   std::vector<LightFrustum> light_frusta_;  // of the last shadow maps
   int occluding_count_ = 0, object_views_layers_ = 0;
   int shadow_map_resolution_ = 0, shadow_map_layers_ = 0;
@@ -166,6 +185,7 @@ class AugmentRenderer {
   int face_size_ = 0;
   uint32_t queries_[5] = {0, 0, 0, 0, 0};
   AugmentTimings timings_;
+  bool kept_visibility_ = false;
 };
 
 }  // namespace relume

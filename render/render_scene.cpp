@@ -1,6 +1,7 @@
 #include "render/render_scene.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -98,7 +99,9 @@ Expected<std::unique_ptr<RenderScene>> RenderScene::build(const RoomMesh& mesh,
     return Error{"render scene: real shadow resolution " +
                  std::to_string(options.real_shadow_resolution) + " is outside [8, 4096]"};
   }
+  static std::atomic<uint64_t> built{0};
   std::unique_ptr<RenderScene> scene(new RenderScene());
+  scene->id_ = ++built;
   scene->pose_ = pose;
   scene->lights_ = renderLights(radiometry.lights);
   (void)takeGlErrors("");

@@ -72,6 +72,9 @@ class RenderScene {
   glm::vec3 boundsMax() const { return bounds_max_; }
   int roomTriangles() const { return room_vertex_count_ / 3; }
   double buildMilliseconds() const { return build_ms_; }
+  /// Unique among the scenes this process builds (what a renderer keeps of a scene's view is
+  /// keyed by it: a new scene at the same address is still new).
+  uint64_t id() const { return id_; }
 
   // For render/ passes.
   uint32_t latlongTexture() const { return latlong_; }
@@ -119,6 +122,7 @@ class RenderScene {
   glm::vec3 volume_origin_{0.0f}, volume_spacing_{1.0f};
   IrradianceVolume volume_data_;  // the uploaded volume, for volumeCoefficients
   double build_ms_ = 0.0;
+  uint64_t id_ = 0;
 };
 
 /// A virtual object's mesh on the GPU (one vertex buffer, one draw range per material).

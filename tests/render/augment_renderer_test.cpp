@@ -533,6 +533,69 @@ TEST_F(AugmentRendererTest, TheHalfResolutionShadowLayerKeepsToItsSurfaces) {
   }
 }
 
+// An object dragged across a view that stands still (the window's frames): from the view's second
+// frame on, the lights' passes read the room's visibility kept from it. Each frame's shadow layer
+// is the one a renderer seeing that view for the first time draws (to float rounding: the kept
+// visibility is 8 bits, its values fifths), also where the object stood the frame before, and
+// after the view turns and turns back.
+TEST_F(AugmentRendererTest, AnObjectMovingInAStillViewGivesEachFramesOwnShadow) {
+  ASSERT_NO_FATAL_FAILURE(useLights(3));
+  const float h = 0.5f;
+  const glm::vec3 path[4] = {
+      {0.3f, -0.6f, 0.0f}, {0.0f, -0.3f, 0.0f}, {0.35f, -0.55f, 0.0f}, {-0.3f, -0.8f, 0.0f}};
+  ViewCamera camera;
+  const glm::vec3 d = glm::normalize(shadowPoint(path[0], h) - kProbe);
+  camera.yaw_deg = glm::degrees(std::atan2(d.x, d.y));
+  camera.pitch_deg = glm::degrees(std::asin(d.z));
+  camera.fov_y_deg = 70.0f;
+  ViewCamera turned = camera;
+  turned.yaw_deg += 20.0f;
+  const int w = 160, h_px = 120;
+  const ObjectMesh mesh = box({h, h, h}, glm::vec3(0.6f));
+  const AugmentObject first = place(mesh, path[0]);
+  const auto at = [&](glm::vec3 p) {
+    AugmentObject o = first;
+    o.world_from_object = glm::translate(glm::mat4(1.0f), p);
+    return o;
+  };
+  AugmentRenderer fresh_renderer;
+  const auto fresh = [&](glm::vec3 p, const ViewCamera& c) {
+    // A view this renderer has not drawn the frame before: nothing kept.
+    (void)fresh_renderer.renderLayers(*scene_, {at(p)}, {}, turned == c ? camera : turned, w, h_px);
+    const std::vector<glm::vec4> layer =
+        shadowLayer(fresh_renderer.renderLayers(*scene_, {at(p)}, {}, c, w, h_px), w, h_px);
+    EXPECT_FALSE(fresh_renderer.keptVisibility());
+    return layer;
+  };
+  const auto compare = [&](const std::vector<glm::vec4>& a, const std::vector<glm::vec4>& b,
+                           const std::string& what) {
+    float most = 0.0f, worst = 0.0f;
+    for (size_t i = 0; i < a.size(); ++i) {
+      most = std::max(most, b[i].x);
+      worst = std::max(worst, glm::length(glm::vec3(a[i]) - glm::vec3(b[i])));
+    }
+    EXPECT_GT(most, 0.0f) << what << ": no shadow in the view";
+    EXPECT_LE(worst, 1e-5f * most) << what;
+  };
+  std::vector<glm::vec4> frame;
+  for (int k = 0; k < 4; ++k) {
+    frame =
+        shadowLayer(renderer_->renderLayers(*scene_, {at(path[k])}, {}, camera, w, h_px), w, h_px);
+    EXPECT_EQ(renderer_->keptVisibility(), k > 0) << "frame " << k;
+    compare(frame, fresh(path[k], camera), "frame " + std::to_string(k));
+  }
+  (void)renderer_->renderLayers(*scene_, {at(path[0])}, {}, turned, w, h_px);
+  EXPECT_FALSE(renderer_->keptVisibility()) << "the view turned";
+  frame =
+      shadowLayer(renderer_->renderLayers(*scene_, {at(path[1])}, {}, camera, w, h_px), w, h_px);
+  EXPECT_FALSE(renderer_->keptVisibility()) << "the view turned back";
+  compare(frame, fresh(path[1], camera), "turned back");
+  frame =
+      shadowLayer(renderer_->renderLayers(*scene_, {at(path[2])}, {}, camera, w, h_px), w, h_px);
+  EXPECT_TRUE(renderer_->keptVisibility());
+  compare(frame, fresh(path[2], camera), "after turning back");
+}
+
 // Lights beyond the first 32 (a second word of each tile's light bits): 40 copies of the one
 // light take 40 times its light from the umbra.
 TEST_F(AugmentRendererTest, FortyLightsTakeFortyTimesOneLightsShare) {
