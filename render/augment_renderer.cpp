@@ -9,6 +9,7 @@
 #include <epoxy/gl.h>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/matrix.hpp>
 
 #include "render/gl_context.h"
 #include "render/gl_util.h"
@@ -944,15 +945,30 @@ void drawObjectTriangles(GLuint program, const std::vector<AugmentObject>& objec
 
 /// Every object's shadow proxy (ObjectGpuMesh::shadowVao) with `program`, in use, as
 /// drawObjectTriangles: what the shadow maps draw.
+// The objects' shadow proxies into the maps, `instances` maps at once (kLayeredMapVertex); the
+// faces turned away from the lights culled for the objects `cull` marks (a closed proxy with
+// every light outside it: its maps' depths are then the same, for about half the triangles, the
+// maps' cost on llvmpipe).
 void drawObjectShadowProxies(GLuint program, const std::vector<AugmentObject>& objects,
-                             int instances) {
-  for (const AugmentObject& o : objects) {
+                             const std::vector<char>& cull, int instances) {
+  for (size_t k = 0; k < objects.size(); ++k) {
+    const AugmentObject& o = objects[k];
     if (o.mesh == nullptr) continue;
+    if (k < cull.size() && cull[k] != 0) {
+      glEnable(GL_CULL_FACE);
+      glCullFace(GL_BACK);
+      // A mirroring transform turns the proxy's winding around.
+      glFrontFace(glm::determinant(glm::mat3(o.world_from_object)) < 0.0f ? GL_CW : GL_CCW);
+    } else {
+      glDisable(GL_CULL_FACE);
+    }
     glProgramUniformMatrix4fv(program, kWorldFromModel, 1, GL_FALSE, &o.world_from_object[0][0]);
     glBindVertexArray(o.mesh->shadowVao());
     glDrawElementsInstanced(GL_TRIANGLES, o.mesh->shadowIndexCount(), GL_UNSIGNED_INT, nullptr,
                             instances);
   }
+  glDisable(GL_CULL_FACE);
+  glFrontFace(GL_CCW);
   glBindVertexArray(0);
 }
 
@@ -1384,6 +1400,20 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
   }
   glNamedBufferData(shadow_buffer_, static_cast<GLsizeiptr>(maps.size() * sizeof(GpuShadowMap)),
                     maps.data(), GL_DYNAMIC_DRAW);
+  // Which objects' proxies cull their faces turned away: closed ones with every light's map eye
+  // outside them (outside the sphere around them, a little widened).
+  std::vector<char> cull(objects.size(), 0);
+  for (size_t k = 0; k < objects.size(); ++k) {
+    const AugmentObject& o = objects[k];
+    if (o.mesh == nullptr || !o.mesh->shadowProxyClosed()) continue;
+    const glm::vec4 s = o.mesh->boundingSphere();
+    const glm::vec3 centre = glm::vec3(o.world_from_object * glm::vec4(glm::vec3(s), 1.0f));
+    const float radius = 1.01f * s.w * glm::length(glm::vec3(o.world_from_object[0])) + 1e-3f;
+    cull[k] = 1;
+    for (const LightFrustum& f : light_frusta_) {
+      if (glm::distance(glm::vec3(f.eye), centre) <= radius) cull[k] = 0;
+    }
+  }
   // The maps: every layer cleared and drawn at once where the driver can pick the layer in the
   // vertex shader (on llvmpipe a framebuffer per layer had cost a third of the maps' time),
   // else a layer at a time.
@@ -1393,7 +1423,7 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     glClearNamedFramebufferfv(shadow_fbo_, GL_DEPTH, 0, &one);
     glUseProgram(layered_map_program_);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, shadow_buffer_);
-    drawObjectShadowProxies(layered_map_program_, objects, count);
+    drawObjectShadowProxies(layered_map_program_, objects, cull, count);
   } else {
     glUseProgram(map_program_);
     for (int i = 0; i < count && any; ++i) {
@@ -1401,7 +1431,7 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
       glClearNamedFramebufferfv(shadow_fbo_, GL_DEPTH, 0, &one);
       const glm::mat4& clip_from_world = light_frusta_[static_cast<size_t>(i)].clip_from_world;
       glProgramUniformMatrix4fv(map_program_, kClipFromWorld, 1, GL_FALSE, &clip_from_world[0][0]);
-      drawObjectShadowProxies(map_program_, objects, 1);
+      drawObjectShadowProxies(map_program_, objects, cull, 1);
     }
   }
 

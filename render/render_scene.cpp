@@ -406,6 +406,7 @@ Expected<std::unique_ptr<ObjectGpuMesh>> ObjectGpuMesh::upload(const ObjectMesh&
   if (proxy.empty()) return Error{"object: its shadow proxy has no triangles"};
   gpu->shadow_index_count_ = static_cast<int>(3 * proxy.triangles.size());
   gpu->shadow_proxy_error_m_ = proxy.error_m;
+  gpu->shadow_proxy_closed_ = isClosedOutward(proxy);
   glCreateBuffers(1, &gpu->shadow_vbo_);
   glNamedBufferStorage(gpu->shadow_vbo_,
                        static_cast<GLsizeiptr>(proxy.positions.size() * sizeof(glm::vec3)),

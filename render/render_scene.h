@@ -147,6 +147,9 @@ class ObjectGpuMesh {
   uint32_t shadowVao() const { return shadow_vao_; }
   int shadowIndexCount() const { return shadow_index_count_; }
   double shadowProxyError() const { return shadow_proxy_error_m_; }
+  /// The proxy is closed and turned outward (isClosedOutward): from a point outside it, its
+  /// faces turned away are hidden, and its shadow maps cull them.
+  bool shadowProxyClosed() const { return shadow_proxy_closed_; }
   /// Bounds in the object frame, and a sphere around the mesh and its shadow proxy (xyz
   /// centre, w radius; enclosingSphere): what the lights' shadow maps are fitted to.
   glm::vec3 boundsMin() const { return bounds_min_; }
@@ -167,6 +170,7 @@ class ObjectGpuMesh {
   uint32_t shadow_vao_ = 0, shadow_vbo_ = 0, shadow_ebo_ = 0;
   int shadow_index_count_ = 0;
   double shadow_proxy_error_m_ = 0.0;
+  bool shadow_proxy_closed_ = false;
   std::vector<Range> ranges_;
   std::vector<uint32_t> textures_;
   glm::vec3 bounds_min_{0.0f}, bounds_max_{0.0f};

@@ -131,4 +131,10 @@ struct ShadowProxyOptions {
 
 ShadowProxy makeShadowProxy(const ObjectMesh& mesh, const ShadowProxyOptions& options = {});
 
+/// Whether the proxy is a closed surface turned outward: every edge shared by exactly two of its
+/// triangles, which run along it in opposite directions, and its enclosed volume positive
+/// (counter-clockwise seen from outside). Seen from any point outside it, its nearest surface
+/// along every ray is then a face turned towards that point, so its back faces can be culled.
+bool isClosedOutward(const ShadowProxy& proxy);
+
 }  // namespace relume

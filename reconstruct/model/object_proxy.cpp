@@ -201,4 +201,57 @@ ShadowProxy makeShadowProxy(const ObjectMesh& mesh, const ShadowProxyOptions& op
   return proxy;
 }
 
+bool isClosedOutward(const ShadowProxy& proxy) {
+  if (proxy.triangles.empty()) return false;
+  // Each directed edge once, and its reverse once: sorted, every edge (a, b) with a < b must
+  // come exactly twice, once each way.
+  std::vector<std::tuple<uint32_t, uint32_t, int>> edges;  // low, high, +1 / -1 by direction
+  edges.reserve(3 * proxy.triangles.size());
+  // The connected pieces (a union-find over the corners): each must enclose a positive volume
+  // (a piece turned inward would otherwise pass inside a larger one's sum).
+  std::vector<uint32_t> parent(proxy.positions.size());
+  for (size_t v = 0; v < parent.size(); ++v) parent[v] = static_cast<uint32_t>(v);
+  const auto root = [&](uint32_t v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const glm::uvec3& t : proxy.triangles) {
+    if (t.x >= proxy.positions.size() || t.y >= proxy.positions.size() ||
+        t.z >= proxy.positions.size()) {
+      return false;
+    }
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = t[k], b = t[(k + 1) % 3];
+      if (a == b) return false;
+      edges.emplace_back(std::min(a, b), std::max(a, b), a < b ? 1 : -1);
+      parent[root(a)] = root(b);
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  for (size_t k = 0; k < edges.size(); k += 2) {
+    if (k + 1 >= edges.size()) return false;
+    const auto& [a0, b0, d0] = edges[k];
+    const auto& [a1, b1, d1] = edges[k + 1];
+    if (a0 != a1 || b0 != b1 || d0 == d1) return false;
+    if (k + 2 < edges.size() && std::get<0>(edges[k + 2]) == a0 &&
+        std::get<1>(edges[k + 2]) == b0) {
+      return false;  // a third face on the edge
+    }
+  }
+  // Six times each piece's signed volume (about its first corner: exact for a closed piece).
+  std::vector<double> volume6(proxy.positions.size(), 0.0);
+  for (const glm::uvec3& t : proxy.triangles) {
+    const uint32_t r = root(t.x);
+    const glm::dvec3 o(proxy.positions[r]);
+    const glm::dvec3 p0 = glm::dvec3(proxy.positions[t.x]) - o;
+    const glm::dvec3 p1 = glm::dvec3(proxy.positions[t.y]) - o;
+    const glm::dvec3 p2 = glm::dvec3(proxy.positions[t.z]) - o;
+    volume6[r] += glm::dot(p0, glm::cross(p1, p2));
+  }
+  for (const glm::uvec3& t : proxy.triangles) {
+    if (!(volume6[root(t.x)] > 0.0)) return false;
+  }
+  return true;
+}
+
 }  // namespace relume

@@ -129,5 +129,49 @@ TEST(ShadowProxy, TheTriangleCapIsReachedBeyondTheToleranceWithItsError) {
   EXPECT_LT(proxy.error_m, 0.3);  // still the sphere's shape, roughly
 }
 
+// Closed and turned outward (render mode culls such a proxy's back faces in its shadow maps): a
+// sphere's and a box's proxies, two boxes apart; not a single triangle, a box without its top, the
+// box turned inside out, a box with one face flipped, a smaller box turned inward beside one turned
+// outward, nor a fin on a box's edge (three faces on it).
+TEST(ShadowProxy, OnlyAClosedOutwardSurfaceIsClosedOutward) {
+  EXPECT_TRUE(isClosedOutward(makeShadowProxy(makeSphereObject(0.3, glm::vec3(0.5f)))));
+  const ShadowProxy box =
+      makeShadowProxy(makeBoxObject(glm::dvec3(0.5, 0.4, 0.3), glm::vec3(0.5f)));
+  ASSERT_EQ(box.triangles.size(), 12u);
+  EXPECT_TRUE(isClosedOutward(box));
+
+  EXPECT_FALSE(isClosedOutward(ShadowProxy{}));
+  EXPECT_FALSE(
+      isClosedOutward(makeShadowProxy(meshOf({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}}))));
+  ShadowProxy open = box;
+  open.triangles.pop_back();
+  EXPECT_FALSE(isClosedOutward(open)) << "a face missing";
+  ShadowProxy inside_out = box;
+  for (glm::uvec3& t : inside_out.triangles) std::swap(t.y, t.z);
+  EXPECT_FALSE(isClosedOutward(inside_out)) << "turned inward";
+  ShadowProxy flipped = box;
+  std::swap(flipped.triangles[3].y, flipped.triangles[3].z);
+  EXPECT_FALSE(isClosedOutward(flipped)) << "one face flipped";
+  ShadowProxy fin = box;
+  fin.positions.emplace_back(5.0f, 5.0f, 5.0f);
+  const glm::uvec3 e = box.triangles[0];
+  fin.triangles.emplace_back(e.x, e.y, static_cast<uint32_t>(fin.positions.size() - 1));
+  fin.triangles.emplace_back(e.y, e.x, static_cast<uint32_t>(fin.positions.size() - 1));
+  EXPECT_FALSE(isClosedOutward(fin)) << "a fin on an edge";
+  ShadowProxy two = box;  // a second box beside the first, turned inward: the sum is positive
+  const uint32_t offset = static_cast<uint32_t>(box.positions.size());
+  for (const glm::vec3& p : box.positions) two.positions.push_back(0.5f * p + glm::vec3(3.0f));
+  for (glm::uvec3 t : box.triangles)
+    two.triangles.emplace_back(t.x + offset, t.z + offset, t.y + offset);
+  EXPECT_FALSE(isClosedOutward(two)) << "a smaller piece turned inward";
+  for (size_t k = box.triangles.size(); k < two.triangles.size(); ++k) {
+    std::swap(two.triangles[k].y, two.triangles[k].z);
+  }
+  EXPECT_TRUE(isClosedOutward(two)) << "two pieces turned outward";
+  ShadowProxy bad_index = box;
+  bad_index.triangles[0].x = 99;
+  EXPECT_FALSE(isClosedOutward(bad_index));
+}
+
 }  // namespace
 }  // namespace relume
