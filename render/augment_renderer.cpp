@@ -44,13 +44,18 @@ layout(location = 22) uniform ivec3 volume_size;
 layout(location = 23) uniform vec3 volume_origin;
 layout(location = 24) uniform vec3 volume_spacing;
 // The objects as occluders of the room's indirect light: their spheres (render_scene.h
-// ObjectGpuMesh::occluders; xyz centre, w radius), each object's consecutive.
-layout(std430, binding = 2) readonly buffer Occluders { vec4 occluders[]; };
+// ObjectGpuMesh::occluders; xyz centre, w radius), each object's consecutive. Uniform blocks,
+// not storage buffers: llvmpipe reads a storage buffer's element per pixel even where every
+// pixel reads the same one, a uniform block's once (the shadow layer's indirect loss took 2.7
+// times as long from storage buffers at 1280x720).
+layout(std140, binding = 2) uniform Occluders { vec4 occluders[256]; };  // kMaxOccluderSpheres
 // Per occluding object (its layer in object_views): its middle, where object_views sees the room
 // from; its bounding sphere; the one sphere that stands for all of its spheres from afar (their
 // r^2-weighted centre, the radius of their summed r^2); its spheres' first index and count.
 struct OccludingObject { vec4 eye; vec4 bound; vec4 far_sphere; ivec4 spheres; };
-layout(std430, binding = 3) readonly buffer OccludingObjects { OccludingObject occluding[]; };
+layout(std140, binding = 3) uniform OccludingObjects {
+  OccludingObject occluding[16];  // kMaxOccludingObjects
+};
 // Seen from each object's middle, by direction: r the room's distance, gba the indirect radiance
 // the object hides from the room that way (kHiddenFragment).
 layout(binding = 7) uniform samplerCubeArray object_views;
@@ -989,6 +994,9 @@ struct HiddenLight {
 
 /// Objects that block the indirect light (each with its room distance cube): the first ones.
 constexpr int kMaxOccludingObjects = 16;
+constexpr int kMaxOccluderSpheres = kMaxOccludingObjects * ObjectGpuMesh::kMaxOccluders;
+static_assert(kMaxOccludingObjects == 16 && kMaxOccluderSpheres == 256,
+              "kCommonGlsl's uniform blocks hold these many");
 constexpr int kObjectViewResolution = 64;
 
 }  // namespace
@@ -1251,8 +1259,8 @@ void AugmentRenderer::bindCommon(const RenderScene& scene, GLuint program, int l
   glProgramUniform3fv(program, kVolumeSpacing, 1, &spacing[0]);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, scene.lightBuffer());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, shadow_buffer_);
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, occluder_buffer_);
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, occluding_buffer_);
+  glBindBufferBase(GL_UNIFORM_BUFFER, 2, occluder_buffer_);
+  glBindBufferBase(GL_UNIFORM_BUFFER, 3, occluding_buffer_);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, light_tile_buffer_);
   glProgramUniform1i(program, kOccludingCount, occluding_count_);
   glProgramUniform1i(program, kHardShadows, soft_shadows ? 0 : 1);
@@ -1482,8 +1490,9 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     eyes.push_back(eye);
   }
   occluding_count_ = static_cast<int>(occluding.size());
-  if (occluders.empty()) occluders.emplace_back(0.0f);
-  if (occluding.empty()) occluding.push_back({});
+  // The uniform blocks' whole size (kCommonGlsl's arrays), the rest zeros.
+  occluders.resize(kMaxOccluderSpheres, glm::vec4(0.0f));
+  occluding.resize(kMaxOccludingObjects);
   glNamedBufferData(occluder_buffer_, static_cast<GLsizeiptr>(occluders.size() * sizeof(glm::vec4)),
                     occluders.data(), GL_DYNAMIC_DRAW);
   glNamedBufferData(occluding_buffer_,
