@@ -46,6 +46,20 @@ void main() {
 }
 )glsl";
 
+// The same, a cube's six faces in one draw (instance i draws face i into layer i), where the
+// driver can pick the layer in the vertex shader: on llvmpipe each face drawn into a framebuffer
+// of its own had cost about 0.3 ms, mostly the framebuffer's change.
+constexpr const char* kLayeredDistanceVertex = R"glsl(#version 450 core
+#extension GL_ARB_shader_viewport_layer_array : require
+layout(location = 0) in vec3 position;
+layout(location = 2) uniform mat4 face_clip_from_world[6];
+out vec3 world;
+void main() {
+  world = position;
+  gl_Position = face_clip_from_world[gl_InstanceID] * vec4(position, 1.0);
+  gl_Layer = gl_InstanceID;
+}
+)glsl";
 constexpr const char* kDistanceFragment = R"glsl(#version 450 core
 layout(location = 1) uniform vec3 light_position;
 in vec3 world;
@@ -129,6 +143,7 @@ RenderScene::~RenderScene() {
   glDeleteTextures(1, &volume_);
   glDeleteTextures(1, &real_shadows_);
   glDeleteProgram(distance_program_);
+  glDeleteProgram(layered_distance_program_);
   glDeleteBuffers(1, &light_buffer_);
   glDeleteBuffers(1, &room_vbo_);
   glDeleteVertexArrays(1, &room_vao_);
@@ -182,9 +197,9 @@ Status RenderScene::uploadRoom(const RoomMesh& mesh, const Radiometry& radiometr
   return Status::success();
 }
 
-void RenderScene::drawRoom() const {
+void RenderScene::drawRoom(int instances) const {
   glBindVertexArray(room_vao_);
-  glDrawArrays(GL_TRIANGLES, 0, room_vertex_count_);
+  glDrawArraysInstanced(GL_TRIANGLES, 0, room_vertex_count_, instances);
   glBindVertexArray(0);
 }
 
@@ -243,6 +258,11 @@ Status RenderScene::renderRealShadows(int resolution) {
   glTextureParameteri(real_shadows_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTextureParameteri(real_shadows_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   distance_program_ = gl::linkProgram("RoomDistances", kDistanceVertex, kDistanceFragment);
+  if (epoxy_has_gl_extension("GL_ARB_shader_viewport_layer_array") &&
+      epoxy_has_gl_extension("GL_ARB_texture_view")) {
+    layered_distance_program_ =
+        gl::linkProgram("RoomDistancesLayered", kLayeredDistanceVertex, kDistanceFragment);
+  }
   std::vector<glm::vec3> eyes;
   for (const RenderLight& light : lights_) eyes.push_back(light.centre + kLightLift * light.normal);
   return renderRoomDistances(eyes, real_shadows_, resolution);
@@ -280,14 +300,54 @@ Status RenderScene::renderRoomDistances(const std::vector<glm::vec3>& eyes, uint
   glGetIntegerv(GL_VIEWPORT, previous_viewport);
 
   const glm::mat4 projection = glm::perspective(glm::radians(90.0f), 1.0f, 0.002f, far_distance);
-  glUseProgram(distance_program_);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);  // an eye sees the backs of boxes that block it too
   glViewport(0, 0, resolution, resolution);
   Status status = Status::success();
-  for (size_t e = 0; e < eyes.size() && status; ++e) {
+  if (layered_distance_program_ != 0) {
+    // Each eye's cube in one draw: a view of its six layers, and a depth cube of its own.
+    GLint format = 0;
+    glGetTextureLevelParameteriv(cube_array, 0, GL_TEXTURE_INTERNAL_FORMAT, &format);
+    GLuint depth_cube = 0;
+    glCreateTextures(GL_TEXTURE_CUBE_MAP, 1, &depth_cube);
+    glTextureStorage2D(depth_cube, 1, GL_DEPTH_COMPONENT24, resolution, resolution);
+    glNamedFramebufferTexture(fbo, GL_DEPTH_STENCIL_ATTACHMENT, 0, 0);
+    glNamedFramebufferTexture(fbo, GL_DEPTH_ATTACHMENT, depth_cube, 0);
+    glUseProgram(layered_distance_program_);
+    glm::mat4 faces[6];
+    for (size_t e = 0; e < eyes.size() && status; ++e) {
+      const glm::vec3 eye = eyes[e];
+      for (int face = 0; face < 6; ++face) {
+        const CubeFace c = cubeFace(face);
+        faces[face] = projection * glm::lookAt(eye, eye + c.forward, c.up);
+      }
+      GLuint view = 0;
+      glGenTextures(1, &view);
+      glTextureView(view, GL_TEXTURE_CUBE_MAP, cube_array, static_cast<GLenum>(format), 0, 1,
+                    static_cast<GLuint>(e) * 6, 6);
+      glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT0, view, 0);
+      const GLenum fb_status = glCheckNamedFramebufferStatus(fbo, GL_DRAW_FRAMEBUFFER);
+      if (fb_status != GL_FRAMEBUFFER_COMPLETE) {
+        status = Error{"render scene: the distance maps' framebuffer is incomplete: " +
+                       gl::framebufferStatusName(fb_status)};
+      } else {
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo);
+        glClearNamedFramebufferfv(fbo, GL_COLOR, 0, cleared);
+        const float one = 1.0f;
+        glClearNamedFramebufferfv(fbo, GL_DEPTH, 0, &one);
+        glProgramUniform3fv(layered_distance_program_, 1, 1, &eye[0]);
+        glProgramUniformMatrix4fv(layered_distance_program_, 2, 6, GL_FALSE, &faces[0][0][0]);
+        drawRoom(6);
+      }
+      glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT0, 0, 0);
+      glDeleteTextures(1, &view);
+    }
+    glDeleteTextures(1, &depth_cube);
+  }
+  glUseProgram(distance_program_);
+  for (size_t e = 0; e < eyes.size() && status && layered_distance_program_ == 0; ++e) {
     const glm::vec3 eye = eyes[e];
     glProgramUniform3fv(distance_program_, 1, 1, &eye[0]);
     for (int face = 0; face < 6; ++face) {

@@ -81,8 +81,9 @@ class RenderScene {
   uint32_t volumeTexture() const { return volume_; }
   uint32_t lightBuffer() const { return light_buffer_; }
   uint32_t realShadowTexture() const { return real_shadows_; }
-  /// Draws the room's triangles (attributes 0 position, 1 normal, 2 reflectance).
-  void drawRoom() const;
+  /// Draws the room's triangles (attributes 0 position, 1 normal, 2 reflectance), `instances`
+  /// times (gl_InstanceID).
+  void drawRoom(int instances = 1) const;
   /// The room's distance from each eye, in layers 6 e .. 6 e + 5 of `cube_array` (a float
   /// cube-map array, resolution per face; its red channel where other channels are masked off
   /// with glColorMask): the real shadow maps, and what each virtual object sees.
@@ -117,6 +118,7 @@ class RenderScene {
   glm::vec3 bounds_min_{0.0f}, bounds_max_{0.0f};
   uint32_t latlong_ = 0, volume_ = 0, light_buffer_ = 0, real_shadows_ = 0;
   uint32_t room_vao_ = 0, room_vbo_ = 0, distance_program_ = 0;
+  uint32_t layered_distance_program_ = 0;  // 0 where the driver cannot pick a layer per vertex
   int room_vertex_count_ = 0;
   glm::ivec3 volume_size_{0};
   glm::vec3 volume_origin_{0.0f}, volume_spacing_{1.0f};
