@@ -248,7 +248,10 @@ std::string benchAugment(const BenchContext& context) {
     Config config;
     ErrorFigures error;
     double ms[2] = {0.0, 0.0};  // 400x400, 1280x720
-    AugmentTimings stages;      // the last 400x400 frame's GPU stages
+    // While the view turns instead (a new camera every frame: nothing of the view kept); measured
+    // at 32 lights, else negative.
+    double turning_ms[2] = {-1.0, -1.0};
+    AugmentTimings stages;  // the last 400x400 frame's GPU stages
   };
   std::vector<Row> rows;
   const glm::ivec2 sizes[2] = {{400, 400}, {1280, 720}};
@@ -264,7 +267,7 @@ std::string benchAugment(const BenchContext& context) {
     settings.mode = config.mode;
     settings.shadow_scale = config.shadow_scale;
     settings.soft_shadows = config.soft;
-    Row row{config, {}, {0.0, 0.0}, {}};
+    Row row{config, {}, {0.0, 0.0}, {-1.0, -1.0}, {}};
     {
       RenderTarget panorama(error_width, error_height);
       panorama.bind();
@@ -296,6 +299,26 @@ std::string benchAugment(const BenchContext& context) {
           3);
       row.ms[s] = 1e3 * seconds / frames;
       if (s == 0) row.stages = renderer.timings();
+      if (config.lights != std::min(32, lights_found)) continue;
+      // The same frames while the view turns (the sphere still moving): the photograph's view,
+      // the room's surfaces in the shadow layer and the lights' visibility past the room are
+      // drawn anew every frame.
+      const double turning = medianSeconds(
+          [&] {
+            for (int f = 0; f < frames; ++f, ++frame) {
+              const glm::vec3 moved = at + glm::vec3(0.02f * std::sin(0.3f * frame), 0.0f, 0.0f);
+              const std::vector<AugmentObject> objects = {
+                  {gpu->get(), glm::translate(glm::mat4(1.0f), moved)}};
+              view.camera.yaw_deg = camera.yaw_deg + 2.0f * std::sin(0.1f * frame);
+              const ViewLayers layers = renderer.renderLayers(**scene, objects, settings,
+                                                              view.camera, sizes[s].x, sizes[s].y);
+              target.bind();
+              viewer.draw(view, sizes[s].x, sizes[s].y, layers);
+            }
+            glFinish();
+          },
+          3);
+      row.turning_ms[s] = 1e3 * turning / frames;
     }
     rows.push_back(row);
     std::fprintf(stderr, "  augment: %s, %d lights, %s: shadow error %.5f, %.1f / %.1f ms\n",
@@ -360,8 +383,24 @@ std::string benchAugment(const BenchContext& context) {
         "full resolution or at 1/2 or 1/4 of the view's, upsampled along the room's surfaces. "
         "Frame: the sphere moves every frame, object shadow maps, overlay, shadow layer and the "
         "viewer's composite, median of 3 runs of "
-     << frames << " frames, on " << device << ".\n\n"
+     << frames << " frames, on " << device
+     << ". While the view stands still the photograph's view, the room's surfaces in the shadow "
+        "layer and each light's visibility past the room are kept from the frame before (as in "
+        "the window while an object is dragged); the frames while the view turns draw them anew "
+        "every frame (table below).\n\n"
      << table.markdown() << "\n";
+  Table turning_table({"shading", "lights", "shadows", "400x400 frame, view still (ms)",
+                       "400x400 frame, view turning (ms)", "1280x720 frame, view still (ms)",
+                       "1280x720 frame, view turning (ms)"});
+  for (const Row& r : rows) {
+    if (r.turning_ms[0] < 0.0) continue;
+    turning_table.addRow({r.config.mode == ShadingMode::kFast ? "fast" : "accurate",
+                          std::to_string(r.config.lights), shadowsName(r.config),
+                          format(r.ms[0], 1), format(r.turning_ms[0], 1), format(r.ms[1], 1),
+                          format(r.turning_ms[1], 1)});
+  }
+  md << "The same frames while the view turns as well (the camera's yaw changes every frame):\n\n"
+     << turning_table.markdown() << "\n";
   if (!sweep.empty()) {
     md << "Cycles, the same panorama (512x256, 2 threads, render time without start-up), in this "
           "run:\n\n"
