@@ -283,42 +283,31 @@ std::string benchAugment(const BenchContext& context) {
       view.camera = camera;
       view.tone_map = false;
       int frame = 0;
-      const double seconds = medianSeconds(
-          [&] {
-            for (int f = 0; f < frames; ++f, ++frame) {
-              const glm::vec3 moved = at + glm::vec3(0.02f * std::sin(0.3f * frame), 0.0f, 0.0f);
-              const std::vector<AugmentObject> objects = {
-                  {gpu->get(), glm::translate(glm::mat4(1.0f), moved)}};
-              const ViewLayers layers =
-                  renderer.renderLayers(**scene, objects, settings, camera, sizes[s].x, sizes[s].y);
-              target.bind();
-              viewer.draw(view, sizes[s].x, sizes[s].y, layers);
-            }
-            glFinish();
-          },
-          3);
-      row.ms[s] = 1e3 * seconds / frames;
+      // Seconds for `frames` frames, the view's yaw turning by up to turn_deg (0: the view still).
+      const auto dragSeconds = [&](float turn_deg) {
+        return medianSeconds(
+            [&] {
+              for (int f = 0; f < frames; ++f, ++frame) {
+                const glm::vec3 moved = at + glm::vec3(0.02f * std::sin(0.3f * frame), 0.0f, 0.0f);
+                const std::vector<AugmentObject> objects = {
+                    {gpu->get(), glm::translate(glm::mat4(1.0f), moved)}};
+                view.camera.yaw_deg = camera.yaw_deg + turn_deg * std::sin(0.1f * frame);
+                const ViewLayers layers = renderer.renderLayers(
+                    **scene, objects, settings, view.camera, sizes[s].x, sizes[s].y);
+                target.bind();
+                viewer.draw(view, sizes[s].x, sizes[s].y, layers);
+              }
+              glFinish();
+            },
+            3);
+      };
+      row.ms[s] = 1e3 * dragSeconds(0.0f) / frames;
       if (s == 0) row.stages = renderer.timings();
       if (config.lights != std::min(32, lights_found)) continue;
       // The same frames while the view turns (the sphere still moving): the photograph's view,
       // the room's surfaces in the shadow layer and the lights' visibility past the room are
       // drawn anew every frame.
-      const double turning = medianSeconds(
-          [&] {
-            for (int f = 0; f < frames; ++f, ++frame) {
-              const glm::vec3 moved = at + glm::vec3(0.02f * std::sin(0.3f * frame), 0.0f, 0.0f);
-              const std::vector<AugmentObject> objects = {
-                  {gpu->get(), glm::translate(glm::mat4(1.0f), moved)}};
-              view.camera.yaw_deg = camera.yaw_deg + 2.0f * std::sin(0.1f * frame);
-              const ViewLayers layers = renderer.renderLayers(**scene, objects, settings,
-                                                              view.camera, sizes[s].x, sizes[s].y);
-              target.bind();
-              viewer.draw(view, sizes[s].x, sizes[s].y, layers);
-            }
-            glFinish();
-          },
-          3);
-      row.turning_ms[s] = 1e3 * turning / frames;
+      row.turning_ms[s] = 1e3 * dragSeconds(2.0f) / frames;
     }
     rows.push_back(row);
     std::fprintf(stderr, "  augment: %s, %d lights, %s: shadow error %.5f, %.1f / %.1f ms\n",
