@@ -229,9 +229,10 @@ Objects stand on their origin, the bottom centre of their bounding box.
                 &A::mode, {{"fast", ShadingMode::kFast}, {"accurate", ShadingMode::kAccurate}},
                 "project", "fast"),
             number("--shadow-scale", "N",
-                   "the shadow layer's pixel in the output's pixels: 1 full resolution, 2 half "
-                   "(the project's; default {default} in a new project)",
-                   &A::shadow_scale, RenderSettings{}.shadow_scale, inRange(1, 4), "1"),
+                   "the shadow layer's pixel in the output's pixels: 1 full resolution, 2 half, "
+                   "up to 4; 0 automatic, about a third of a degree (the project's; default "
+                   "{default} in a new project)",
+                   &A::shadow_scale, RenderSettings{}.shadow_scale, inRange(0, 4), "1"),
             flag("--before", "the photograph alone (the window's before/after)", &A::before),
             number("--frames", "N",
                    "frames rendered (default {default}); the stage timings printed are the "
@@ -396,10 +397,13 @@ int runRender(const RenderProjectArgs& a) {
                     : "frames (median of " + std::to_string(a.frames - 1) + ", shaders compiled): ")
             << t.lights << " shadowed lights, "
             << (settings.mode == ShadingMode::kFast ? "fast" : "accurate") << ", shadows at "
-            << shadowScaleName(settings.shadow_scale) << "; GPU shadow maps "
-            << fixed(t.shadow_maps_ms, 2) << " ms, objects " << fixed(t.objects_ms, 2)
-            << " ms, shadows " << fixed(t.shadows_ms, 2) << " ms, composite "
-            << fixed(t.composite_ms, 2) << " ms (GPU, timer queries), total "
+            << shadowScaleName(settings.shadow_scale)
+            << (settings.shadow_scale == 0 && t.shadow_scale > 0
+                    ? " (" + shadowScaleName(t.shadow_scale) + ")"
+                    : std::string())
+            << "; GPU shadow maps " << fixed(t.shadow_maps_ms, 2) << " ms, objects "
+            << fixed(t.objects_ms, 2) << " ms, shadows " << fixed(t.shadows_ms, 2)
+            << " ms, composite " << fixed(t.composite_ms, 2) << " ms (GPU, timer queries), total "
             << fixed(t.total_ms, 2) << " ms; the frame with its read-back "
             << fixed(median(frame_ms), 1) << " ms (wall clock)\n";
   const bool eight_bit = lowerExtension(a.output) == ".png";

@@ -218,10 +218,11 @@ std::string benchAugment(const BenchContext& context) {
   const std::vector<int> light_counts =
       context.quick ? std::vector<int>{1, 8, 32} : std::vector<int>{1, 2, 4, 8, 16, 32, 64};
   const int lights_found = (*scene)->lightCount();
-  // What is measured: the default (soft shadows, the shadow layer at half the view's resolution)
-  // for every light count; at 32 lights also the shadow layer at full and quarter resolution, and
-  // hard shadows (each light a point at its centre, one shadow-map tap: the straightforward
-  // method's shadows, without its stencil volumes) as the baseline of the error.
+  // What is measured: the default (soft shadows, the shadow layer's scale automatic: 1/2 at
+  // 400x400, 1/3 at 1280x720) for every light count; at 32 lights also the shadow layer at full,
+  // half and quarter resolution, and hard shadows (each light a point at its centre, one
+  // shadow-map tap: the straightforward method's shadows, without its stencil volumes) as the
+  // baseline of the error.
   struct Config {
     ShadingMode mode;
     int lights;
@@ -232,21 +233,32 @@ std::string benchAugment(const BenchContext& context) {
   for (ShadingMode mode : {ShadingMode::kFast, ShadingMode::kAccurate}) {
     for (int n : light_counts) {
       if (n > lights_found) continue;
-      configs.push_back({mode, n, 2, true});
+      configs.push_back({mode, n, 0, true});
       if (n == std::min(32, lights_found)) {
         configs.push_back({mode, n, 1, true});
+        configs.push_back({mode, n, 2, true});
         configs.push_back({mode, n, 4, true});
-        configs.push_back({mode, n, 2, false});
+        configs.push_back({mode, n, 0, false});
       }
     }
   }
-  const auto shadowsName = [](const Config& c) {
-    return std::string(c.soft ? "soft" : "hard (baseline)") + ", " +
-           shadowScaleName(c.shadow_scale);
+  const glm::ivec2 sizes[2] = {{400, 400}, {1280, 720}};
+  const auto focalOf = [&](glm::ivec2 size) {
+    return 0.5 * size.y / std::tan(glm::radians(0.5 * static_cast<double>(camera.fov_y_deg)));
+  };
+  const auto shadowsName = [&](const Config& c) {
+    std::string name =
+        std::string(c.soft ? "soft" : "hard (baseline)") + ", " + shadowScaleName(c.shadow_scale);
+    if (c.shadow_scale == 0) {
+      name += " (" + shadowScaleName(resolvedShadowScale(0, focalOf(sizes[0]))) + " at 400x400, " +
+              shadowScaleName(resolvedShadowScale(0, focalOf(sizes[1]))) + " at 1280x720)";
+    }
+    return name;
   };
   struct Row {
     Config config;
     ErrorFigures error;
+    ErrorFigures error_720;     // at about the 1280x720 view's pixels a degree
     double ms[2] = {0.0, 0.0};  // 400x400, 1280x720
     // While the view turns instead (a new camera every frame: nothing of the view kept); measured
     // at 32 lights, else negative.
@@ -254,28 +266,29 @@ std::string benchAugment(const BenchContext& context) {
     AugmentTimings stages;  // the last 400x400 frame's GPU stages
   };
   std::vector<Row> rows;
-  const glm::ivec2 sizes[2] = {{400, 400}, {1280, 720}};
   const int frames = context.quick ? 4 : 12;
   // The error at about the 400x400 view's angular resolution (5.7 pixels a degree; the 512x256
   // panorama has 1.4): the panorama rendered 4x larger, averaged down to Cycles' pixels.
-  constexpr int kErrorSupersampling = 4;
-  const int error_width = kErrorSupersampling * map.radiance.width;
-  const int error_height = kErrorSupersampling * map.radiance.height;
+  // And at about the 1280x720 view's (10 pixels a degree): 7x larger, where the automatic shadow
+  // scale is 1/3 as in that view.
+  constexpr int kErrorSupersampling = 4, kErrorSupersampling720 = 7;
+  const auto panoramaErrors = [&](const AugmentSettings& settings, int factor) {
+    const int width = factor * map.radiance.width, height = factor * map.radiance.height;
+    RenderTarget panorama(width, height);
+    panorama.bind();
+    const std::vector<AugmentObject> still = {{gpu->get(), glm::translate(glm::mat4(1.0f), at)}};
+    renderer.drawPanorama(**scene, still, settings, width, height);
+    return errorsOf(boxDownsample(panorama.readback(), factor), cycles_truth, regions);
+  };
   for (const Config& config : configs) {
     AugmentSettings settings;
     settings.lights = config.lights;
     settings.mode = config.mode;
     settings.shadow_scale = config.shadow_scale;
     settings.soft_shadows = config.soft;
-    Row row{config, {}, {0.0, 0.0}, {-1.0, -1.0}, {}};
-    {
-      RenderTarget panorama(error_width, error_height);
-      panorama.bind();
-      const std::vector<AugmentObject> still = {{gpu->get(), glm::translate(glm::mat4(1.0f), at)}};
-      renderer.drawPanorama(**scene, still, settings, error_width, error_height);
-      row.error =
-          errorsOf(boxDownsample(panorama.readback(), kErrorSupersampling), cycles_truth, regions);
-    }
+    Row row{config, {}, {}, {0.0, 0.0}, {-1.0, -1.0}, {}};
+    row.error = panoramaErrors(settings, kErrorSupersampling);
+    row.error_720 = panoramaErrors(settings, kErrorSupersampling720);
     // The frame time while the sphere moves (a drag: a new position every frame).
     for (int s = 0; s < 2; ++s) {
       RenderTarget target(sizes[s].x, sizes[s].y, ColorFormat::kRgba16F);
@@ -310,9 +323,12 @@ std::string benchAugment(const BenchContext& context) {
       row.turning_ms[s] = 1e3 * dragSeconds(2.0f) / frames;
     }
     rows.push_back(row);
-    std::fprintf(stderr, "  augment: %s, %d lights, %s: shadow error %.5f, %.1f / %.1f ms\n",
+    std::fprintf(stderr,
+                 "  augment: %s, %d lights, %s: shadow error %.5f (%.5f at 1280x720's detail), "
+                 "%.1f / %.1f ms\n",
                  config.mode == ShadingMode::kFast ? "fast" : "accurate", config.lights,
-                 shadowsName(config).c_str(), row.error.shadow, row.ms[0], row.ms[1]);
+                 shadowsName(config).c_str(), row.error.shadow, row.error_720.shadow, row.ms[0],
+                 row.ms[1]);
   }
 
   // The peer: Cycles at rising samples per pixel, the same panorama, in this run.
@@ -337,16 +353,16 @@ std::string benchAugment(const BenchContext& context) {
 
   const ErrorFigures nothing = errorsOf(map.radiance, cycles_truth, regions);
   Table table({"shading", "lights", "shadows",
-               "shadow error (doing nothing " + format(nothing.shadow, 5) + ")", "object error",
-               "400x400 frame (ms)", "fps", "400x400 GPU maps / objects / shadows (ms)",
-               "1280x720 frame (ms)", "fps", "Cycles to the same shadow error (s)",
-               "Cycles / Relume 400x400"});
+               "shadow error (doing nothing " + format(nothing.shadow, 5) + ")",
+               "shadow error at 1280x720's detail", "object error", "400x400 frame (ms)", "fps",
+               "400x400 GPU maps / objects / shadows (ms)", "1280x720 frame (ms)", "fps",
+               "Cycles to the same shadow error (s)", "Cycles / Relume 400x400"});
   for (const Row& r : rows) {
     const double cycles = cyclesSecondsFor(r.error.shadow, sweep);
     table.addRow({r.config.mode == ShadingMode::kFast ? "fast" : "accurate",
                   std::to_string(r.config.lights), shadowsName(r.config), format(r.error.shadow, 5),
-                  format(100.0 * r.error.object, 1) + " %", format(r.ms[0], 1),
-                  format(1e3 / r.ms[0], 1),
+                  format(r.error_720.shadow, 5), format(100.0 * r.error.object, 1) + " %",
+                  format(r.ms[0], 1), format(1e3 / r.ms[0], 1),
                   format(r.stages.shadow_maps_ms, 1) + " / " + format(r.stages.objects_ms, 1) +
                       " / " + format(r.stages.shadows_ms, 1),
                   format(r.ms[1], 1), format(1e3 / r.ms[1], 1),
@@ -364,12 +380,16 @@ std::string benchAugment(const BenchContext& context) {
      << lights_found
      << " important lights found (every emitter patch a candidate). Error against Cycles at 1536 "
         "samples per pixel, solid-angle weighted on the 512x256 panorama (Relume's rendered at "
-        "2048x1024, about the 400x400 view's pixels a degree, and averaged down): the mean "
-        "absolute luminance error in the sphere's shadow region, and the object's mean luminance "
-        "error. Shadows: soft from each light's disk, or hard (each light a point at its centre, "
-        "one shadow-map tap: the shadows of the straightforward method, stencil shadow volumes "
-        "from point lights, though its frame time is not that method's); the shadow layer at "
-        "full resolution or at 1/2 or 1/4 of the view's, upsampled along the room's surfaces. "
+        "2048x1024, about the 400x400 view's pixels a degree, and averaged down; and at "
+        "3584x1792, about the 1280x720 view's): the mean absolute luminance error in the "
+        "sphere's shadow region, and the object's mean luminance error. Shadows: soft from each "
+        "light's disk, or hard (each light a point at its centre, one shadow-map tap: the "
+        "shadows of the straightforward method, stencil shadow volumes from point lights, though "
+        "its frame time is not that method's); the shadow layer's scale automatic (a shadow "
+        "pixel of about "
+     << format(kAutoShadowPixelDeg, 2)
+     << " degrees at the view's centre) or at full resolution, 1/2 or 1/4 of the view's, "
+        "upsampled along the room's surfaces. "
         "Frame: the sphere moves every frame, object shadow maps, overlay, shadow layer and the "
         "viewer's composite, median of 3 runs of "
      << frames << " frames, on " << device
@@ -415,9 +435,12 @@ std::string benchAugment(const BenchContext& context) {
        << " fps); 1280x720 at 15 fps or more: " << (fps720 >= 15.0 ? "**met**" : "not met") << " ("
        << format(fps720, 1) << " fps)";
     if (const Row* b = baselineOf(r)) {
+      const bool met =
+          r.error.shadow <= b->error.shadow && r.error_720.shadow <= b->error_720.shadow;
       md << "; shadow error no more than the hard-shadow baseline's (" << format(b->error.shadow, 5)
-         << "): " << (r.error.shadow <= b->error.shadow ? "**met**" : "not met") << " ("
-         << format(r.error.shadow, 5) << ")";
+         << ", at 1280x720's detail " << format(b->error_720.shadow, 5)
+         << "): " << (met ? "**met**" : "not met") << " (" << format(r.error.shadow, 5) << ", "
+         << format(r.error_720.shadow, 5) << ")";
     }
     const double cycles = cyclesSecondsFor(r.error.shadow, sweep);
     if (cycles > 0.0) {

@@ -1001,6 +1001,13 @@ constexpr int kObjectViewResolution = 64;
 
 }  // namespace
 
+int resolvedShadowScale(int shadow_scale, double focal_pixels) {
+  if (shadow_scale != 0) return std::clamp(shadow_scale, 1, 8);
+  if (!(focal_pixels > 0.0)) return 1;
+  const double pixels = std::min(focal_pixels * glm::radians(kAutoShadowPixelDeg), 4.0);
+  return std::max(static_cast<int>(std::lround(pixels)), 1);
+}
+
 /// The render targets of one view size: the multisampled overlay, its resolve, the shadow layer.
 struct AugmentRenderer::Targets {
   int width = 0, height = 0, samples = 0;
@@ -1415,11 +1422,11 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
     const AugmentObject& o = objects[k];
     if (o.mesh == nullptr || !o.mesh->shadowProxyClosed()) continue;
     const glm::vec4 s = o.mesh->boundingSphere();
-    const glm::vec3 centre = glm::vec3(o.world_from_object * glm::vec4(glm::vec3(s), 1.0f));
-    const float radius = 1.01f * s.w * glm::length(glm::vec3(o.world_from_object[0])) + 1e-3f;
+    const glm::vec3 middle = glm::vec3(o.world_from_object * glm::vec4(glm::vec3(s), 1.0f));
+    const float reach = 1.01f * s.w * glm::length(glm::vec3(o.world_from_object[0])) + 1e-3f;
     cull[k] = 1;
     for (const LightFrustum& f : light_frusta_) {
-      if (glm::distance(glm::vec3(f.eye), centre) <= radius) cull[k] = 0;
+      if (glm::distance(glm::vec3(f.eye), middle) <= reach) cull[k] = 0;
     }
   }
   // The maps: every layer cleared and drawn at once where the driver can pick the layer in the
@@ -1875,7 +1882,10 @@ AugmentLayers AugmentRenderer::renderLayers(const RenderScene& scene,
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous_framebuffer);
   glGetIntegerv(GL_VIEWPORT, previous_viewport);
   const int samples = std::clamp(settings.samples, 1, 8);
-  const int scale = std::clamp(settings.shadow_scale, 1, 8);
+  const float tan_half_fov_y =
+      std::tan(glm::radians(std::clamp(camera.fov_y_deg, 1.0f, 170.0f)) * 0.5f);
+  const int scale = resolvedShadowScale(settings.shadow_scale,
+                                        0.5 * static_cast<double>(height) / tan_half_fov_y);
   if (!view_targets_ || view_targets_->width != width || view_targets_->height != height ||
       view_targets_->samples != samples || view_targets_->scale != scale) {
     view_targets_ = std::make_unique<Targets>(width, height, samples, scale);
@@ -1886,12 +1896,13 @@ AugmentLayers AugmentRenderer::renderLayers(const RenderScene& scene,
   stamp(1);
   Face face;
   face.probe_from_view = camera.probeFromView();
-  face.tan_half_fov_y = std::tan(glm::radians(std::clamp(camera.fov_y_deg, 1.0f, 170.0f)) * 0.5f);
+  face.tan_half_fov_y = tan_half_fov_y;
   face.width = width;
   face.height = height;
   renderFace(scene, objects, settings, shadow_count, face, *view_targets_);
   stamp(4);
   endTimers(shadow_count);
+  timings_.shadow_scale = scale;
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(previous_framebuffer));
   glViewport(previous_viewport[0], previous_viewport[1], previous_viewport[2],
              previous_viewport[3]);
@@ -1922,7 +1933,8 @@ void AugmentRenderer::drawPanorama(const RenderScene& scene,
   timings_ = AugmentTimings{};
   if (layers_on) {
     const int samples = std::clamp(settings.samples, 1, 8);
-    const int scale = std::clamp(settings.shadow_scale, 1, 8);
+    const int scale =
+        resolvedShadowScale(settings.shadow_scale, 0.5 * static_cast<double>(size) / tan_half);
     if (!face_targets_ || face_size_ != size || face_targets_->samples != samples ||
         face_targets_->scale != scale) {
       face_targets_ = std::make_unique<Targets>(size, size, samples, scale);
@@ -1981,6 +1993,7 @@ void AugmentRenderer::drawPanorama(const RenderScene& scene,
   if (layers_on) {
     stamp(4);
     endTimers(shadowedLights(settings, scene));
+    timings_.shadow_scale = face_targets_->scale;
   }
 }
 

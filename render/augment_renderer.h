@@ -68,8 +68,9 @@ struct AugmentSettings {
   int samples = 4;  // multisampling of the overlay (1: off)
   /// The shadow layer's pixel in the view's pixels (1 to 8): the light lost in shadows is
   /// computed at 1 / scale of the view's resolution and upsampled along the room's surfaces,
-  /// exactly where that fails (edges in the room, beside the objects).
-  int shadow_scale = 2;
+  /// exactly where that fails (edges in the room, beside the objects). 0: automatic, from the
+  /// view's angular resolution (resolvedShadowScale).
+  int shadow_scale = 0;
   /// Soft shadows from each light's disk (percentage-closer soft shadows); false: each light a
   /// point at its centre with one shadow-map tap (hard shadows, the benchmark's baseline).
   bool soft_shadows = true;
@@ -81,8 +82,21 @@ struct AugmentSettings {
 struct AugmentTimings {
   double shadow_maps_ms = 0.0, objects_ms = 0.0, shadows_ms = 0.0, composite_ms = 0.0;
   double total_ms = 0.0;
-  int lights = 0;  // with shadows
+  int lights = 0;        // with shadows
+  int shadow_scale = 0;  // the shadow layer's (resolvedShadowScale); 0: none drawn
 };
+
+/// The shadow layer's angular pixel that the automatic shadow scale keeps to at a view's centre,
+/// degrees: the 400x400 view of 70 degrees at 1/2 (0.40 degrees), 1280x720 at 1/3 (0.33), the
+/// panorama's cube faces at 1/2 (0.45 at 2048x1024, where the benchmark measures the shadow
+/// error: its shadow pixel is the coarsest of the three).
+inline constexpr double kAutoShadowPixelDeg = 0.35;
+
+/// The shadow layer's pixel in the view's pixels for AugmentSettings::shadow_scale in a view of
+/// `focal_pixels` (its height / 2 tan(fov_y / 2)): `shadow_scale` itself when it is 1 to 8, and
+/// for 0 (automatic) the whole number nearest to kAutoShadowPixelDeg in the view's pixels, 1 to
+/// 4, so that the shadows' detail and cost follow the view's angle, not its pixel count.
+int resolvedShadowScale(int shadow_scale, double focal_pixels);
 
 /// The layers of a perspective view, for PanoramaRenderer::draw (panorama_renderer.h).
 using AugmentLayers = ViewLayers;

@@ -14,6 +14,7 @@ glm::dmat4 PlacedObject::worldFromObject() const {
 }
 
 std::string shadowScaleName(int shadow_scale) {
+  if (shadow_scale == 0) return "automatic";
   return shadow_scale == 1 ? std::string("full resolution") : "1/" + std::to_string(shadow_scale);
 }
 

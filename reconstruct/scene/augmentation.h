@@ -53,13 +53,15 @@ struct RenderSettings {
   int lights = -1;
   ShadingMode mode = ShadingMode::kAccurate;
   /// The shadow layer's pixel, in the view's pixels: 1 full resolution, 2 half (the light lost
-  /// in soft shadows is smooth; edges in the room are kept exactly).
-  int shadow_scale = 2;
+  /// in soft shadows is smooth; edges in the room are kept exactly), up to 4; 0 automatic, from
+  /// the view's angular resolution (render/augment_renderer.h resolvedShadowScale: 1/2 for a
+  /// 400x400 view of 70 degrees, 1/3 for 1280x720).
+  int shadow_scale = 0;
   bool operator==(const RenderSettings&) const = default;
 };
 
-/// A shadow scale as the window, the command line and the benchmark say it: "full resolution",
-/// or "1/N".
+/// A shadow scale as the window, the command line and the benchmark say it: "automatic", "full
+/// resolution", or "1/N".
 std::string shadowScaleName(int shadow_scale);
 
 struct Augmentation {

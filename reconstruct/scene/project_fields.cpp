@@ -538,8 +538,8 @@ const Table<RenderSettings>& renderSettingsTable() {
        field("mode", &R::mode,
              named<ShadingMode>(parseShadingMode, shadingModeName, "mode", "fast or accurate")),
        field("shadow_scale", &R::shadow_scale,
-             whole([](int x) { return x >= 1 && x <= 4; },
-                   "must be 1 to 4 (the shadow layer's pixel in the view's)"))},
+             whole([](int x) { return x >= 0 && x <= 4; },
+                   "must be 0 to 4 (the shadow layer's pixel in the view's; 0 automatic)"))},
       {}};
   return table;
 }

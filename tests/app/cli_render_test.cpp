@@ -143,16 +143,22 @@ TEST(CliRender, FramesAndTheShadowScaleAreTheProjectsOrGiven) {
   EXPECT_NE(saved.out.find("frames (median of 3, shaders compiled): "), std::string::npos)
       << saved.out;
   EXPECT_NE(saved.out.find(", shadows at full resolution; "), std::string::npos) << saved.out;
+  // A new project's scale is automatic: for this small, wide view (32 pixels a radian), full.
   const fs::path plain = writeProject(dir);
-  const RunResult half = render(plain, "half.exr", {});
+  const RunResult automatic = render(plain, "automatic.exr", {});
+  ASSERT_EQ(automatic.code, 0) << automatic.out << automatic.err;
+  EXPECT_NE(automatic.out.find(", shadows at automatic (full resolution); "), std::string::npos)
+      << automatic.out;
+  EXPECT_EQ(differing(readExr(dir / "full.exr"), readExr(dir / "automatic.exr")), 0u);
+  const RunResult half = render(plain, "half.exr", {"--shadow-scale", "2"});
   ASSERT_EQ(half.code, 0) << half.out << half.err;
   EXPECT_NE(half.out.find(", shadows at 1/2; "), std::string::npos) << half.out;
   const RunResult given = render(plain, "given.exr", {"--shadow-scale", "1"});
   ASSERT_EQ(given.code, 0) << given.out << given.err;
   EXPECT_EQ(differing(readExr(dir / "full.exr"), readExr(dir / "given.exr")), 0u);
-  const RunResult bad = render(plain, "bad.exr", {"--shadow-scale", "0"});
+  const RunResult bad = render(plain, "bad.exr", {"--shadow-scale", "5"});
   EXPECT_NE(bad.code, 0);
-  EXPECT_NE(bad.err.find("--shadow-scale: must be in [1, 4], got '0'"), std::string::npos)
+  EXPECT_NE(bad.err.find("--shadow-scale: must be in [0, 4], got '5'"), std::string::npos)
       << bad.err;
 }
 

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include <epoxy/gl.h>
@@ -462,16 +463,73 @@ std::vector<glm::vec4> shadowLayer(const ViewLayers& layers, int w, int h) {
   return pixels;
 }
 
-// The shadow layer at half the view's resolution, upsampled, against the full one: the same where
-// the shadow is smooth, and nothing carried across a step in depth (the pillar's edge against the
-// wall behind it) onto a surface the objects do not shadow.
-TEST_F(AugmentRendererTest, TheHalfResolutionShadowLayerKeepsToItsSurfaces) {
-  const AugmentObject o = place(box({0.2f, 0.2f, 1.2f}, glm::vec3(0.6f)), {-0.55f, 0.85f, 0.0f});
+// The automatic shadow scale follows the view's angle: a shadow pixel of about
+// kAutoShadowPixelDeg at the view's centre, 1 to 4 of the view's pixels; a scale given is kept.
+TEST(AugmentShadowScale, TheAutomaticScaleFollowsTheViewsAngle) {
+  const auto focal = [](int height, double fov_y_deg) {
+    return 0.5 * height / std::tan(glm::radians(0.5 * fov_y_deg));
+  };
+  EXPECT_EQ(resolvedShadowScale(0, focal(400, 70.0)), 2);   // 0.40 degrees
+  EXPECT_EQ(resolvedShadowScale(0, focal(720, 70.0)), 3);   // 0.33
+  EXPECT_EQ(resolvedShadowScale(0, focal(720, 120.0)), 1);  // a wide view: 0.46 at 1
+  EXPECT_EQ(resolvedShadowScale(0, focal(2160, 20.0)), 4);  // a narrow 4K view: at most 4
+  EXPECT_EQ(resolvedShadowScale(0, 1.0), 1);
+  EXPECT_EQ(resolvedShadowScale(0, 0.0), 1);
+  EXPECT_EQ(resolvedShadowScale(0, std::numeric_limits<double>::quiet_NaN()), 1);
+  EXPECT_EQ(resolvedShadowScale(0, std::numeric_limits<double>::infinity()), 4);
+  EXPECT_EQ(resolvedShadowScale(3, focal(400, 70.0)), 3);
+  EXPECT_EQ(resolvedShadowScale(1, focal(2160, 20.0)), 1);
+  EXPECT_EQ(resolvedShadowScale(-2, 500.0), 1);
+  EXPECT_EQ(resolvedShadowScale(12, 500.0), 8);
+}
+
+// A 40-degree view from the probe past a pillar (a tall box at -0.55, 0.85) onto the wall
+// behind it.
+ViewCamera pillarView() {
   ViewCamera camera;
   const glm::vec3 d = glm::normalize(glm::vec3(-0.3f, 1.1f, 0.4f) - kProbe);
   camera.yaw_deg = glm::degrees(std::atan2(d.x, d.y));
   camera.pitch_deg = glm::degrees(std::asin(d.z));
   camera.fov_y_deg = 40.0f;
+  return camera;
+}
+
+// The automatic scale draws exactly what the scale it resolves to draws, and says which it was.
+TEST_F(AugmentRendererTest, TheAutomaticShadowScaleDrawsAsTheScaleItChose) {
+  const AugmentObject o = place(box({0.2f, 0.2f, 1.2f}, glm::vec3(0.6f)), {-0.55f, 0.85f, 0.0f});
+  const ViewCamera camera = pillarView();
+  const int w = 240, h = 180;
+  const int chosen =
+      resolvedShadowScale(0, 0.5 * h / std::tan(glm::radians(0.5 * camera.fov_y_deg)));
+  ASSERT_EQ(chosen, 2);
+  AugmentSettings automatic, fixed;
+  automatic.shadow_scale = 0;
+  fixed.shadow_scale = chosen;
+  const std::vector<glm::vec4> a =
+      shadowLayer(renderer_->renderLayers(*scene_, {o}, automatic, camera, w, h), w, h);
+  EXPECT_EQ(renderer_->timings().shadow_scale, chosen);
+  const std::vector<glm::vec4> b =
+      shadowLayer(renderer_->renderLayers(*scene_, {o}, fixed, camera, w, h), w, h);
+  EXPECT_EQ(renderer_->timings().shadow_scale, chosen);
+  float most = 0.0f;
+  size_t differ = 0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    most = std::max(most, a[k].x);
+    differ += a[k] == b[k] ? 0 : 1;
+  }
+  EXPECT_GT(most, 0.01f) << "the view shows no shadow";
+  EXPECT_EQ(differ, 0u);
+  fixed.shadow_scale = 1;
+  (void)renderer_->renderLayers(*scene_, {o}, fixed, camera, w, h);
+  EXPECT_EQ(renderer_->timings().shadow_scale, 1);
+}
+
+// The shadow layer at half the view's resolution, upsampled, against the full one: the same where
+// the shadow is smooth, and nothing carried across a step in depth (the pillar's edge against the
+// wall behind it) onto a surface the objects do not shadow.
+TEST_F(AugmentRendererTest, TheHalfResolutionShadowLayerKeepsToItsSurfaces) {
+  const AugmentObject o = place(box({0.2f, 0.2f, 1.2f}, glm::vec3(0.6f)), {-0.55f, 0.85f, 0.0f});
+  const ViewCamera camera = pillarView();
   const int w = 200, h = 150;
   AugmentSettings full, half;
   full.shadow_scale = 1;

@@ -184,9 +184,9 @@ TEST_F(RenderE2E, DropMoveTurnUndoRedoSaveAndReopen) {
   ASSERT_TRUE(waitLog("render: after (with the objects)"));
   screenshot(window, "render-mode.png", /*docs=*/true, kViewPointer);
 
-  // The shadows at full resolution (the default is half): render mode logs the shading it draws
-  // with, and the project keeps it.
-  ASSERT_TRUE(waitLog("render: accurate, every important light, shadows at 1/2"));
+  // The shadows at full resolution (the default is automatic): render mode logs the shading it
+  // draws with, and the project keeps it.
+  ASSERT_TRUE(waitLog("render: accurate, every important light, shadows at automatic"));
   const glm::ivec2 full = *anchor("full shadows button");
   ASSERT_LT(full.y, kH) << "the control is below the window";
   click(window, full);

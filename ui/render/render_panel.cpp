@@ -182,26 +182,36 @@ void settings(Augmentation& edited, RenderPanelState& state, const RenderPanelIn
       "The volume without the important lights, plus each important light per pixel with its "
       "visibility.");
   s.mode = mode == 0 ? ShadingMode::kFast : ShadingMode::kAccurate;
-  int half = s.shadow_scale > 1 ? 1 : 0;
+  // 0 automatic, 1 full, 2 a fraction (1/2, or the 1/3 or 1/4 a file or the command line set).
+  int detail = s.shadow_scale == 0 ? 0 : s.shadow_scale == 1 ? 1 : 2;
   ImGui::TextUnformatted("shadows at");
   ImGui::SameLine();
-  ImGui::RadioButton("full", &half, 0);
+  ImGui::RadioButton("auto", &detail, 0);
+  noteAnchor("automatic shadows button", result);
+  ItemTooltip(
+      "A shadow pixel of about a third of a degree, whatever the window's size: every other "
+      "pixel each way in a small view, every third or fourth in a large one.");
+  ImGui::SameLine();
+  ImGui::RadioButton("full", &detail, 1);
   noteAnchor("full shadows button", result);
   ItemTooltip("The light the objects take from the room, computed at every pixel of the view.");
   ImGui::SameLine();
-  ImGui::RadioButton("half resolution", &half, 1);
+  // (### keeps the button's id when its label says 1/3 or 1/4.)
+  const std::string fraction = s.shadow_scale > 2 ? shadowScaleName(s.shadow_scale) : "half";
+  ImGui::RadioButton((fraction + "###half shadows").c_str(), &detail, 2);
   noteAnchor("half shadows button", result);
   ItemTooltip(
       "At every other pixel each way, about twice as fast, and filled in along the room's "
       "surfaces (their edges stay exact).");
-  s.shadow_scale = half == 1 ? std::max(s.shadow_scale, 2) : 1;
+  s.shadow_scale = detail == 0 ? 0 : detail == 1 ? 1 : std::max(s.shadow_scale, 2);
   ImGui::Checkbox("before (the photograph alone, B)", &state.before);
   noteAnchor("before checkbox", result);
   if (in.timings && in.timings->total_ms > 0.0) {
     const AugmentTimings& t = *in.timings;
     ImGui::TextDisabled("GPU: %.1f ms (%d lights): shadow maps %.1f, objects %.1f,", t.total_ms,
                         t.lights, t.shadow_maps_ms, t.objects_ms);
-    ImGui::TextDisabled("     shadows %.1f, composite %.1f ms", t.shadows_ms, t.composite_ms);
+    ImGui::TextDisabled("     shadows %.1f (at %s), composite %.1f ms", t.shadows_ms,
+                        shadowScaleName(t.shadow_scale).c_str(), t.composite_ms);
   }
   ImGui::Separator();
 }

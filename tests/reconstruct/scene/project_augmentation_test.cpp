@@ -76,7 +76,7 @@ TEST(ProjectAugmentation, AnEmptyAugmentationIsWrittenWithItsSettings) {
   const Json saved = Json::parse(readText(file));
   EXPECT_EQ(saved["augmentation"],
             Json::parse(R"({"objects": [], "settings": {"lights": -1, "mode": "accurate",
-                                                 "shadow_scale": 2}})"));
+                                                 "shadow_scale": 0}})"));
   // A format-3 file without the member: no objects, the default settings.
   writeText(file, R"({"format_version": 3, "probe": {"path": "p.exr", "mapping": "equirect"}})");
   Expected<Project> loaded = loadProject(file);
@@ -191,8 +191,10 @@ TEST(ProjectAugmentation, BadValuesAreRefusedNamingTheMember) {
        "augmentation.settings.lights: must be >= -1 (-1: every important light)"},
       {"\"lights\": 16", "\"lights\": 1.5",
        "augmentation.settings.lights: expected an integer, got a number"},
-      {"\"lights\": 16", "\"lights\": 16, \"shadow_scale\": 0",
-       "augmentation.settings.shadow_scale: must be 1 to 4 (the shadow layer's pixel in the view's)"},
+      {"\"lights\": 16", "\"lights\": 16, \"shadow_scale\": 5",
+       "augmentation.settings.shadow_scale: must be 0 to 4 (the shadow layer's pixel in the "
+       "view's; "
+       "0 automatic)"},
       {"\"settings\": {", "\"settings\": 3, \"x\": {",
        "augmentation.settings: expected an object, got a number"},
       {"\"objects\": [", "\"objects\": {\"a\": 1}, \"x\": [",
