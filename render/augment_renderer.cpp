@@ -340,6 +340,10 @@ layout(location = 0) out vec4 colour;
 
 constexpr const char* kFastShading = "#define ACCURATE 0\n";
 constexpr const char* kAccurateShading = "#define ACCURATE 1\n";
+// With the photograph's glossy reflection, for objects with a specular colour; without it
+// (llvmpipe would look the reflection up for every pixel, the diffuse ones too).
+constexpr const char* kWithSpecular = "#define SPECULAR 1\n";
+constexpr const char* kWithoutSpecular = "#define SPECULAR 0\n";
 
 constexpr const char* kShadeFragmentMain = R"glsl(
 vec3 environment(vec3 dir_world, float lod) {
@@ -396,10 +400,12 @@ void main() {
     vec3 e = volumeIrradiance(world, n, 0);
 #endif
     vec3 c = ab.rgb / kPi * e;
+#if SPECULAR
     if (any(greaterThan(specular, vec3(0.0)))) {
       float levels = float(textureQueryLevels(latlong));
       c += specular * environment(reflect(-v, n), nr.w * (levels - 1.0));
     }
+#endif
     colour = vec4(c * covered, covered);
   }
 }
@@ -733,8 +739,9 @@ void main() {
 }
 )glsl";
 
-std::string join(const char* a, const char* b, const char* c, const char* d = "") {
-  return std::string(a) + b + c + d;
+std::string join(const char* a, const char* b, const char* c, const char* d = "",
+                 const char* e = "") {
+  return std::string(a) + b + c + d + e;
 }
 
 // The irradiance coefficients (order 2) of the important lights from `first` on, the ones without
@@ -757,6 +764,17 @@ void addUnshadowedLights(const RenderScene& scene, int first, const glm::vec3& a
 }
 
 /// The lights that get shadow maps: the first `settings.lights` of the scene's (-1: all).
+/// Whether any of the objects' materials has a specular colour.
+bool anySpecular(const std::vector<AugmentObject>& objects) {
+  for (const AugmentObject& o : objects) {
+    if (o.mesh == nullptr) continue;
+    for (const ObjectGpuMesh::Range& r : o.mesh->ranges()) {
+      if (r.specular.x > 0.0f || r.specular.y > 0.0f || r.specular.z > 0.0f) return true;
+    }
+  }
+  return false;
+}
+
 int shadowedLights(const AugmentSettings& settings, const RenderScene& scene) {
   return settings.lights < 0 ? scene.lightCount() : std::min(settings.lights, scene.lightCount());
 }
@@ -1130,12 +1148,17 @@ struct AugmentRenderer::Targets {
 AugmentRenderer::AugmentRenderer() {
   surface_program_ = gl::linkProgram("AugmentSurfaces", kSceneVertex, kSurfaceFragment);
   coverage_program_ = gl::linkProgram("AugmentCoverage", kSceneVertex, kCoverageFragment);
-  fast_object_program_ = gl::linkProgram(
-      "AugmentObjectsFast", gl::kFullScreenTriangleVertex,
-      join(kShadeFragmentHead, kFastShading, kCommonGlsl, kShadeFragmentMain).c_str());
-  accurate_object_program_ = gl::linkProgram(
-      "AugmentObjectsAccurate", gl::kFullScreenTriangleVertex,
-      join(kShadeFragmentHead, kAccurateShading, kCommonGlsl, kShadeFragmentMain).c_str());
+  for (int specular = 0; specular < 2; ++specular) {
+    const char* glossy = specular == 1 ? kWithSpecular : kWithoutSpecular;
+    const std::string suffix = specular == 1 ? "Specular" : "Diffuse";
+    fast_object_program_[specular] = gl::linkProgram(
+        ("AugmentObjectsFast" + suffix).c_str(), gl::kFullScreenTriangleVertex,
+        join(kShadeFragmentHead, kFastShading, glossy, kCommonGlsl, kShadeFragmentMain).c_str());
+    accurate_object_program_[specular] = gl::linkProgram(
+        ("AugmentObjectsAccurate" + suffix).c_str(), gl::kFullScreenTriangleVertex,
+        join(kShadeFragmentHead, kAccurateShading, glossy, kCommonGlsl, kShadeFragmentMain)
+            .c_str());
+  }
   room_surface_program_ =
       gl::linkProgram("AugmentRoomSurfaces", kSceneVertex, kRoomSurfaceFragment);
   indirect_loss_program_ = gl::linkProgram(
@@ -1204,12 +1227,27 @@ AugmentRenderer::AugmentRenderer() {
 }
 
 AugmentRenderer::~AugmentRenderer() {
-  for (GLuint p :
-       {surface_program_, coverage_program_, fast_object_program_, accurate_object_program_,
-        room_surface_program_, indirect_loss_program_, visibility_program_, light_loss_program_[0],
-        light_loss_program_[1], light_loss_screen_program_[0], light_loss_screen_program_[1],
-        exact_program_, upsample_program_, depth_program_, volume_depth_program_, map_program_,
-        layered_map_program_, panorama_program_, hidden_program_}) {
+  for (GLuint p : {surface_program_,
+                   coverage_program_,
+                   fast_object_program_[0],
+                   fast_object_program_[1],
+                   accurate_object_program_[0],
+                   accurate_object_program_[1],
+                   room_surface_program_,
+                   indirect_loss_program_,
+                   visibility_program_,
+                   light_loss_program_[0],
+                   light_loss_program_[1],
+                   light_loss_screen_program_[0],
+                   light_loss_screen_program_[1],
+                   exact_program_,
+                   upsample_program_,
+                   depth_program_,
+                   volume_depth_program_,
+                   map_program_,
+                   layered_map_program_,
+                   panorama_program_,
+                   hidden_program_}) {
     glDeleteProgram(p);
   }
   glDeleteFramebuffers(1, &hidden_fbo_);
@@ -1627,7 +1665,8 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
   drawObjectTriangles(coverage_program_, objects);
   // The surfaces.
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, t.surface_fbo);
-  for (int k = 0; k < 4; ++k) glClearNamedFramebufferfv(t.surface_fbo, GL_COLOR, k, clear);
+  // Only the positions: the shading reads the other surfaces only where a position was drawn.
+  glClearNamedFramebufferfv(t.surface_fbo, GL_COLOR, 0, clear);
   glClearNamedFramebufferfv(t.surface_fbo, GL_DEPTH, 0, &one);
   drawRoomDepth();
   glUseProgram(surface_program_);
@@ -1655,8 +1694,10 @@ void AugmentRenderer::renderFace(const RenderScene& scene,
                          box.z, box.w, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   // The colour.
   const int light_count = settings.mode == ShadingMode::kAccurate ? scene.lightCount() : 0;
-  const GLuint object_program =
-      settings.mode == ShadingMode::kAccurate ? accurate_object_program_ : fast_object_program_;
+  const int specular = anySpecular(objects) ? 1 : 0;
+  const GLuint object_program = settings.mode == ShadingMode::kAccurate
+                                    ? accurate_object_program_[specular]
+                                    : fast_object_program_[specular];
   bindCommon(scene, object_program, light_count, shadow_count, settings.soft_shadows);
   glUseProgram(object_program);
   glProgramUniform3fv(object_program, kEye, 1, &eye[0]);

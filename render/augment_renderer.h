@@ -178,10 +178,12 @@ class AugmentRenderer {
   void stamp(int index);
   void endTimers(int lights);
 
-  uint32_t surface_program_ = 0, coverage_program_ = 0, fast_object_program_ = 0,
-           accurate_object_program_ = 0, room_surface_program_ = 0, indirect_loss_program_ = 0,
-           visibility_program_ = 0, exact_program_ = 0, upsample_program_ = 0, depth_program_ = 0,
-           volume_depth_program_ = 0, map_program_ = 0, panorama_program_ = 0, empty_vao_ = 0;
+  // The objects' shading, [1] with the photograph's glossy reflection, [0] without.
+  uint32_t fast_object_program_[2] = {0, 0}, accurate_object_program_[2] = {0, 0};
+  uint32_t surface_program_ = 0, coverage_program_ = 0, room_surface_program_ = 0,
+           indirect_loss_program_ = 0, visibility_program_ = 0, exact_program_ = 0,
+           upsample_program_ = 0, depth_program_ = 0, volume_depth_program_ = 0, map_program_ = 0,
+           panorama_program_ = 0, empty_vao_ = 0;
   uint32_t layered_map_program_ = 0;  // 0 where the driver cannot pick a layer per vertex
   bool layered_maps_ = true;
   uint32_t shadow_maps_ = 0, shadow_fbo_ = 0, shadow_buffer_ = 0;

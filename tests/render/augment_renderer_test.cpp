@@ -171,6 +171,41 @@ TEST_F(AugmentRendererTest, NoObjectIsThePhotographBitForBit) {
   EXPECT_EQ(changedPixels(panorama({o}, before), photo), 0u);
 }
 
+// A glossy object reflects the photograph (its radiance in the mirrored direction, blurred by
+// the roughness): in a uniform photograph a mirror with a specular colour and no diffuse one
+// shows that colour times the photograph, whatever the direction. A diffuse object drawn with it
+// (in the pass that looks reflections up) keeps exactly the colour it has alone.
+TEST_F(AugmentRendererTest, AGlossyObjectReflectsThePhotograph) {
+  ObjectMesh mirror = box({0.3f, 0.3f, 0.3f}, glm::vec3(0.0f));
+  const glm::vec3 specular(0.5f, 0.25f, 0.125f);
+  for (ObjectMaterial& m : mirror.materials) {
+    m.specular = specular;
+    m.roughness = 0.0f;
+  }
+  const glm::vec3 at(0.3f, 0.0f, 0.0f), beside(0.3f, -0.8f, 0.0f);
+  const AugmentObject glossy = place(mirror, at);
+  const AugmentObject matte = place(box({0.3f, 0.3f, 0.3f}, glm::vec3(0.6f)), beside);
+  for (ShadingMode mode : {ShadingMode::kFast, ShadingMode::kAccurate}) {
+    AugmentSettings settings;
+    settings.mode = mode;
+    const Image both = panorama({glossy, matte}, settings);
+    const Image alone = panorama({matte}, settings);
+    const glm::ivec2 top = pixelOf(both, at + glm::vec3(0.0f, 0.0f, 0.3f));
+    const glm::ivec2 side = pixelOf(both, at + glm::vec3(0.15f, 0.0f, 0.15f));
+    for (const glm::ivec2 q : {top, side}) {
+      const glm::vec3 c = both.at(q.x, q.y);
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(c[k], specular[k] * kPhoto, 2e-3f * kPhoto)
+            << "mirror pixel " << q.x << "," << q.y << " channel " << k;
+      }
+    }
+    const glm::ivec2 matte_top = pixelOf(both, beside + glm::vec3(0.0f, 0.0f, 0.3f));
+    EXPECT_EQ(both.at(matte_top.x, matte_top.y), alone.at(matte_top.x, matte_top.y));
+    EXPECT_GT(alone.at(matte_top.x, matte_top.y).x, 0.0f);
+    if (HasFailure()) (void)writeExr(test::outputDir() / "glossy.exr", both);
+  }
+}
+
 TEST_F(AugmentRendererTest, SmallLightAndABoxGiveTheAnalyticShadowAndIrradiance) {
   const glm::vec3 at(0.3f, -0.6f, 0.0f);
   const float h = 0.5f;
