@@ -355,7 +355,7 @@ vec3 environment(vec3 dir_world, float lod) {
 
 void main() {
   ivec2 q = ivec2(gl_FragCoord.xy);
-  float covered = texelFetch(coverage, q, 0).a;
+  float covered = texelFetch(coverage, q, 0).r;
   ivec2 at = q;
   vec4 position = texelFetch(surface_position, q, 0);
   const ivec2 kNeighbours[4] = ivec2[](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
@@ -1051,7 +1051,9 @@ struct AugmentRenderer::Targets {
       : width(w), height(h), samples(s), scale(shadow_scale) {
     glCreateRenderbuffers(1, &msaa_colour);
     glCreateRenderbuffers(1, &msaa_depth);
-    glNamedRenderbufferStorageMultisample(msaa_colour, s, GL_RGBA16F, w, h);
+    // The coverage alone, one channel (quarters exact in half floats): a quarter of the memory
+    // to clear, write and resolve that four channels took.
+    glNamedRenderbufferStorageMultisample(msaa_colour, s, GL_R16F, w, h);
     glNamedRenderbufferStorageMultisample(msaa_depth, s, GL_DEPTH24_STENCIL8, w, h);
     glCreateFramebuffers(1, &msaa_fbo);
     glNamedFramebufferRenderbuffer(msaa_fbo, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_colour);
@@ -1060,7 +1062,7 @@ struct AugmentRenderer::Targets {
     overlay = texture(w, h);
     glCreateFramebuffers(1, &overlay_fbo);
     glNamedFramebufferTexture(overlay_fbo, GL_COLOR_ATTACHMENT0, overlay, 0);
-    coverage = texture(w, h);
+    coverage = texture(w, h, GL_R16F);
     glCreateFramebuffers(1, &coverage_fbo);
     glNamedFramebufferTexture(coverage_fbo, GL_COLOR_ATTACHMENT0, coverage, 0);
     // Position and normal in full floats; albedo and specular colour in half floats.
