@@ -651,6 +651,26 @@ void main() {
 }
 )glsl";
 
+// The six faces of an object's cube at once for kHiddenFragment (its LAYERED variant): instance i
+// is face i, drawn into layer i of a view of the cube's six layers, its camera from the arrays.
+constexpr const char* kLayeredHiddenVertex = R"glsl(#version 450 core
+#extension GL_ARB_shader_viewport_layer_array : require
+layout(location = 40) uniform vec3 cube_right[6];
+layout(location = 46) uniform vec3 cube_up[6];
+layout(location = 52) uniform vec3 cube_forward[6];
+flat out vec3 face_right;
+flat out vec3 face_up;
+flat out vec3 face_forward;
+void main() {
+  vec2 corner = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+  gl_Position = vec4(corner * 2.0 - 1.0, 0.0, 1.0);
+  face_right = cube_right[gl_InstanceID];
+  face_up = cube_up[gl_InstanceID];
+  face_forward = cube_forward[gl_InstanceID];
+  gl_Layer = gl_InstanceID;
+}
+)glsl";
+
 // Depth only (the room in the overlay, the objects in the shadow layer and in their maps).
 constexpr const char* kDepthFragment = R"glsl(#version 450 core
 void main() {}
@@ -688,9 +708,15 @@ void main() {
 // coefficients; its bounce of the lights with maps is left out, as the paper leaves it out). On
 // llvmpipe these 13 coefficients read per pixel of the shadow layer had cost half of it.
 constexpr const char* kHiddenFragment = R"glsl(
+#if LAYERED
+flat in vec3 face_right;  // kLayeredHiddenVertex's
+flat in vec3 face_up;
+flat in vec3 face_forward;
+#else
 layout(location = 0) uniform vec3 face_right;
 layout(location = 1) uniform vec3 face_up;
 layout(location = 2) uniform vec3 face_forward;
+#endif
 layout(location = 3) uniform float face_size;  // texels
 layout(location = 4) uniform vec4 radiance[4];
 layout(location = 8) uniform vec4 own[9];
@@ -1216,9 +1242,24 @@ AugmentRenderer::AugmentRenderer() {
   }
   panorama_program_ =
       gl::linkProgram("AugmentPanorama", gl::kFullScreenTriangleVertex, kPanoramaFragment);
-  hidden_program_ =
-      gl::linkProgram("AugmentHiddenLight", gl::kFullScreenTriangleVertex,
-                      join("#version 450 core\n", kCommonGlsl, kHiddenFragment).c_str());
+  hidden_program_ = gl::linkProgram(
+      "AugmentHiddenLight", gl::kFullScreenTriangleVertex,
+      join("#version 450 core\n#define LAYERED 0\n", kCommonGlsl, kHiddenFragment).c_str());
+  if (layered_map_program_ != 0) {
+    layered_hidden_program_ = gl::linkProgram(
+        "AugmentLayeredHiddenLight", kLayeredHiddenVertex,
+        join("#version 450 core\n#define LAYERED 1\n", kCommonGlsl, kHiddenFragment).c_str());
+    glm::vec3 faces[3][6];
+    for (int face = 0; face < 6; ++face) {
+      const RenderScene::CubeFace c = RenderScene::cubeFace(face);
+      faces[0][face] = c.right;
+      faces[1][face] = c.up;
+      faces[2][face] = c.forward;
+    }
+    for (int k = 0; k < 3; ++k) {
+      glProgramUniform3fv(layered_hidden_program_, 40 + 6 * k, 6, &faces[k][0][0]);
+    }
+  }
   glCreateFramebuffers(1, &hidden_fbo_);
   glCreateVertexArrays(1, &empty_vao_);
   glCreateBuffers(1, &shadow_buffer_);
@@ -1249,7 +1290,8 @@ AugmentRenderer::~AugmentRenderer() {
                    map_program_,
                    layered_map_program_,
                    panorama_program_,
-                   hidden_program_}) {
+                   hidden_program_,
+                   layered_hidden_program_}) {
     glDeleteProgram(p);
   }
   glDeleteFramebuffers(1, &hidden_fbo_);
@@ -1563,10 +1605,29 @@ void AugmentRenderer::renderShadowMaps(const RenderScene& scene,
   glDisable(GL_DEPTH_TEST);
   glViewport(0, 0, kObjectViewResolution, kObjectViewResolution);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, hidden_fbo_);
-  glUseProgram(hidden_program_);
   glBindVertexArray(empty_vao_);
+  const bool layered = layered_maps_ && layered_hidden_program_ != 0;
+  if (layered) {
+    // Each object's six faces in one draw, into a view of its cube's layers (on llvmpipe a
+    // framebuffer per face had cost more than their pixels).
+    glUseProgram(layered_hidden_program_);
+    glProgramUniform1f(layered_hidden_program_, 3, static_cast<float>(kObjectViewResolution));
+    for (size_t e = 0; e < eyes.size(); ++e) {
+      GLuint view = 0;
+      glGenTextures(1, &view);
+      glTextureView(view, GL_TEXTURE_2D_ARRAY, object_views_, GL_RGBA32F, 0, 1,
+                    static_cast<GLuint>(e) * 6, 6);
+      glNamedFramebufferTexture(hidden_fbo_, GL_COLOR_ATTACHMENT0, view, 0);
+      glProgramUniform4fv(layered_hidden_program_, 4, 4, &hidden[e].radiance[0][0]);
+      glProgramUniform4fv(layered_hidden_program_, 8, 9, &hidden[e].own[0][0]);
+      glDrawArraysInstanced(GL_TRIANGLES, 0, 3, 6);
+      glNamedFramebufferTexture(hidden_fbo_, GL_COLOR_ATTACHMENT0, 0, 0);
+      glDeleteTextures(1, &view);
+    }
+  }
+  glUseProgram(hidden_program_);
   glProgramUniform1f(hidden_program_, 3, static_cast<float>(kObjectViewResolution));
-  for (size_t e = 0; e < eyes.size(); ++e) {
+  for (size_t e = 0; e < eyes.size() && !layered; ++e) {
     glProgramUniform4fv(hidden_program_, 4, 4, &hidden[e].radiance[0][0]);
     glProgramUniform4fv(hidden_program_, 8, 9, &hidden[e].own[0][0]);
     for (int face = 0; face < 6; ++face) {

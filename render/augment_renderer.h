@@ -126,8 +126,9 @@ class AugmentRenderer {
   bool keptVisibility() const { return kept_visibility_; }
 
   /// Whether the shadow maps are drawn all at once (one layered framebuffer, each vertex picking
-  /// its light's layer) where the driver can; false: a layer at a time, as on drivers without
-  /// ARB_shader_viewport_layer_array (the two give the same maps).
+  /// its light's layer) where the driver can, and each object view's hidden light a cube at a
+  /// time; false: a layer at a time, as on drivers without ARB_shader_viewport_layer_array (the
+  /// two give the same maps and views).
   void setLayeredShadowMaps(bool on) { layered_maps_ = on; }
   bool layeredShadowMaps() const { return layered_maps_ && layered_map_program_ != 0; }
 
@@ -189,6 +190,7 @@ class AugmentRenderer {
   uint32_t shadow_maps_ = 0, shadow_fbo_ = 0, shadow_buffer_ = 0;
   uint32_t occluder_buffer_ = 0, occluding_buffer_ = 0, object_views_ = 0;
   uint32_t hidden_program_ = 0, hidden_fbo_ = 0;  // object_views_' hidden light (gba)
+  uint32_t layered_hidden_program_ = 0;  // the same a cube at a time (0: as layered_map_program_)
   uint32_t light_tile_buffer_ = 0, volume_buffer_ = 0, volume_vao_ = 0;
   // The lights' passes, [1] reading the kept visibility (Targets::visibility), [0] not.
   uint32_t light_loss_program_[2] = {0, 0}, light_loss_screen_program_[2] = {0, 0};

@@ -746,19 +746,26 @@ TEST_F(AugmentRendererTest, ALightWithoutAShadowMapIsHiddenAsTheVolumesLightIs) 
   if (HasFailure()) (void)writeExr(test::outputDir() / "unshadowed.exr", image);
 }
 
-// The shadow maps drawn all at once (a layered framebuffer) and a layer at a time give the same
-// panorama, bit for bit, with several lights and two objects.
+// The shadow maps drawn all at once (a layered framebuffer) and a layer at a time, and the object
+// views' hidden light a cube or a face at a time, give the same panorama, bit for bit, with
+// several lights and two objects.
 TEST_F(AugmentRendererTest, LayeredAndPerLayerShadowMapsAgree) {
   ASSERT_NO_FATAL_FAILURE(useLights(3));
   EXPECT_TRUE(renderer_->layeredShadowMaps()) << "llvmpipe has ARB_shader_viewport_layer_array";
   const std::vector<AugmentObject> objects = {
       place(box({0.5f, 0.5f, 0.5f}, glm::vec3(0.6f)), {0.3f, -0.6f, 0.0f}),
       place(box({0.2f, 0.2f, 0.8f}, glm::vec3(0.4f)), {-0.5f, 0.4f, 0.0f})};
+  // One light with maps, the others hidden by the objects as the indirect light is (their
+  // radiance from one side in the object views: the views' faces must not be mixed up).
+  AugmentSettings one_map;
+  one_map.lights = 1;
   const Image layered = panorama(objects);
+  const Image layered_one = panorama(objects, one_map);
   renderer_->setLayeredShadowMaps(false);
   EXPECT_FALSE(renderer_->layeredShadowMaps());
   const Image per_layer = panorama(objects);
   EXPECT_EQ(changedPixels(layered, per_layer), 0u);
+  EXPECT_EQ(changedPixels(layered_one, panorama(objects, one_map)), 0u);
   EXPECT_GT(changedPixels(layered, panorama({})), 100u);
   if (HasFailure()) {
     (void)writeExr(test::outputDir() / "layered.exr", layered);
