@@ -789,7 +789,6 @@ void addUnshadowedLights(const RenderScene& scene, int first, const glm::vec3& a
   }
 }
 
-/// The lights that get shadow maps: the first `settings.lights` of the scene's (-1: all).
 /// Whether any of the objects' materials has a specular colour.
 bool anySpecular(const std::vector<AugmentObject>& objects) {
   for (const AugmentObject& o : objects) {
@@ -801,6 +800,7 @@ bool anySpecular(const std::vector<AugmentObject>& objects) {
   return false;
 }
 
+/// The lights that get shadow maps: the first `settings.lights` of the scene's (-1: all).
 int shadowedLights(const AugmentSettings& settings, const RenderScene& scene) {
   return settings.lights < 0 ? scene.lightCount() : std::min(settings.lights, scene.lightCount());
 }
