@@ -540,18 +540,23 @@ void main() {
 }
 )glsl";
 
-// Each shadowed light's visibility past the real room (roomVisibility) at the room's pixels of the
-// shadow layer, a layer per light: kept with the room's surfaces while the view stays, so that
-// the lights' passes read it instead of its 5 cube-map taps (their costliest part after the
-// objects' own shadow).
+// Each shadowed light's loss where the objects block all of it, rho / pi E_i V_real,i (its
+// visibility past the real room, roomVisibility), at the room's pixels of the shadow layer, a
+// layer per light in full floats: kept with the room's surfaces while the view stays, so that the
+// lights' passes read it instead of the reflectance, the disk's irradiance and the visibility's 5
+// cube-map taps (their costliest part after the objects' own shadow); the passes then only
+// scale it by the fraction the objects block.
 constexpr const char* kVisibilityFragmentMain = R"glsl(
 layout(location = 29) uniform int light;
-layout(location = 0) out float visibility;
+layout(location = 0) out vec4 visibility;
 void main() {
   ivec2 q = ivec2(gl_FragCoord.xy);
   vec4 at = texelFetch(surface_position, q, 0);
   vec3 n = texelFetch(surface_normal, q, 0).xyz;
-  visibility = at.w == 0.0 ? 0.0 : realVisibility(light, at.xyz + 0.005 * n, n);
+  vec3 rho = texelFetch(surface_albedo, q, 0).rgb;
+  vec3 k = rho / kPi * diskIrradiance(lights[light], at.xyz, n) *
+           realVisibility(light, at.xyz + 0.005 * n, n);
+  visibility = at.w == 0.0 ? vec4(0.0) : vec4(k, 0.0);
 }
 )glsl";
 
@@ -574,16 +579,24 @@ constexpr const char* kLightLossFragmentMain = R"glsl(
 uniform Light pass_light;
 uniform ShadowMap pass_map;
 #if KEPT_VISIBILITY
-layout(binding = 17) uniform sampler2DArray kept_visibility;  // kVisibilityFragmentMain's
-float passVisibility(vec3 p, vec3 n) {
-  return texelFetch(kept_visibility, ivec3(ivec2(gl_FragCoord.xy), light), 0).r;
-}
+// kVisibilityFragmentMain's: rho / pi E_i V_real,i at each pixel, a layer per light.
+layout(binding = 17) uniform sampler2DArray kept_visibility;
 #else
 float passVisibility(vec3 p, vec3 n) { return roomVisibility(pass_light, float(light), p, n); }
 #endif
 void main() {
   ivec2 q = ivec2(gl_FragCoord.xy);
   vec4 at = texelFetch(surface_position, q, 0);
+#if KEPT_VISIBILITY
+  vec3 k = texelFetch(kept_visibility, ivec3(q, light), 0).rgb;
+  if (at.w == 0.0 || k == vec3(0.0)) discard;
+  vec3 n = texelFetch(surface_normal, q, 0).xyz;
+  vec3 p = at.xyz + 0.005 * n;
+  if (mapCoordinate(pass_map, p).w == 0.0) discard;
+  float blocked = mapOcclusion(pass_map, pass_light.normal.xyz, float(light), p, 0.01);
+  if (blocked == 0.0) discard;
+  colour = vec4(k * blocked, 0.0);
+#else
   vec3 rho = texelFetch(surface_albedo, q, 0).rgb;
   if (at.w == 0.0 || rho == vec3(0.0)) discard;
   vec3 n = texelFetch(surface_normal, q, 0).xyz;
@@ -594,6 +607,7 @@ void main() {
   float blocked = mapOcclusion(pass_map, pass_light.normal.xyz, float(light), p, 0.01);
   if (blocked == 0.0) discard;
   colour = vec4(rho / kPi * ei * blocked * passVisibility(p, n), 0.0);
+#endif
 }
 )glsl";
 
@@ -1067,8 +1081,9 @@ struct AugmentRenderer::Targets {
   GLuint coarse = 0, coarse_depth = 0, coarse_surfaces[3] = {0, 0, 0};
   GLuint coarse_light_fbo = 0, room_fbo = 0, room_depth = 0;
   FaceKey room_key, last_key;  // the room's surfaces' view; the last frame's
-  // Each shadowed light's visibility past the room at the room's pixels (kVisibilityFragmentMain),
-  // a layer per light: kept for `visibility_key`'s view from the second frame of a view on.
+  // Each shadowed light's loss where it is all blocked, rho / pi E_i V_real,i, at the room's pixels
+  // (kVisibilityFragmentMain), a layer per light: kept for `visibility_key`'s view from the
+  // second frame of a view on.
   GLuint visibility = 0, visibility_fbo = 0;
   int visibility_layers = 0, visibility_lights = 0;
   FaceKey visibility_key;
@@ -1653,7 +1668,7 @@ bool AugmentRenderer::keepVisibility(const RenderScene& scene, Targets& t, const
   if (t.visibility_layers < shadow_count) {
     glDeleteTextures(1, &t.visibility);
     glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &t.visibility);
-    glTextureStorage3D(t.visibility, 1, GL_R8, t.coarse_width, t.coarse_height, shadow_count);
+    glTextureStorage3D(t.visibility, 1, GL_RGBA32F, t.coarse_width, t.coarse_height, shadow_count);
     if (t.visibility_fbo == 0) glCreateFramebuffers(1, &t.visibility_fbo);
     t.visibility_layers = shadow_count;
   }

@@ -121,8 +121,9 @@ class AugmentRenderer {
                     const AugmentSettings& settings, int width, int height);
 
   const AugmentTimings& timings() const { return timings_; }
-  /// Whether the last perspective view's lights' passes read the room's visibility kept from
-  /// the frame before (the view unchanged: an object moving), rather than computing it.
+  /// Whether the last perspective view's lights' passes read each light's loss past the room
+  /// (its reflectance, irradiance and visibility) kept from the frame before (the view
+  /// unchanged: an object moving), rather than computing it.
   bool keptVisibility() const { return kept_visibility_; }
 
   /// Whether the shadow maps are drawn all at once (one layered framebuffer, each vertex picking
@@ -163,9 +164,10 @@ class AugmentRenderer {
   /// now unless it already does); false where it would exceed kMaxKeptVisibilityTexels.
   bool keepVisibility(const RenderScene& scene, Targets& targets, const FaceKey& key,
                       int shadow_count, bool soft_shadows);
-  /// The kept visibility's largest size, texels (bytes): 64 lights of a 1920x1080 view's
-  /// half-resolution shadow layer.
-  static constexpr int64_t kMaxKeptVisibilityTexels = int64_t{960} * 540 * 64;
+  /// The kept visibility's largest size, texels (16 bytes each, RGBA32F): 64 lights of a
+  /// 1920x1080 view's shadow layer at the automatic 1/4, about 133 MB. Beyond it (a large view's
+  /// shadow layer at full resolution) the lights' passes compute it every frame.
+  static constexpr int64_t kMaxKeptVisibilityTexels = int64_t{480} * 270 * 64;
   void bindCommon(const RenderScene& scene, uint32_t program, int light_count, int shadow_count,
                   bool soft_shadows) const;
   /// Which of the first `shadow_count` lights' frusta reach each 16x16 tile of a view: a bit per
