@@ -243,15 +243,14 @@ std::string benchAugment(const BenchContext& context) {
     }
   }
   const glm::ivec2 sizes[2] = {{400, 400}, {1280, 720}};
-  const auto focalOf = [&](glm::ivec2 size) {
-    return 0.5 * size.y / std::tan(glm::radians(0.5 * static_cast<double>(camera.fov_y_deg)));
-  };
   const auto shadowsName = [&](const Config& c) {
     std::string name =
         std::string(c.soft ? "soft" : "hard (baseline)") + ", " + shadowScaleName(c.shadow_scale);
     if (c.shadow_scale == 0) {
-      name += " (" + shadowScaleName(resolvedShadowScale(0, focalOf(sizes[0]))) + " at 400x400, " +
-              shadowScaleName(resolvedShadowScale(0, focalOf(sizes[1]))) + " at 1280x720)";
+      name += " (" + shadowScaleName(resolvedShadowScale(0, camera.focalPixels(sizes[0].y))) +
+              " at 400x400, " +
+              shadowScaleName(resolvedShadowScale(0, camera.focalPixels(sizes[1].y))) +
+              " at 1280x720)";
     }
     return name;
   };

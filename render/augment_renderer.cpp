@@ -578,36 +578,31 @@ constexpr const char* kLightLossFragmentMain = R"glsl(
 // as much as its shadow's taps).
 uniform Light pass_light;
 uniform ShadowMap pass_map;
+// The light's loss at a room pixel where the objects block all of it, rho / pi E_i, and the
+// light's visibility past the room there: kept, the whole loss from kVisibilityFragmentMain (its
+// visibility in it), else computed.
 #if KEPT_VISIBILITY
-// kVisibilityFragmentMain's: rho / pi E_i V_real,i at each pixel, a layer per light.
 layout(binding = 17) uniform sampler2DArray kept_visibility;
+vec3 passLoss(ivec2 q, vec3 at, vec3 n) { return texelFetch(kept_visibility, ivec3(q, light), 0).rgb; }
+float passVisibility(vec3 p, vec3 n) { return 1.0; }
 #else
+vec3 passLoss(ivec2 q, vec3 at, vec3 n) {
+  return texelFetch(surface_albedo, q, 0).rgb / kPi * diskIrradiance(pass_light, at, n);
+}
 float passVisibility(vec3 p, vec3 n) { return roomVisibility(pass_light, float(light), p, n); }
 #endif
 void main() {
   ivec2 q = ivec2(gl_FragCoord.xy);
   vec4 at = texelFetch(surface_position, q, 0);
-#if KEPT_VISIBILITY
-  vec3 k = texelFetch(kept_visibility, ivec3(q, light), 0).rgb;
-  if (at.w == 0.0 || k == vec3(0.0)) discard;
+  if (at.w == 0.0) discard;
   vec3 n = texelFetch(surface_normal, q, 0).xyz;
+  vec3 loss = passLoss(q, at.xyz, n);
+  if (loss == vec3(0.0)) discard;
   vec3 p = at.xyz + 0.005 * n;
   if (mapCoordinate(pass_map, p).w == 0.0) discard;
   float blocked = mapOcclusion(pass_map, pass_light.normal.xyz, float(light), p, 0.01);
   if (blocked == 0.0) discard;
-  colour = vec4(k * blocked, 0.0);
-#else
-  vec3 rho = texelFetch(surface_albedo, q, 0).rgb;
-  if (at.w == 0.0 || rho == vec3(0.0)) discard;
-  vec3 n = texelFetch(surface_normal, q, 0).xyz;
-  vec3 ei = diskIrradiance(pass_light, at.xyz, n);
-  if (ei == vec3(0.0)) discard;
-  vec3 p = at.xyz + 0.005 * n;
-  if (mapCoordinate(pass_map, p).w == 0.0) discard;
-  float blocked = mapOcclusion(pass_map, pass_light.normal.xyz, float(light), p, 0.01);
-  if (blocked == 0.0) discard;
-  colour = vec4(rho / kPi * ei * blocked * passVisibility(p, n), 0.0);
-#endif
+  colour = vec4(loss * blocked * passVisibility(p, n), 0.0);
 }
 )glsl";
 
@@ -2001,10 +1996,7 @@ AugmentLayers AugmentRenderer::renderLayers(const RenderScene& scene,
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous_framebuffer);
   glGetIntegerv(GL_VIEWPORT, previous_viewport);
   const int samples = std::clamp(settings.samples, 1, 8);
-  const float tan_half_fov_y =
-      std::tan(glm::radians(std::clamp(camera.fov_y_deg, 1.0f, 170.0f)) * 0.5f);
-  const int scale = resolvedShadowScale(settings.shadow_scale,
-                                        0.5 * static_cast<double>(height) / tan_half_fov_y);
+  const int scale = resolvedShadowScale(settings.shadow_scale, camera.focalPixels(height));
   if (!view_targets_ || view_targets_->width != width || view_targets_->height != height ||
       view_targets_->samples != samples || view_targets_->scale != scale) {
     view_targets_ = std::make_unique<Targets>(width, height, samples, scale);
@@ -2015,7 +2007,7 @@ AugmentLayers AugmentRenderer::renderLayers(const RenderScene& scene,
   stamp(1);
   Face face;
   face.probe_from_view = camera.probeFromView();
-  face.tan_half_fov_y = tan_half_fov_y;
+  face.tan_half_fov_y = std::tan(glm::radians(std::clamp(camera.fov_y_deg, 1.0f, 170.0f)) * 0.5f);
   face.width = width;
   face.height = height;
   renderFace(scene, objects, settings, shadow_count, face, *view_targets_);

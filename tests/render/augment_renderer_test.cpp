@@ -501,19 +501,21 @@ std::vector<glm::vec4> shadowLayer(const ViewLayers& layers, int w, int h) {
 // The automatic shadow scale follows the view's angle: a shadow pixel of about
 // kAutoShadowPixelDeg at the view's centre, 1 to 4 of the view's pixels; a scale given is kept.
 TEST(AugmentShadowScale, TheAutomaticScaleFollowsTheViewsAngle) {
-  const auto focal = [](int height, double fov_y_deg) {
-    return 0.5 * height / std::tan(glm::radians(0.5 * fov_y_deg));
+  const auto focal = [](int height, float fov_y_deg) {
+    ViewCamera camera;
+    camera.fov_y_deg = fov_y_deg;
+    return camera.focalPixels(height);
   };
-  EXPECT_EQ(resolvedShadowScale(0, focal(400, 70.0)), 2);   // 0.40 degrees
-  EXPECT_EQ(resolvedShadowScale(0, focal(720, 70.0)), 3);   // 0.33
-  EXPECT_EQ(resolvedShadowScale(0, focal(720, 120.0)), 1);  // a wide view: 0.46 at 1
-  EXPECT_EQ(resolvedShadowScale(0, focal(2160, 20.0)), 4);  // a narrow 4K view: at most 4
+  EXPECT_EQ(resolvedShadowScale(0, focal(400, 70.0f)), 2);   // 0.40 degrees
+  EXPECT_EQ(resolvedShadowScale(0, focal(720, 70.0f)), 3);   // 0.33
+  EXPECT_EQ(resolvedShadowScale(0, focal(720, 120.0f)), 1);  // a wide view: 0.46 at 1
+  EXPECT_EQ(resolvedShadowScale(0, focal(2160, 20.0f)), 4);  // a narrow 4K view: at most 4
   EXPECT_EQ(resolvedShadowScale(0, 1.0), 1);
   EXPECT_EQ(resolvedShadowScale(0, 0.0), 1);
   EXPECT_EQ(resolvedShadowScale(0, std::numeric_limits<double>::quiet_NaN()), 1);
   EXPECT_EQ(resolvedShadowScale(0, std::numeric_limits<double>::infinity()), 4);
-  EXPECT_EQ(resolvedShadowScale(3, focal(400, 70.0)), 3);
-  EXPECT_EQ(resolvedShadowScale(1, focal(2160, 20.0)), 1);
+  EXPECT_EQ(resolvedShadowScale(3, focal(400, 70.0f)), 3);
+  EXPECT_EQ(resolvedShadowScale(1, focal(2160, 20.0f)), 1);
   EXPECT_EQ(resolvedShadowScale(-2, 500.0), 1);
   EXPECT_EQ(resolvedShadowScale(12, 500.0), 8);
 }
@@ -534,8 +536,7 @@ TEST_F(AugmentRendererTest, TheAutomaticShadowScaleDrawsAsTheScaleItChose) {
   const AugmentObject o = place(box({0.2f, 0.2f, 1.2f}, glm::vec3(0.6f)), {-0.55f, 0.85f, 0.0f});
   const ViewCamera camera = pillarView();
   const int w = 240, h = 180;
-  const int chosen =
-      resolvedShadowScale(0, 0.5 * h / std::tan(glm::radians(0.5 * camera.fov_y_deg)));
+  const int chosen = resolvedShadowScale(0, camera.focalPixels(h));
   ASSERT_EQ(chosen, 2);
   AugmentSettings automatic, fixed;
   automatic.shadow_scale = 0;
